@@ -1,0 +1,41 @@
+#include "cli/chain_args.h"
+
+#include <filesystem>
+
+namespace rovis::cli {
+
+const std::set<std::string>& chainKeys() {
+  static const std::set<std::string> k = {"canny-high", "hough-threshold", "desk", "classifier"};
+  return k;
+}
+
+std::string chainUsage() {
+  return "  --canny-high T_H       Canny high threshold, [0, 255] (T_L = 0.4 T_H)\n"
+         "  --hough-threshold T_HG Hough accumulator threshold, [0, 100]\n"
+         "  --desk FILE            desk geometry relative to the marker (YAML/XML)\n"
+         "  --classifier FILE      class means (YAML/XML), or 'paper' for the paper's Eq. 6;\n"
+         "                         default: resources/book_classifier.yml\n";
+}
+
+std::string defaultClassifierPath() {
+  return std::string(ROVIS_RESOURCES_DIR) + "/book_classifier.yml";
+}
+
+pipeline::ChainOptions chainOptions(const Args& a) {
+  pipeline::ChainOptions o;
+  o.boundary.canny_high = a.number("canny-high", o.boundary.canny_high, 0, 255);
+  o.boundary.hough_threshold = a.integer("hough-threshold", o.boundary.hough_threshold, 0, 100);
+  if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
+  const std::string cls = a.str("classifier", "");
+  if (cls == "paper") {
+    o.classifier = classify::ClassifierOptions{};
+  } else if (!cls.empty()) {
+    o.classifier = classify::loadClassifier(cls);
+  } else if (std::filesystem::exists(defaultClassifierPath())) {
+    o.classifier = classify::loadClassifier(defaultClassifierPath());
+  }
+  o.check();
+  return o;
+}
+
+}  // namespace rovis::cli

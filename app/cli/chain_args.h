@@ -1,0 +1,19 @@
+#pragma once
+// Options shared by the commands that run the chain.
+#include <set>
+#include <string>
+
+#include "cli/args.h"
+#include "pipeline/recognition_chain.h"
+
+namespace rovis::cli {
+
+// --canny-high T_H, --hough-threshold T_HG, --desk FILE, --classifier FILE|paper
+const std::set<std::string>& chainKeys();
+std::string chainUsage();
+pipeline::ChainOptions chainOptions(const Args& args);
+
+// The trained class means shipped in resources/ (see docs/paper-notes.md), or the paper's.
+std::string defaultClassifierPath();
+
+}  // namespace rovis::cli

@@ -1,0 +1,82 @@
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli/chain_args.h"
+#include "cli/commands.h"
+#include "eval/scene_evaluation.h"
+#include "sim/desk_scene.h"
+
+namespace rovis::cli {
+
+namespace {
+std::string helpText() {
+  return "usage: rovis-cli demo [--seed N] [--scenes K] [--lux L] [--daylight F] [options]\n"
+         "Simulates K desk scenes, recognises the books in each stereo pair and prints their\n"
+         "poses next to the simulator's ground truth, then a summary.\n"
+         "  --seed N       first scene seed (default 1)\n"
+         "  --scenes K     number of scenes, [1, 10000] (default 3)\n"
+         "  --lux L        illuminance (default 500)\n"
+         "  --daylight F   share of daylight, [0, 1] (default 0)\n" +
+         chainUsage();
+}
+}  // namespace
+
+int runDemo(const std::vector<std::string>& argv) {
+  if (!argv.empty() && argv[0] == "--help") {
+    std::cout << helpText();
+    return 0;
+  }
+  std::set<std::string> keys = chainKeys();
+  keys.insert({"seed", "scenes", "lux", "daylight"});
+  const Args a(argv, keys);
+  const pipeline::ChainOptions o = chainOptions(a);
+  const int first = a.integer("seed", 1, 0, 2000000000);
+  const int n = a.integer("scenes", 3, 1, 10000);
+  sim::Illumination light;
+  light.lux = a.number("lux", 500, 1, 100000);
+  light.daylight_fraction = a.number("daylight", 0, 0, 1);
+  const sim::RigOptions rig;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+
+  int required = 0, found = 0, detections = 0, falses = 0, matched = 0;
+  double sum_pos = 0, sum_psi = 0, sum_ms = 0;
+  for (int s = first; s < first + n; ++s) {
+    const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
+    const sim::StereoRender r = sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(s));
+    const auto t0 = std::chrono::steady_clock::now();
+    const pipeline::StereoResult res = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, o);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    sum_ms += ms;
+    const eval::SceneScore sc = eval::scoreScene(r.truth, res.books);
+    std::printf("scene %d (%.0f lx): %zu books on the desk, %d detected, %d false, %.1f ms\n", s,
+                light.lux, r.truth.books.size(), sc.detections, sc.false_detections, ms);
+    std::printf("  %-4s %-26s %-26s %8s %8s\n", "book", "position [m]", "truth [m]", "err [mm]", "psi err");
+    for (const auto& e : sc.errors) {
+      const auto& b = res.books[e.detection];
+      const auto& t = r.truth.books[e.truth_id];
+      std::printf("  %-4d (%7.4f,%7.4f,%7.4f) (%7.4f,%7.4f,%7.4f) %8.2f %7.2f°\n", b.id,
+                  b.frame.origin[0], b.frame.origin[1], b.frame.origin[2], t.centre[0],
+                  t.centre[1], t.centre[2], e.position_error_m * 1000, e.psi_error_deg);
+      sum_pos += e.position_error_m;
+      sum_psi += e.psi_error_deg;
+      ++matched;
+    }
+    required += sc.required;
+    found += sc.found;
+    detections += sc.detections;
+    falses += sc.false_detections;
+  }
+  std::printf("\nsummary over %d scene(s) at %.0f lx: found %d of %d books (%.1f %%), %d of %d "
+              "detections false, mean position error %.2f mm, mean psi error %.2f deg, "
+              "%.1f ms per stereo pair\n",
+              n, light.lux, found, required, required ? 100.0 * found / required : 100.0, falses,
+              detections, matched ? 1000 * sum_pos / matched : 0.0, matched ? sum_psi / matched : 0.0,
+              sum_ms / n);
+  return 0;
+}
+
+}  // namespace rovis::cli

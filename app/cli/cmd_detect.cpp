@@ -1,0 +1,97 @@
+#include <cstdio>
+#include <iostream>
+
+#include "cli/chain_args.h"
+#include "cli/commands.h"
+#include "cli/image_io.h"
+#include "pipeline/overlay.h"
+#include "pipeline/result_json.h"
+
+namespace rovis::cli {
+
+namespace {
+
+std::string helpText() {
+  return "usage: rovis-cli detect --calib CALIB --left L.png --right R.png [options]\n"
+         "       rovis-cli detect --left L.png [options]      (2D recognition only)\n"
+         "Finds the books on the desk, prints a table and optionally writes JSON.\n"
+         "  --roi X,Y,W,H          explicit region of interest (default: from the desk marker)\n"
+         "  --json OUT.json        write the result as JSON\n"
+         "  --overlay OUT.png      draw ROI, Hough lines and books on the left image\n"
+         "  --overlay-candidates   also draw every candidate outline\n" +
+         chainUsage();
+}
+
+void printStereo(const pipeline::StereoResult& r) {
+  std::printf("%-3s %9s %9s %9s %8s %8s %8s %6s\n", "id", "x [m]", "y [m]", "z [m]", "phi",
+              "theta", "psi", "conf");
+  for (const auto& b : r.books)
+    std::printf("%-3d %9.4f %9.4f %9.4f %8.2f %8.2f %8.2f %6.2f\n", b.id, b.frame.origin[0],
+                b.frame.origin[1], b.frame.origin[2], b.frame.phi_deg, b.frame.theta_deg,
+                b.frame.psi_deg, b.confidence);
+  std::printf("%zu book(s); lines %zu/%zu, candidates %zu/%zu (left/right)%s\n", r.books.size(),
+              r.left.segmentation.lines.size(), r.right.segmentation.lines.size(),
+              r.left.candidates.size(), r.right.candidates.size(),
+              r.desk_plane ? "" : "; desk plane unknown (marker not seen in both views)");
+}
+
+void printView(const pipeline::ViewResult& v) {
+  std::printf("%-3s %-60s %6s\n", "id", "corners_left [px]", "conf");
+  int id = 0;
+  for (const auto& b : v.books) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "(%.1f,%.1f) (%.1f,%.1f) (%.1f,%.1f) (%.1f,%.1f)",
+                  b.corners[0].x, b.corners[0].y, b.corners[1].x, b.corners[1].y, b.corners[2].x,
+                  b.corners[2].y, b.corners[3].x, b.corners[3].y);
+    std::printf("%-3d %-60s %6.2f\n", id++, buf, b.decision.confidence);
+  }
+  std::printf("%zu book(s); %zu lines, %zu candidates\n", v.books.size(),
+              v.segmentation.lines.size(), v.candidates.size());
+}
+
+void writeOverlay(const Args& a, const cv::Mat& image, const pipeline::ViewResult& v,
+                  const std::vector<Quad>& books) {
+  pipeline::OverlayLayers layers;
+  layers.candidates = a.has("overlay-candidates");
+  const cv::Mat img = pipeline::drawOverlay(image, v, layers, books);
+  if (!cv::imwrite(a.str("overlay"), img))
+    throw Error(ErrorCode::kFileNotFound, "cannot write " + a.str("overlay"));
+}
+
+}  // namespace
+
+int runDetect(const std::vector<std::string>& argv) {
+  if (!argv.empty() && argv[0] == "--help") {
+    std::cout << helpText();
+    return 0;
+  }
+  std::set<std::string> keys = chainKeys();
+  keys.insert({"calib", "left", "right", "roi", "json", "overlay"});
+  const Args a(argv, keys, {"overlay-candidates"});
+  const pipeline::ChainOptions o = chainOptions(a);
+  const std::optional<cv::Rect> roi = a.rect("roi");
+  const cv::Mat left = loadImage(a.str("left"), "left");
+  if (a.has("right") != a.has("calib"))
+    throw Error(ErrorCode::kBadArgument,
+                "--right and --calib go together (stereo), or give --left alone (2D only)");
+  if (!a.has("right")) {
+    const pipeline::ViewResult v = pipeline::recognizeView(left, roi, o);
+    printView(v);
+    if (a.has("json")) pipeline::writeJsonFile(pipeline::toJson(v, left.size(), o), a.str("json"));
+    std::vector<Quad> quads;
+    for (const auto& b : v.books) quads.push_back(b.corners);
+    if (a.has("overlay")) writeOverlay(a, left, v, quads);
+    return 0;
+  }
+  const camera::StereoCalibration calib = camera::loadCalibration(a.str("calib"));
+  const cv::Mat right = loadImage(a.str("right"), "right");
+  const pipeline::StereoResult r = pipeline::recognizeStereo(left, right, calib, roi, o);
+  printStereo(r);
+  if (a.has("json")) pipeline::writeJsonFile(pipeline::toJson(r, left.size(), o), a.str("json"));
+  std::vector<Quad> quads;
+  for (const auto& b : r.books) quads.push_back(b.corners_left);
+  if (a.has("overlay")) writeOverlay(a, left, r.left, quads);
+  return 0;
+}
+
+}  // namespace rovis::cli

@@ -1,0 +1,53 @@
+// rovis-cli: the headless front end of the ROVIS desk chain.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/utility.hpp>
+
+#include "cli/commands.h"
+#include "common/error.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: rovis-cli <command> [options]\n"
+    "commands:\n"
+    "  simulate          render a simulated desk: left.png, right.png, calib.yml, truth.json\n"
+    "  detect            recognise books in a stereo pair (or one image) and print their poses\n"
+    "  demo              simulate scenes, detect the books and compare with the ground truth\n"
+    "  train-classifier  learn the classifier's class means from labelled simulated scenes\n"
+    "'rovis-cli <command> --help' lists a command's options.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);  // the chain is single-threaded by design; timings are per core
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  std::vector<std::string> args(argv + 2, argv + argc);
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::cout << kUsage;
+    return 0;
+  }
+  try {
+    if (cmd == "simulate") return rovis::cli::runSimulate(args);
+    if (cmd == "detect") return rovis::cli::runDetect(args);
+    if (cmd == "demo") return rovis::cli::runDemo(args);
+    if (cmd == "train-classifier") return rovis::cli::runTrainClassifier(args);
+    std::cerr << "rovis-cli: unknown command '" << cmd << "'\n" << kUsage;
+    return 2;
+  } catch (const rovis::Error& e) {
+    std::cerr << "rovis-cli " << cmd << ": " << e.what() << "\n";
+    return e.code() == rovis::ErrorCode::kBadArgument ? 2 : 1;
+  } catch (const cv::Exception& e) {
+    std::cerr << "rovis-cli " << cmd << ": OpenCV error: " << e.err << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "rovis-cli " << cmd << ": " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,36 @@
+#pragma once
+// A book's outline in an image: four corners, first the top-left one, then clockwise as seen on
+// screen (image y grows downwards), as the paper's convention "the first corner is top-left".
+#include <array>
+
+#include <opencv2/core.hpp>
+
+namespace rovis {
+
+using Quad = std::array<cv::Point2d, 4>;
+
+// Reorders four corners of a convex quadrilateral: clockwise on screen around their centroid,
+// starting at the corner with the smallest x + y (the top-left one). Ties (a quad rotated by
+// exactly 45 degrees) go to the corner with the smaller y.
+Quad orderTopLeftClockwise(const Quad& corners);
+
+// The cyclic shift s such that out[i] = in[(i + s) % 4] reorders `in` like orderTopLeftClockwise;
+// useful to carry the same reordering over to data attached to the corners.
+int topLeftShift(const Quad& clockwise_corners);
+
+// Signed area (positive for clockwise on screen), and the plain area.
+double signedArea(const Quad& q);
+inline double area(const Quad& q) { return std::abs(signedArea(q)); }
+
+bool isConvex(const Quad& q);
+
+// Intersection of the diagonals P1P3 and P2P4 (the paper's object origin, in 2D).
+cv::Point2d diagonalIntersection(const Quad& q);
+
+// Fraction of `inner`'s area that lies inside `outer` (both convex), in [0, 1].
+double overlapFraction(const Quad& inner, const Quad& outer);
+
+// Largest corner distance after the best cyclic alignment of b to a.
+double maxCornerDistance(const Quad& a, const Quad& b, int* best_shift = nullptr);
+
+}  // namespace rovis

@@ -1,0 +1,49 @@
+#include "eval/scene_evaluation.h"
+
+#include <cmath>
+
+namespace rovis::eval {
+
+SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::Book3D>& books,
+                      const MatchOptions& o) {
+  SceneScore s;
+  s.detections = static_cast<int>(books.size());
+  std::vector<bool> truth_used(truth.books.size(), false);
+  auto required = [&](const sim::BookTruth& t) {
+    return std::max(t.occluded_left, t.occluded_right) < o.max_occlusion &&
+           std::min(t.in_image_left, t.in_image_right) >= o.min_in_image;
+  };
+  for (const auto& t : truth.books)
+    if (required(t)) ++s.required;
+  for (size_t d = 0; d < books.size(); ++d) {
+    int best = -1, best_shift = 0;
+    double best_px = o.max_corner_px;
+    for (size_t i = 0; i < truth.books.size(); ++i) {
+      if (truth_used[i]) continue;
+      int shift = 0;
+      const double px = maxCornerDistance(books[d].corners_left, truth.books[i].corners_left, &shift);
+      if (px <= best_px) best_px = px, best = static_cast<int>(i), best_shift = shift;
+    }
+    if (best < 0) {
+      ++s.false_detections;
+      continue;
+    }
+    truth_used[best] = true;
+    const auto& t = truth.books[best];
+    if (required(t)) ++s.found;
+    BookError e;
+    e.truth_id = t.id;
+    e.detection = static_cast<int>(d);
+    e.corner_px = best_px;
+    e.position_error = books[d].frame.origin - t.centre;
+    e.position_error_m = cv::norm(e.position_error);
+    // Truth corners in the detection's order, so both yaws use the same corner labelling.
+    Corners3 aligned;
+    for (int k = 0; k < 4; ++k) aligned[k] = t.corners_world[(k + best_shift) % 4];
+    e.psi_error_deg = angleDifferenceDeg(books[d].frame.psi_deg, objectFrame(aligned).psi_deg, 180.0);
+    s.errors.push_back(e);
+  }
+  return s;
+}
+
+}  // namespace rovis::eval

@@ -1,0 +1,247 @@
+#include "features/book_candidates.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace rovis::features {
+
+using segmentation::Line;
+
+void FeatureOptions::check() const {
+  auto bad = [](const char* m) { throw Error(ErrorCode::kBadArgument, m); };
+  if (!(parallel_tol_deg >= 0 && parallel_tol_deg < 45)) bad("parallel tolerance must be in [0, 45) degrees");
+  if (!(perpendicular_tol_deg >= 0 && perpendicular_tol_deg < 45))
+    bad("perpendicular tolerance must be in [0, 45) degrees");
+  if (!(min_side_px > 0)) bad("minimum side length must be positive");
+  if (!(support_tolerance_px >= 0)) bad("support tolerance must be >= 0");
+  if (!(min_side_support >= 0 && min_side_support <= 1) || !(min_mean_support >= 0 && min_mean_support <= 1))
+    bad("support fractions must be in [0, 1]");
+  if (max_candidates < 1) bad("max_candidates must be at least 1");
+}
+
+double Candidate::minSupport() const {
+  return *std::min_element(side_support.begin(), side_support.end());
+}
+double Candidate::evidence() const {
+  double e = 0;
+  for (int k = 0; k < 4; ++k) e += cv::norm(corners[(k + 1) % 4] - corners[k]) * (2 * side_support[k] - 1);
+  return e;
+}
+
+double Candidate::meanSupport() const {
+  return (side_support[0] + side_support[1] + side_support[2] + side_support[3]) / 4.0;
+}
+
+LineSupport::LineSupport(const segmentation::Segmentation& s, double tolerance_px,
+                         double alignment_tol_deg)
+    : lines_(s.lines) {
+  const double cos_tol = std::cos(alignment_tol_deg * CV_PI / 180.0);
+  const int reach = static_cast<int>(std::ceil(tolerance_px)) + 1;
+  const cv::Rect rect = s.roi.rect;
+  const cv::Mat& edges = s.edges;
+  profiles_.resize(lines_.size());
+  for (size_t i = 0; i < lines_.size(); ++i) {
+    const Line& l = lines_[i];
+    const double c = std::cos(l.theta), sn = std::sin(l.theta);
+    Profile& p = profiles_[i];
+    // Walk the major axis of the line (rows for steep lines, columns otherwise), one sample per
+    // row or column of the ROI.
+    p.steep = std::abs(sn) < std::abs(c);
+    p.first = p.steep ? rect.y : rect.x;
+    const int n = p.steep ? rect.height : rect.width;
+    p.backed.assign(n + 1, 0);
+    p.fg.assign(n + 1, 0);
+    p.bg.assign(n + 1, 0);
+    for (int k = 0; k < n; ++k) {
+      const int major = p.first + k;
+      const double minor = p.steep ? (l.rho - major * sn) / c : (l.rho - major * c) / sn;
+      const int mi = static_cast<int>(std::lround(minor));
+      int on = 0, f = 0, b = 0;
+      auto at = [&](const cv::Mat& m, int mn) -> int {
+        const int x = (p.steep ? mn : major) - rect.x, y = (p.steep ? major : mn) - rect.y;
+        if (x < 0 || y < 0 || x >= rect.width || y >= rect.height) return -1;
+        return m.at<uchar>(y, x) != 0 ? 1 : 0;
+      };
+      for (int d = -reach; d <= reach; ++d) {
+        const int mn = mi + d;
+        const double x = p.steep ? mn : major, y = p.steep ? major : mn;
+        const double dist = std::abs(x * c + y * sn - l.rho);
+        const int e = at(edges, mn);
+        if (e < 0) continue;
+        // Backed: an edge pixel near the line whose gradient is across the line.
+        if (e && dist <= tolerance_px) {
+          const int lx = static_cast<int>(x) - rect.x, ly = static_cast<int>(y) - rect.y;
+          if (segmentation::aligned(s.dx.at<short>(ly, lx), s.dy.at<short>(ly, lx), c, sn, cos_tol))
+            on = 1;
+        }
+        // The pixels the line covers: within 1 px of it (a 2 px wide line).
+        if (dist < 1.0) (e ? f : b) += 1;
+      }
+      p.backed[k + 1] = p.backed[k] + on;
+      p.fg[k + 1] = p.fg[k] + f;
+      p.bg[k + 1] = p.bg[k] + b;
+    }
+  }
+}
+
+SideCount LineSupport::count(int i, const cv::Point2d& a, const cv::Point2d& b) const {
+  const Profile& pr = profiles_[i];
+  double ta = pr.steep ? a.y : a.x, tb = pr.steep ? b.y : b.x;
+  if (ta > tb) std::swap(ta, tb);
+  const int n = static_cast<int>(pr.backed.size()) - 1;
+  const int ka = std::clamp(static_cast<int>(std::ceil(ta)) - pr.first, 0, n);
+  const int kb = std::clamp(static_cast<int>(std::floor(tb)) - pr.first + 1, 0, n);
+  SideCount sc;
+  sc.samples = std::max(1, static_cast<int>(std::floor(tb) - std::ceil(ta)) + 1);
+  if (kb > ka) {
+    sc.backed = std::min(pr.backed[kb] - pr.backed[ka], sc.samples);
+    sc.foreground = pr.fg[kb] - pr.fg[ka];
+    sc.background = pr.bg[kb] - pr.bg[ka];
+  }
+  return sc;
+}
+
+namespace {
+
+// Angle of a line's direction in [0, pi).
+double lineAngle(const Line& l) {
+  double a = l.theta + CV_PI / 2;
+  if (a >= CV_PI) a -= CV_PI;
+  return a;
+}
+
+// Direction angle in [0, pi) of an image line mapped to the desk plane: with x_img = H x_desk,
+// the line l_img = (cos t, sin t, -rho) becomes l_desk = H^T l_img.
+double deskAngle(const Line& l, const cv::Matx33d& H) {
+  const cv::Vec3d ld = H.t() * cv::Vec3d(std::cos(l.theta), std::sin(l.theta), -l.rho);
+  double a = std::atan2(ld[1], ld[0]) + CV_PI / 2;  // direction is normal + 90 degrees
+  a = std::fmod(a, CV_PI);
+  if (a < 0) a += CV_PI;
+  return a;
+}
+
+double angleDiff(double a, double b) {  // undirected, in [0, pi/2]
+  double d = std::abs(a - b);
+  if (d > CV_PI / 2) d = CV_PI - d;
+  return d;
+}
+
+struct ParallelPair {
+  int a, b;
+  double angle;  // mean direction angle in [0, pi)
+};
+
+}  // namespace
+
+std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
+                                      const FeatureOptions& o, bool* truncated) {
+  o.check();
+  if (truncated) *truncated = false;
+  std::vector<Candidate> out;
+  const auto& lines = s.lines;
+  const int n = static_cast<int>(lines.size());
+  if (n < 4) return out;
+  const LineSupport support(s, o.support_tolerance_px, o.alignment_tol_deg);
+  const double par_tol = o.parallel_tol_deg * CV_PI / 180.0;
+  const double perp_tol = o.perpendicular_tol_deg * CV_PI / 180.0;
+  // Angles are compared on the desk plane when its homography is known (the paper's 12 degree
+  // tolerances then hold for any viewing angle), in the image otherwise.
+  std::vector<double> ang(n);
+  for (int i = 0; i < n; ++i)
+    ang[i] = s.roi.image_from_desk ? deskAngle(lines[i], *s.roi.image_from_desk) : lineAngle(lines[i]);
+
+  const cv::Point2d centre(s.roi.rect.x + s.roi.rect.width / 2.0,
+                           s.roi.rect.y + s.roi.rect.height / 2.0);
+  std::vector<ParallelPair> pairs;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      if (angleDiff(ang[i], ang[j]) >= par_tol) continue;
+      // Too close to bound a book: separation measured where the lines pass the ROI centre.
+      const double di = lines[i].distance(centre), dj = lines[j].distance(centre);
+      const double sep = lines[i].normal().dot(lines[j].normal()) >= 0 ? di - dj : di + dj;
+      if (std::abs(sep) < o.min_side_px) continue;
+      double m = ang[i] + 0.5 * (ang[j] - ang[i]);
+      if (std::abs(ang[j] - ang[i]) > CV_PI / 2) m += CV_PI / 2;  // wrap-around mean
+      if (m >= CV_PI) m -= CV_PI;
+      pairs.push_back({i, j, m});
+    }
+
+  const cv::Rect2d bounds(s.roi.rect.x - 0.5, s.roi.rect.y - 0.5, s.roi.rect.width,
+                          s.roi.rect.height);
+  auto inside = [&](const cv::Point2d& p) { return bounds.contains(p); };
+
+  for (size_t u = 0; u < pairs.size(); ++u) {
+    for (size_t v = u + 1; v < pairs.size(); ++v) {
+      const ParallelPair& P = pairs[u];
+      const ParallelPair& Q = pairs[v];
+      if (std::abs(angleDiff(P.angle, Q.angle) - CV_PI / 2) > perp_tol) continue;
+      if (P.a == Q.a || P.a == Q.b || P.b == Q.a || P.b == Q.b) continue;
+      // Every line pair must itself be perpendicular within the tolerance.
+      const int pl[2] = {P.a, P.b}, ql[2] = {Q.a, Q.b};
+      bool perp = true;
+      for (int x : pl)
+        for (int y : ql)
+          if (std::abs(angleDiff(ang[x], ang[y]) - CV_PI / 2) > perp_tol) perp = false;
+      if (!perp) continue;
+      // Corners around the quad: a^c, a^d, b^d, b^c; sides on a, d, b, c.
+      Quad q;
+      if (!segmentation::intersect(lines[P.a], lines[Q.a], &q[0]) || !inside(q[0])) continue;
+      if (!segmentation::intersect(lines[P.a], lines[Q.b], &q[1]) || !inside(q[1])) continue;
+      if (!segmentation::intersect(lines[P.b], lines[Q.b], &q[2]) || !inside(q[2])) continue;
+      if (!segmentation::intersect(lines[P.b], lines[Q.a], &q[3]) || !inside(q[3])) continue;
+      std::array<int, 4> side_line = {P.a, Q.b, P.b, Q.a};
+      bool ok = true;
+      for (int k = 0; k < 4 && ok; ++k) ok = cv::norm(q[(k + 1) % 4] - q[k]) >= o.min_side_px;
+      if (!ok || !isConvex(q)) continue;
+      Candidate c;
+      int fg = 0, bg = 0;
+      for (int k = 0; k < 4 && ok; ++k) {
+        const SideCount sc = support.count(side_line[k], q[k], q[(k + 1) % 4]);
+        c.side_support[k] = static_cast<double>(sc.backed) / sc.samples;
+        ok = c.side_support[k] >= o.min_side_support;
+        fg += sc.foreground;
+        bg += sc.background;
+      }
+      if (!ok || c.meanSupport() < o.min_mean_support) continue;
+      // Make the quad clockwise on screen, then start at the top-left corner.
+      if (signedArea(q) < 0) {
+        std::reverse(q.begin(), q.end());
+        // Side k joined q[k] and q[k+1]; after the reversal it joins old q[3-k] and q[2-k],
+        // which was old side 2-k.
+        const std::array<int, 4> l = side_line;
+        const std::array<double, 4> sup = c.side_support;
+        for (int k = 0; k < 4; ++k) {
+          side_line[k] = l[(6 - k) % 4];
+          c.side_support[k] = sup[(6 - k) % 4];
+        }
+      }
+      const int shift = topLeftShift(q);
+      for (int k = 0; k < 4; ++k) {
+        c.corners[k] = q[(k + shift) % 4];
+        c.lines[k] = side_line[(k + shift) % 4];
+      }
+      const std::array<double, 4> sup = c.side_support;
+      for (int k = 0; k < 4; ++k) c.side_support[k] = sup[(k + shift) % 4];
+      c.foreground_px = fg;
+      c.background_px = bg;
+      c.area_px = area(c.corners);
+      out.push_back(c);
+      if (static_cast<int>(out.size()) >= o.max_candidates) {
+        if (truncated) *truncated = true;
+        goto done;
+      }
+    }
+  }
+done:
+  std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.meanSupport() != b.meanSupport()) return a.meanSupport() > b.meanSupport();
+    return a.area_px > b.area_px;
+  });
+  return out;
+}
+
+}  // namespace rovis::features

@@ -1,0 +1,150 @@
+#include "pipeline/recognition_chain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "camera/triangulation.h"
+#include "common/error.h"
+#include "pipeline/book_selection.h"
+
+namespace rovis::pipeline {
+
+void ChainOptions::check() const {
+  boundary.check();
+  features.check();
+  classifier.check();
+  refine.check();
+  stereo.check();
+  desk.check();
+  if (!(roi_margin_px >= 0)) throw Error(ErrorCode::kBadArgument, "ROI margin must be >= 0");
+  if (!(max_overlap > 0 && max_overlap <= 1))
+    throw Error(ErrorCode::kBadArgument, "max overlap must be in (0, 1]");
+  if (!(same_plane_m > 0) || !(min_height_above_desk_m >= 0) ||
+      !(max_height_above_desk_m > min_height_above_desk_m) || !(max_tilt_deg > 0 && max_tilt_deg <= 90) || !(side_face_match_px > 0))
+    throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
+}
+
+ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
+                 const ChainOptions& o, std::optional<roi::MarkerDetection>* marker) {
+  *marker = roi::detectMarker(grey, o.desk.marker_id);
+  if (explicit_roi) return roi::explicitRoi(*explicit_roi, grey.size());
+  if (!*marker)
+    throw Error(ErrorCode::kNotFound,
+                "desk marker (ArUco 4x4 id " + std::to_string(o.desk.marker_id) +
+                    ") not in view: turn the camera towards the desk or give an explicit ROI");
+  return roi::deskRoi(**marker, o.desk, grey.size(), o.roi_margin_px);
+}
+
+namespace {
+
+double smallerOverlap(const Quad& a, const Quad& b) {
+  // Fraction of the smaller quad covered by the larger one.
+  return area(a) < area(b) ? overlapFraction(a, b) : overlapFraction(b, a);
+}
+
+}  // namespace
+
+ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
+                         const ChainOptions& o) {
+  o.check();
+  const cv::Mat grey = segmentation::toGrey(image);
+  ViewResult v;
+  v.roi = findRoi(grey, explicit_roi, o, &v.marker);
+  v.segmentation = segmentation::segment(image, v.roi, o.boundary);
+  v.candidates = features::findCandidates(v.segmentation, o.features, &v.candidates_truncated);
+  const double roi_area = v.roi.area();
+  for (const auto& c : v.candidates) {
+    Book2D b;
+    b.candidate = c;
+    b.features = classify::computeFeatures(c, roi_area);
+    b.decision = classify::classify(b.features, o.classifier);
+    if (!b.decision.is_book) continue;
+    // Near-identical outlines from neighbouring Hough lines: keep the first (best supported).
+    bool dup = false;
+    for (const auto& p : v.positives)
+      if (maxCornerDistance(p.candidate.corners, c.corners) < 3.0) dup = true;
+    if (dup) continue;
+    b.corners = features::refineCorners(v.segmentation.smoothed, v.roi.rect.tl(), c.corners, o.refine);
+    v.positives.push_back(b);
+  }
+  // 2D result: most edge evidence first (as in book_selection.cpp), an outline
+  // mostly inside an accepted one is suppressed (a cover's inner frames, a title block).
+  std::vector<int> order(v.positives.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto rank = [&](int i) { return v.positives[i].candidate.evidence(); };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
+  for (int i : order) {
+    bool keep = true;
+    for (const auto& b : v.books)
+      if (smallerOverlap(b.corners, v.positives[i].corners) > o.max_overlap) keep = false;
+    if (keep) v.books.push_back(v.positives[i]);
+  }
+  return v;
+}
+
+namespace {
+
+
+std::optional<stereo::Plane> deskPlane(const ViewResult& l, const ViewResult& r,
+                                       const camera::StereoCalibration& calib) {
+  if (!l.marker || !r.marker) return std::nullopt;
+  const auto il = calib.undistortLeft({l.marker->corners.begin(), l.marker->corners.end()});
+  const auto ir = calib.undistortRight({r.marker->corners.begin(), r.marker->corners.end()});
+  std::vector<cv::Vec3d> pts;
+  for (int i = 0; i < 4; ++i) {
+    const auto t = camera::triangulate(calib.P_L, calib.P_R, il[i], ir[i]);
+    if (!t.in_front || t.reprojection_px > 3.0) return std::nullopt;
+    pts.push_back(t.X);
+  }
+  return stereo::fitPlane(pts, camera::StereoCalibration::cameraCentre(calib.P_L));
+}
+
+}  // namespace
+
+StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
+                             const camera::StereoCalibration& calib,
+                             const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
+  o.check();
+  calib.check();
+  if (left.empty() || right.empty()) throw Error(ErrorCode::kBadImage, "empty stereo image");
+  if (left.size() != right.size())
+    throw Error(ErrorCode::kBadImage, "left and right images differ in size (" +
+                                          std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                                          " vs " + std::to_string(right.cols) + "x" +
+                                          std::to_string(right.rows) + ")");
+  if (left.size() != calib.image_size)
+    throw Error(ErrorCode::kBadImage,
+                "images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                    " but the calibration is for " + std::to_string(calib.image_size.width) + "x" +
+                    std::to_string(calib.image_size.height));
+  StereoResult res;
+  const cv::Mat grey_L = segmentation::toGrey(left), grey_R = segmentation::toGrey(right);
+  res.left = recognizeView(left, explicit_roi, o);
+  res.right = recognizeView(right, explicit_roi, o);
+  res.desk_plane = deskPlane(res.left, res.right, calib);
+
+  const std::vector<StereoMatch> matches =
+      matchOutlines(res.left, res.right, grey_L, grey_R, calib, res.desk_plane, o);
+  const std::vector<int> kept = selectBooks(matches, res.left, calib, res.desk_plane, o);
+  const auto& PL = res.left.positives;
+  int id = 0;
+  for (int k : kept) {
+    const StereoMatch* m = &matches[k];
+    Book3D b;
+    b.id = id++;
+    b.corners_left = PL[m->left].corners;
+    b.corners_right = m->image_right;
+    b.corners_world = m->book.corners_world;
+    b.frame = m->book.frame;
+    b.confidence = PL[m->left].decision.confidence;
+    b.epipolar_px = m->book.epipolar_px;
+    b.reprojection_px = m->book.reprojection_px;
+    b.ncc = m->book.ncc;
+    b.height_above_desk_m = m->height;
+    res.books.push_back(b);
+  }
+  return res;
+}
+
+}  // namespace rovis::pipeline

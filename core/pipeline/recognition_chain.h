@@ -1,0 +1,95 @@
+#pragma once
+// The ROVIS object recognition and reconstruction chain (paper Fig. 4), one stereo pair (or one
+// image) at a time: ROI -> boundary segmentation -> candidates -> classification -> sub-pixel
+// corners -> stereo matching -> triangulation -> object frames.
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_calibration.h"
+#include "classify/min_distance_classifier.h"
+#include "features/book_candidates.h"
+#include "features/corner_refinement.h"
+#include "roi/desk_geometry.h"
+#include "roi/marker_roi.h"
+#include "segmentation/boundary_segmentation.h"
+#include "stereo/book_stereo.h"
+
+namespace rovis::pipeline {
+
+struct ChainOptions {
+  segmentation::BoundaryOptions boundary;
+  features::FeatureOptions features;
+  classify::ClassifierOptions classifier;  // the paper's means unless trained ones are loaded
+  features::RefineOptions refine;
+  stereo::StereoOptions stereo;
+  roi::DeskGeometry desk;
+  double roi_margin_px = 12.0;     // the desk polygon from the marker is grown by this
+  // Two outlines overlapping by more than this fraction of the smaller one describe one object
+  // (inner cover frames, duplicates) unless stereo puts them on different planes.
+  double max_overlap = 0.5;
+  double same_plane_m = 0.006;     // planes closer than this are the same surface
+  // Books have thickness: with the desk plane known (marker seen in both views), every top-face
+  // corner must lie at least this high above it. Rejects sheets of paper, shadows and outlines
+  // that run down a book's side face to the desk.
+  double min_height_above_desk_m = 0.005;
+  double max_height_above_desk_m = 0.40;  // a stack of books, not something in the air
+  double max_tilt_deg = 10.0;  // between a book's top and the desk plane
+  // An outline within this of the "top + side face" outline that another book's box predicts
+  // is that book's side face, not a book (pipeline/side_faces.h).
+  double side_face_match_px = 4.0;
+
+  void check() const;  // throws rovis::Error(kBadArgument)
+};
+
+struct Book2D {
+  Quad corners;                       // refined, top-left first, clockwise (delivered pixels)
+  features::Candidate candidate;      // the Hough outline it came from
+  classify::BookFeatures features;
+  classify::Decision decision;
+};
+
+struct ViewResult {
+  ImageRoi roi;
+  std::optional<roi::MarkerDetection> marker;
+  segmentation::Segmentation segmentation;
+  std::vector<features::Candidate> candidates;  // all of N_#
+  bool candidates_truncated = false;
+  std::vector<Book2D> positives;  // classified as books, duplicates removed, refined
+  std::vector<Book2D> books;      // 2D result: positives after overlap suppression
+};
+
+struct Book3D {
+  int id = 0;
+  Quad corners_left, corners_right;  // delivered pixels, corresponding corners
+  Corners3 corners_world;
+  ObjectFrame frame;
+  double confidence = 0;             // classifier confidence of the left outline
+  double epipolar_px = 0, reprojection_px = 0, ncc = 0;
+  std::optional<double> height_above_desk_m;  // mean corner height, when the desk plane is known
+};
+
+struct StereoResult {
+  ViewResult left, right;
+  std::optional<stereo::Plane> desk_plane;
+  std::vector<Book3D> books;
+};
+
+// ROI from an explicit rectangle or, without one, from the desk marker (throws
+// rovis::Error(kNotFound) when the marker is not in view).
+ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
+                 const ChainOptions& options, std::optional<roi::MarkerDetection>* marker);
+
+// 2D recognition of one image.
+ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
+                         const ChainOptions& options);
+
+// Full chain on a stereo pair. Throws rovis::Error on bad input (sizes that differ from each
+// other or from the calibration, bad calibration, ROI outside the image, marker not in view).
+StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
+                             const camera::StereoCalibration& calib,
+                             const std::optional<cv::Rect>& explicit_roi,
+                             const ChainOptions& options);
+
+}  // namespace rovis::pipeline

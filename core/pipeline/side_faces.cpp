@@ -1,0 +1,129 @@
+#include "pipeline/side_faces.h"
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/sampling.h"
+
+namespace rovis::pipeline {
+namespace {
+
+// Samples along a-b (inner 80 %, 1 px apart) with a gradient across the segment of at least
+// min_gradient within +-search px; `total` receives the number of samples.
+int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::Point2d b,
+                  const SideFaceOptions& so, int* total) {
+  a -= cv::Point2d(off);
+  b -= cv::Point2d(off);
+  *total = 0;
+  const double len = cv::norm(b - a);
+  if (len < 10) return 0;
+  const cv::Point2d d = (b - a) / len, n(-d.y, d.x);
+  int backed = 0;
+  for (double t = 0.1 * len; t <= 0.9 * len; t += 1.0) {
+    const cv::Point2d p = a + d * t;
+    double best = 0;
+    for (double o = -so.search_px; o <= so.search_px + 1e-9; o += 0.5) {
+      const cv::Point2d q = p + n * o;
+      const double g = maxChannelDifference(img, q + n, q - n);
+      if (std::isfinite(g)) best = std::max(best, std::abs(g));
+    }
+    ++*total;
+    if (best >= 2 * so.min_gradient) ++backed;  // central difference over 2 px
+  }
+  return backed;
+}
+
+}  // namespace
+
+double sideFaceEvidence(const Corners3& P, const ViewResult& lv,
+                        const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                        const SideFaceOptions& so) {
+  const cv::Vec3d centre = (P[0] + P[1] + P[2] + P[3]) * 0.25;
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(calib.P_L);
+  int backed = 0, total = 0;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Vec3d& a = P[k];
+    const cv::Vec3d& b = P[(k + 1) % 4];
+    const cv::Vec3d mid = (a + b) * 0.5;
+    cv::Vec3d out = mid - centre;
+    out -= desk.n * out.dot(desk.n);
+    if (out.dot(C - mid) <= 0) continue;  // this side face looks away from the camera
+    const cv::Vec3d a0 = a - desk.n * desk.signedDistance(a);
+    const cv::Vec3d b0 = b - desk.n * desk.signedDistance(b);
+    const auto px = calib.distortLeft({camera::StereoCalibration::project(calib.P_L, a),
+                                       camera::StereoCalibration::project(calib.P_L, b),
+                                       camera::StereoCalibration::project(calib.P_L, a0),
+                                       camera::StereoCalibration::project(calib.P_L, b0)});
+    if (std::min(cv::norm(px[2] - px[0]), cv::norm(px[3] - px[1])) < so.min_band_px) continue;
+    int t = 0;
+    backed += backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[2], px[3], so, &t);
+    total += t;
+  }
+  return total > 0 ? static_cast<double>(backed) / total : 1.0;
+}
+
+namespace {
+
+cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b) {
+  return cv::Vec3d(a.x, a.y, 1).cross(cv::Vec3d(b.x, b.y, 1));
+}
+
+bool meet(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p) {
+  const cv::Vec3d h = l1.cross(l2);
+  if (std::abs(h[2]) < 1e-12) return false;
+  *p = {h[0] / h[2], h[1] / h[2]};
+  return true;
+}
+
+}  // namespace
+
+std::vector<Quad> sideFaceOutlines(const Corners3& P, const Quad& q,
+                                   const camera::StereoCalibration& calib,
+                                   const stereo::Plane& desk, const SideFaceOptions& so) {
+  const cv::Vec3d centre = (P[0] + P[1] + P[2] + P[3]) * 0.25;
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(calib.P_L);
+  // Image line of each side as seen on the top, and of its bottom edge on the desk if visible.
+  std::array<cv::Vec3d, 4> top_line, bottom_line;
+  std::array<bool, 4> visible{};
+  for (int k = 0; k < 4; ++k) {
+    top_line[k] = lineThrough(q[k], q[(k + 1) % 4]);
+    const cv::Vec3d& a = P[k];
+    const cv::Vec3d& b = P[(k + 1) % 4];
+    const cv::Vec3d mid = (a + b) * 0.5;
+    cv::Vec3d out = mid - centre;
+    out -= desk.n * out.dot(desk.n);
+    if (out.dot(C - mid) <= 0) continue;
+    const auto px = calib.distortLeft(
+        {camera::StereoCalibration::project(calib.P_L, a - desk.n * desk.signedDistance(a)),
+         camera::StereoCalibration::project(calib.P_L, b - desk.n * desk.signedDistance(b))});
+    if (std::min(cv::norm(px[0] - q[k]), cv::norm(px[1] - q[(k + 1) % 4])) < so.min_band_px) continue;
+    bottom_line[k] = lineThrough(px[0], px[1]);
+    visible[k] = true;
+  }
+  std::vector<Quad> out;
+  // Corner k joins side k-1 and side k.
+  auto build = [&](const std::array<bool, 4>& dropped) {
+    Quad r;
+    for (int k = 0; k < 4; ++k) {
+      const int prev = (k + 3) % 4;
+      const cv::Vec3d& l1 = dropped[prev] ? bottom_line[prev] : top_line[prev];
+      const cv::Vec3d& l2 = dropped[k] ? bottom_line[k] : top_line[k];
+      if (!meet(l1, l2, &r[k])) return;
+    }
+    out.push_back(r);
+  };
+  for (int k = 0; k < 4; ++k) {
+    if (!visible[k]) continue;
+    std::array<bool, 4> d{};
+    d[k] = true;
+    build(d);
+    if (visible[(k + 1) % 4]) {
+      d[(k + 1) % 4] = true;
+      build(d);
+    }
+  }
+  return out;
+}
+
+}  // namespace rovis::pipeline

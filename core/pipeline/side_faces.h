@@ -1,0 +1,41 @@
+#pragma once
+// A book's visible side faces (page edges, spine) as evidence for its top face.
+//
+// Seen from above and in front, a book shows its top and one or two side faces, and an outline
+// can run down a side face to the desk ("top + side"). Stereo cannot tell the two apart: the
+// phantom corners lie on the top's lateral edges in both views and triangulate at the top's
+// height, and near-horizontal lines carry no disparity. A box model can: a top face at height h
+// above the desk implies where the bottom edges of its visible side faces are in the image (the
+// top's near edges dropped onto the desk plane). For the true top face an edge is there (side
+// face against desk); for "top + side" the predicted bottom lies on the empty desk beyond.
+#include <vector>
+
+#include "camera/stereo_calibration.h"
+#include "common/object_frame.h"
+#include "pipeline/recognition_chain.h"
+#include "stereo/book_stereo.h"
+
+namespace rovis::pipeline {
+
+struct SideFaceOptions {
+  double min_band_px = 3.0;   // a side face thinner than this in the image says nothing
+  double search_px = 1.5;     // the bottom edge must be within this of its prediction
+  double min_gradient = 6.0;  // grey levels per pixel across the bottom edge
+};
+
+// Fraction of the predicted side-face bottom edges (visible sides of the box whose top is
+// `top`, standing on `desk`) backed by an image edge in the left view; 1 when no side face is
+// visible enough to judge.
+double sideFaceEvidence(const Corners3& top, const ViewResult& left,
+                        const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                        const SideFaceOptions& so = {});
+
+// The outlines "top + side face(s)" that the box whose top is `top` (world) and `top_left`
+// (delivered left pixels, same corners) would produce: for each visible side face, and each
+// pair of adjacent ones, the top outline with that side replaced by the face's bottom edge on
+// the desk, cut by the neighbouring sides' lines (where Hough lines would meet).
+std::vector<Quad> sideFaceOutlines(const Corners3& top, const Quad& top_left,
+                                   const camera::StereoCalibration& calib,
+                                   const stereo::Plane& desk, const SideFaceOptions& so = {});
+
+}  // namespace rovis::pipeline

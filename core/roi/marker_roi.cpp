@@ -1,0 +1,117 @@
+#include "roi/marker_roi.h"
+
+#include <vector>
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace rovis::roi {
+namespace {
+
+cv::Matx33d markerHomography(const MarkerDetection& m, double side) {
+  const std::vector<cv::Point2f> uv = {{0, 0},
+                                       {static_cast<float>(side), 0},
+                                       {static_cast<float>(side), static_cast<float>(side)},
+                                       {0, static_cast<float>(side)}};
+  std::vector<cv::Point2f> px;
+  for (const auto& p : m.corners) px.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  return cv::Matx33d(cv::getPerspectiveTransform(uv, px));
+}
+
+cv::Point2d apply(const cv::Matx33d& H, const cv::Point2d& p) {
+  const cv::Vec3d h = H * cv::Vec3d(p.x, p.y, 1.0);
+  return {h[0] / h[2], h[1] / h[2]};
+}
+
+}  // namespace
+
+std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) {
+  if (grey.empty() || grey.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadImage, "marker detection needs an 8-bit grey image");
+  const cv::Ptr<cv::aruco::Dictionary> dict =
+      cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
+  cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(grey, dict, corners, ids, params);
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] != marker_id) continue;
+    MarkerDetection m;
+    m.id = ids[i];
+    for (int k = 0; k < 4; ++k) m.corners[k] = corners[i][k];
+    return m;
+  }
+  return std::nullopt;
+}
+
+std::array<cv::Point2d, 4> deskPolygon(const MarkerDetection& m, const DeskGeometry& g) {
+  const cv::Matx33d H = markerHomography(m, g.marker_size_m);
+  std::array<cv::Point2d, 4> out;
+  for (int i = 0; i < 4; ++i) out[i] = apply(H, g.desk_corners_uv[i]);
+  return out;
+}
+
+ImageRoi deskRoi(const MarkerDetection& m, const DeskGeometry& g, const cv::Size& size,
+                 double margin_px) {
+  g.check();
+  const auto desk = deskPolygon(m, g);
+  std::vector<cv::Point> poly;
+  for (const auto& p : desk) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6)
+      throw Error(ErrorCode::kNotFound, "the desk polygon does not project into the image");
+    poly.emplace_back(cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))));
+  }
+  const cv::Rect image(0, 0, size.width, size.height);
+  // The desk corners are extrapolated from a small marker: a tenth of a pixel of corner noise
+  // moves a corner ten marker sides away by a few pixels. Grow the polygon by the fixed margin
+  // plus 3 % of its diagonal so that books at the desk's far edge stay inside.
+  const double diag = std::max(cv::norm(desk[0] - desk[2]), cv::norm(desk[1] - desk[3]));
+  const int margin = static_cast<int>(std::ceil(margin_px + 0.03 * std::min(diag, 1e5)));
+  cv::Rect rect = cv::boundingRect(poly);
+  rect = (rect + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) & image;
+  if (rect.width < 16 || rect.height < 16)
+    throw Error(ErrorCode::kNotFound, "the desk is not in view");
+  ImageRoi roi;
+  roi.rect = rect;
+  roi.mask = cv::Mat::zeros(rect.size(), CV_8U);
+  std::vector<cv::Point> local;
+  for (const auto& p : poly) local.push_back(p - rect.tl());
+  cv::fillConvexPoly(roi.mask, local, 255, cv::LINE_8);
+  if (margin > 0)
+    cv::dilate(roi.mask, roi.mask,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * margin + 1, 2 * margin + 1}));
+  // Cut out the marker and the paper it is printed on.
+  const cv::Matx33d H = markerHomography(m, g.marker_size_m);
+  const double s = g.marker_size_m, h = 0.5 * s * g.marker_exclusion_scale;
+  const cv::Point2d c(0.5 * s, 0.5 * s);
+  std::vector<cv::Point> cut;
+  for (const cv::Point2d& d : {cv::Point2d(-h, -h), cv::Point2d(h, -h), cv::Point2d(h, h), cv::Point2d(-h, h)}) {
+    const cv::Point2d p = apply(H, c + d) - cv::Point2d(rect.tl());
+    cut.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+  }
+  cv::fillConvexPoly(roi.mask, cut, 0, cv::LINE_8);
+  if (cv::countNonZero(roi.mask) < 256) throw Error(ErrorCode::kNotFound, "the desk is not in view");
+  roi.image_from_desk = H;
+  return roi;
+}
+
+ImageRoi explicitRoi(const cv::Rect& rect, const cv::Size& size) {
+  const cv::Rect image(0, 0, size.width, size.height);
+  if (rect.width < 16 || rect.height < 16)
+    throw Error(ErrorCode::kBadArgument, "ROI must be at least 16x16 pixels");
+  if ((rect & image) != rect)
+    throw Error(ErrorCode::kBadArgument,
+                "ROI " + std::to_string(rect.x) + "," + std::to_string(rect.y) + "," +
+                    std::to_string(rect.width) + "," + std::to_string(rect.height) +
+                    " lies outside the " + std::to_string(size.width) + "x" +
+                    std::to_string(size.height) + " image");
+  ImageRoi roi;
+  roi.rect = rect;
+  return roi;
+}
+
+}  // namespace rovis::roi

@@ -1,0 +1,37 @@
+#pragma once
+// Region of interest from the desk marker (paper Section II): an ArUco marker on the left side of
+// the desk, whose four corners give the homography from the desk plane to the image, so that the
+// known desk polygon can be drawn into the image. An explicit rectangle overrides it.
+#include <array>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "common/image_roi.h"
+#include "roi/desk_geometry.h"
+
+namespace rovis::roi {
+
+struct MarkerDetection {
+  int id = -1;
+  std::array<cv::Point2d, 4> corners;  // ArUco order: pattern top-left, then clockwise
+};
+
+// Finds the marker with the given id (DICT_4X4_50), corners refined to sub-pixel; nullopt when it
+// is not in view.
+std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id);
+
+// The desk polygon in the image (may extend beyond the image).
+std::array<cv::Point2d, 4> deskPolygon(const MarkerDetection& m, const DeskGeometry& g);
+
+// ROI: bounding rectangle of the desk polygon grown by margin_px + 3 % of its diagonal, clipped to the image, with a
+// mask of that polygon minus the marker's exclusion square. Throws rovis::Error(kNotFound) when
+// the desk does not overlap the image.
+ImageRoi deskRoi(const MarkerDetection& m, const DeskGeometry& g, const cv::Size& image_size,
+                 double margin_px);
+
+// A user-given rectangle; throws rovis::Error(kBadArgument) unless it lies inside the image and
+// is at least 16x16 pixels.
+ImageRoi explicitRoi(const cv::Rect& rect, const cv::Size& image_size);
+
+}  // namespace rovis::roi

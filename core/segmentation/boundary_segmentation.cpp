@@ -1,0 +1,210 @@
+#include "segmentation/boundary_segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace rovis::segmentation {
+namespace {
+
+[[noreturn]] void bad(const std::string& m) { throw Error(ErrorCode::kBadArgument, m); }
+
+// Angular and offset distance between two lines, treating (rho, theta) and (-rho, theta - pi)
+// as the same line.
+void lineDistance(const Line& a, const Line& b, double* dtheta, double* drho) {
+  double dt = std::abs(a.theta - b.theta);
+  double dr = std::abs(a.rho - b.rho);
+  if (dt > CV_PI / 2) {
+    dt = CV_PI - dt;
+    dr = std::abs(a.rho + b.rho);
+  }
+  *dtheta = dt;
+  *drho = dr;
+}
+
+}  // namespace
+
+void BoundaryOptions::check() const {
+  if (!(canny_high >= 0 && canny_high <= 2000)) bad("Canny high threshold T_H must be in [0, 2000]");
+  if (!(low_ratio > 0 && low_ratio <= 1)) bad("Canny low ratio must be in (0, 1]");
+  if (hough_threshold < 0) bad("Hough threshold T_HG must not be negative");
+  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 10)) bad("blur sigma must be in [0, 10] px");
+  if (!(rho_step_px > 0) || !(theta_step_deg > 0 && theta_step_deg <= 10))
+    bad("Hough resolution must be positive (theta step at most 10 degrees)");
+  if (!(merge_angle_deg >= 0) || !(merge_distance_px >= 0)) bad("merge tolerances must be >= 0");
+  if (max_lines < 1) bad("max_lines must be at least 1");
+  if (!(alignment_tol_deg > 0 && alignment_tol_deg <= 90)) bad("alignment tolerance must be in (0, 90] degrees");
+}
+
+bool intersect(const Line& a, const Line& b, cv::Point2d* p) {
+  const double c1 = std::cos(a.theta), s1 = std::sin(a.theta);
+  const double c2 = std::cos(b.theta), s2 = std::sin(b.theta);
+  const double det = c1 * s2 - s1 * c2;
+  if (std::abs(det) < 1e-9) return false;
+  p->x = (a.rho * s2 - b.rho * s1) / det;
+  p->y = (b.rho * c1 - a.rho * c2) / det;
+  return true;
+}
+
+cv::Mat toGrey(const cv::Mat& image) {
+  if (image.empty()) throw Error(ErrorCode::kBadImage, "empty image");
+  if (image.depth() != CV_8U) throw Error(ErrorCode::kBadImage, "image must be 8-bit");
+  cv::Mat grey;
+  if (image.channels() == 1)
+    grey = image;
+  else if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+  else
+    throw Error(ErrorCode::kBadImage, "image must have 1, 3 or 4 channels");
+  return grey;
+}
+
+cv::Mat toWorking(const cv::Mat& image) {
+  if (image.empty()) throw Error(ErrorCode::kBadImage, "empty image");
+  if (image.depth() != CV_8U) throw Error(ErrorCode::kBadImage, "image must be 8-bit");
+  if (image.channels() == 1 || image.channels() == 3) return image;
+  if (image.channels() == 4) {
+    cv::Mat bgr;
+    cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
+    return bgr;
+  }
+  throw Error(ErrorCode::kBadImage, "image must have 1, 3 or 4 channels");
+}
+
+cv::Mat smoothRoi(const cv::Mat& grey, const ImageRoi& roi, double sigma) {
+  // Blur a slightly larger window so the ROI border sees real neighbours, not replicated pixels.
+  const int pad = static_cast<int>(std::ceil(3 * sigma)) + 2;
+  const cv::Rect outer = (roi.rect + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
+                         cv::Rect(0, 0, grey.cols, grey.rows);
+  cv::Mat window = grey(outer), blurred;
+  if (sigma > 0)
+    cv::GaussianBlur(window, blurred, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
+  else
+    blurred = window;
+  return blurred(roi.rect - outer.tl()).clone();
+}
+
+void gradients(const cv::Mat& smoothed, cv::Mat* dx, cv::Mat* dy) {
+  cv::Sobel(smoothed, *dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(smoothed, *dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
+  const int cn = smoothed.channels();
+  if (cn == 1) return;
+  // Per pixel the channel with the largest squared magnitude (first one on ties).
+  cv::Mat ox(smoothed.size(), CV_16S), oy(smoothed.size(), CV_16S);
+  for (int y = 0; y < smoothed.rows; ++y) {
+    const short* px = dx->ptr<short>(y);
+    const short* py = dy->ptr<short>(y);
+    short* qx = ox.ptr<short>(y);
+    short* qy = oy.ptr<short>(y);
+    for (int x = 0; x < smoothed.cols; ++x) {
+      int best = 0, best_m = -1;
+      for (int c = 0; c < cn; ++c) {
+        const int gx = px[x * cn + c], gy = py[x * cn + c];
+        const int m = gx * gx + gy * gy;
+        if (m > best_m) best_m = m, best = c;
+      }
+      qx[x] = px[x * cn + best];
+      qy[x] = py[x * cn + best];
+    }
+  }
+  *dx = ox;
+  *dy = oy;
+}
+
+cv::Mat cannyEdges(const cv::Mat& dx, const cv::Mat& dy, const ImageRoi& roi, double canny_high,
+                   double low_ratio) {
+  cv::Mat edges;
+  cv::Canny(dx, dy, edges, low_ratio * canny_high, canny_high, true);
+  if (!roi.mask.empty()) edges.setTo(0, roi.mask == 0);
+  return edges;
+}
+
+std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
+                             const cv::Point& offset, const BoundaryOptions& o, int* raw_count) {
+  const double cos_tol = std::cos(o.alignment_tol_deg * CV_PI / 180.0);
+  std::vector<cv::Vec3f> raw;
+  cv::HoughLines(edges, raw, o.rho_step_px, o.theta_step_deg * CV_PI / 180.0,
+                 std::max(o.hough_threshold, 1));
+  if (raw_count) *raw_count = static_cast<int>(raw.size());
+  // OpenCV returns the maxima strongest first; keep that order stable for equal votes.
+  std::stable_sort(raw.begin(), raw.end(),
+                   [](const cv::Vec3f& a, const cv::Vec3f& b) { return a[2] > b[2]; });
+  // Explain the edge pixels away, strongest line first: a maximum is a line of its own only if
+  // more than T_HG of its edge pixels are aligned with it (gradient along its normal) and not
+  // already on a stronger line. This removes the side lobes of the accumulator (lines 1-2
+  // degrees off a strong edge, crossing it, which collect tens of votes from its pixel
+  // staircase) and lines strung through text and wood grain, without merging nearby parallel
+  // borders.
+  cv::Mat claimed = cv::Mat::zeros(edges.size(), CV_8U);
+  cv::Mat stamp = cv::Mat::zeros(edges.size(), CV_32S);
+  std::vector<cv::Point> own;
+  std::vector<Line> lines;
+  const double max_dt = o.merge_angle_deg * CV_PI / 180.0;
+  const int need = std::max(o.hough_threshold, 1);
+  for (size_t r = 0; r < raw.size(); ++r) {
+    const double rho = raw[r][0], theta = raw[r][1];
+    const double c = std::cos(theta), s = std::sin(theta);
+    own.clear();
+    int fresh = 0;
+    // Walk the line across the edge image; visit the pixels within 1 px of it.
+    const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
+    const int n = steep ? edges.rows : edges.cols;
+    const int stamp_id = static_cast<int>(r) + 1;
+    for (int i = 0; i < n; ++i) {
+      // Point on the line at this row (steep) or column.
+      const double x0 = steep ? (rho - i * s) / c : i;
+      const double y0 = steep ? i : (rho - i * c) / s;
+      for (int k = -1; k <= 1; ++k) {
+        const int x = steep ? static_cast<int>(std::lround(x0)) + k : i;
+        const int y = steep ? i : static_cast<int>(std::lround(y0)) + k;
+        if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
+        if (!edges.at<uchar>(y, x) || stamp.at<int>(y, x) == stamp_id) continue;
+        if (std::abs(x * c + y * s - rho) > 1.0) continue;
+        if (!aligned(dx.at<short>(y, x), dy.at<short>(y, x), c, s, cos_tol)) continue;
+        stamp.at<int>(y, x) = stamp_id;
+        own.emplace_back(x, y);
+        if (!claimed.at<uchar>(y, x)) ++fresh;
+      }
+    }
+    if (fresh <= need) continue;  // like the accumulator test: more than T_HG
+    Line l;
+    l.theta = theta;
+    l.votes = static_cast<int>(raw[r][2]);
+    // Shift from ROI to full-image coordinates: rho' = rho + offset . n
+    l.rho = rho + offset.x * c + offset.y * s;
+    bool duplicate = false;
+    for (const auto& k : lines) {
+      double dt, dr;
+      lineDistance(l, k, &dt, &dr);
+      if (dt <= max_dt && dr <= o.merge_distance_px) duplicate = true;
+    }
+    if (duplicate) continue;
+    for (const auto& p : own) claimed.at<uchar>(p) = 1;
+    lines.push_back(l);
+    if (static_cast<int>(lines.size()) >= o.max_lines) break;
+  }
+  return lines;
+}
+
+Segmentation segment(const cv::Mat& image, const ImageRoi& roi, const BoundaryOptions& o) {
+  o.check();
+  const cv::Mat work = toWorking(image);
+  if ((roi.rect & cv::Rect(0, 0, work.cols, work.rows)) != roi.rect || roi.rect.empty())
+    throw Error(ErrorCode::kBadArgument, "ROI lies outside the image");
+  if (!roi.mask.empty() && (roi.mask.size() != roi.rect.size() || roi.mask.type() != CV_8U))
+    throw Error(ErrorCode::kBadArgument, "ROI mask must be CV_8U and the size of the ROI");
+  Segmentation s;
+  s.roi = roi;
+  s.smoothed = smoothRoi(work, roi, o.blur_sigma_px);
+  gradients(s.smoothed, &s.dx, &s.dy);
+  s.edges = cannyEdges(s.dx, s.dy, roi, o.canny_high, o.low_ratio);
+  s.lines = houghLines(s.edges, s.dx, s.dy, roi.rect.tl(), o, &s.raw_line_count);
+  return s;
+}
+
+}  // namespace rovis::segmentation

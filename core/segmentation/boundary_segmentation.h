@@ -1,0 +1,78 @@
+#pragma once
+// Boundary segmentation (paper Section III.A): Canny edges with T_L = 0.4 T_H, then the standard
+// Hough transform with accumulator threshold T_HG.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "common/image_roi.h"
+
+namespace rovis::segmentation {
+
+struct BoundaryOptions {
+  double canny_high = 90.0;     // T_H, on the L2 magnitude of the 3x3 Sobel gradient, [0, 255]
+  double low_ratio = 0.4;       // T_L = low_ratio * T_H (paper Eq. 3)
+  int hough_threshold = 45;     // T_HG, accumulator votes (edge pixels on the line), [0, 100]
+  double blur_sigma_px = 1.2;   // Gaussian smoothing before the derivative (Canny's scale sigma)
+  double rho_step_px = 1.0;     // Hough accumulator resolution
+  double theta_step_deg = 1.0;
+  // Hough maxima closer than this in angle and offset are one line (the strongest is kept).
+  double merge_angle_deg = 2.5;
+  double merge_distance_px = 1.5;
+  int max_lines = 120;          // hard cap on lines passed on, strongest first
+  // An edge pixel is evidence for a line only if its gradient is within this angle of the
+  // line's normal (texture and text crossing a line do not count; cf. LSD's aligned points).
+  double alignment_tol_deg = 22.5;
+
+  void check() const;  // throws rovis::Error(kBadArgument)
+};
+
+// A Hough line in full-image coordinates, Hesse normal form x cos(theta) + y sin(theta) = rho.
+struct Line {
+  double rho = 0, theta = 0;  // theta in [0, pi)
+  int votes = 0;
+
+  cv::Point2d normal() const { return {std::cos(theta), std::sin(theta)}; }
+  cv::Point2d direction() const { return {-std::sin(theta), std::cos(theta)}; }
+  cv::Point2d foot() const { return normal() * rho; }
+  double distance(const cv::Point2d& p) const { return p.dot(normal()) - rho; }
+};
+
+// Intersection of two lines; false when they are (nearly) parallel.
+bool intersect(const Line& a, const Line& b, cv::Point2d* p);
+
+struct Segmentation {
+  ImageRoi roi;
+  cv::Mat smoothed;   // CV_8UC1 or CV_8UC3 as the input, roi.rect-sized, blurred
+  // CV_16S 3x3 Sobel derivatives of `smoothed`; for colour, per pixel those of the channel with
+  // the largest gradient (as cv::Canny does for colour images). What Canny thresholds.
+  cv::Mat dx, dy;
+  cv::Mat edges;      // CV_8U 0/255, roi.rect-sized, masked by roi.mask
+  std::vector<Line> lines;  // strongest first, after merging, full-image coordinates
+  int raw_line_count = 0;   // Hough maxima above T_HG before merging
+};
+
+// Grey (CV_8U) or BGR input, full image; the ROI must lie inside it. Colour edges count: a
+// lavender cover on a light wooden desk has almost no grey-level step, but a clear colour one.
+Segmentation segment(const cv::Mat& image, const ImageRoi& roi, const BoundaryOptions& options);
+
+// The steps of segment(), for the closed loop and the tests.
+cv::Mat toGrey(const cv::Mat& image);     // throws rovis::Error(kBadImage)
+cv::Mat toWorking(const cv::Mat& image);  // grey stays grey, BGR(A) becomes BGR; or throws
+cv::Mat smoothRoi(const cv::Mat& image, const ImageRoi& roi, double sigma);
+void gradients(const cv::Mat& smoothed, cv::Mat* dx, cv::Mat* dy);
+cv::Mat cannyEdges(const cv::Mat& dx, const cv::Mat& dy, const ImageRoi& roi, double canny_high,
+                   double low_ratio);
+// True when the gradient (gx, gy) is within `cos_tol` of the unit normal (c, s), either sign.
+inline bool aligned(int gx, int gy, double c, double s, double cos_tol) {
+  const double dot = gx * c + gy * s;
+  return dot * dot >= cos_tol * cos_tol * (static_cast<double>(gx) * gx + static_cast<double>(gy) * gy) &&
+         (gx != 0 || gy != 0);
+}
+// Standard Hough transform (cv::HoughLines, threshold T_HG) on the ROI's edges, then the maxima
+// explained away strongest first (see the .cpp). Lines come back in full-image coordinates.
+std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
+                             const cv::Point& offset, const BoundaryOptions& options,
+                             int* raw_count = nullptr);
+
+}  // namespace rovis::segmentation

@@ -1,0 +1,153 @@
+#include "stereo/book_stereo.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+#include "camera/triangulation.h"
+#include "common/error.h"
+
+namespace rovis::stereo {
+
+void StereoOptions::check() const {
+  if (!(max_epipolar_px > 0) || !(max_reprojection_px > 0) || !(min_ncc >= -1 && min_ncc <= 1) ||
+      !(max_corner_angle_error_deg > 0) || !(max_nonplanarity > 0) || !(min_side_m > 0) ||
+      !(max_side_m > min_side_m))
+    throw Error(ErrorCode::kBadArgument, "stereo options out of range");
+}
+
+std::optional<Plane> fitPlane(const std::vector<cv::Vec3d>& pts, const cv::Vec3d& viewpoint) {
+  if (pts.size() < 3) return std::nullopt;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) c += Eigen::Vector3d(p[0], p[1], p[2]);
+  c /= static_cast<double>(pts.size());
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) {
+    const Eigen::Vector3d q = Eigen::Vector3d(p[0], p[1], p[2]) - c;
+    S += q * q.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);
+  if (es.eigenvalues()(1) < 1e-12) return std::nullopt;  // collinear
+  const Eigen::Vector3d n = es.eigenvectors().col(0);
+  Plane pl;
+  pl.n = cv::Vec3d(n(0), n(1), n(2));
+  pl.d = pl.n.dot(cv::Vec3d(c(0), c(1), c(2)));
+  if (pl.signedDistance(viewpoint) < 0) pl.n = -pl.n, pl.d = -pl.d;
+  return pl;
+}
+
+double epipolarDistance(const cv::Matx33d& F, const cv::Point2d& xl, const cv::Point2d& xr) {
+  const cv::Vec3d l(xl.x, xl.y, 1.0), r(xr.x, xr.y, 1.0);
+  const cv::Vec3d lr = F * l;          // line in the right image
+  const cv::Vec3d ll = F.t() * r;      // line in the left image
+  const double e = r.dot(lr);
+  const double dr = std::abs(e) / std::max(1e-12, std::hypot(lr[0], lr[1]));
+  const double dl = std::abs(e) / std::max(1e-12, std::hypot(ll[0], ll[1]));
+  return 0.5 * (dr + dl);
+}
+
+double bestShift(const cv::Matx33d& F, const Quad& left, const Quad& right, int* shift) {
+  double best = 1e300;
+  for (int s = 0; s < 4; ++s) {
+    double sum = 0;
+    for (int i = 0; i < 4; ++i) sum += epipolarDistance(F, left[i], right[(i + s) % 4]);
+    if (sum < best) best = sum, *shift = s;
+  }
+  return best / 4.0;
+}
+
+double quadNcc(const cv::Mat& a_img, const Quad& a, const cv::Mat& b_img, const Quad& b, int n) {
+  auto mapper = [](const Quad& q) {
+    std::vector<cv::Point2f> src = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, dst;
+    for (const auto& p : q) dst.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+    return cv::Matx33d(cv::getPerspectiveTransform(src, dst));
+  };
+  const cv::Matx33d Ha = mapper(a), Hb = mapper(b);
+  std::vector<double> va, vb;
+  va.reserve(n * n), vb.reserve(n * n);
+  auto sample = [](const cv::Mat& img, const cv::Matx33d& H, double u, double v, double* out) {
+    const cv::Vec3d h = H * cv::Vec3d(u, v, 1.0);
+    const double x = h[0] / h[2], y = h[1] / h[2];
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) return false;
+    const double fx = x - x0, fy = y - y0;
+    const uchar* r0 = img.ptr<uchar>(y0);
+    const uchar* r1 = img.ptr<uchar>(y0 + 1);
+    *out = (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+    return true;
+  };
+  // The grid reaches 4 % beyond the outline so that the borders themselves are compared: a right
+  // outline shifted along the epipolar lines (a neighbouring text column, a similar book) then
+  // misaligns them.
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double u = -0.04 + 1.08 * (j + 0.5) / n, v = -0.04 + 1.08 * (i + 0.5) / n;
+      double x, y;
+      if (sample(a_img, Ha, u, v, &x) && sample(b_img, Hb, u, v, &y)) va.push_back(x), vb.push_back(y);
+    }
+  if (va.size() < 16) return -1.0;
+  double ma = 0, mb = 0;
+  for (size_t i = 0; i < va.size(); ++i) ma += va[i], mb += vb[i];
+  ma /= va.size(), mb /= vb.size();
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < va.size(); ++i) {
+    sab += (va[i] - ma) * (vb[i] - mb);
+    saa += (va[i] - ma) * (va[i] - ma);
+    sbb += (vb[i] - mb) * (vb[i] - mb);
+  }
+  // A flat cover (no texture) correlates with anything of similar brightness: score it by the
+  // brightness agreement instead of a noisy correlation.
+  const double flat = 4.0 * 4.0 * va.size();
+  if (saa < flat || sbb < flat) return 1.0 - std::min(1.0, std::abs(ma - mb) / 32.0);
+  return sab / std::sqrt(saa * sbb);
+}
+
+std::optional<StereoBook> reconstructBook(const camera::StereoCalibration& calib,
+                                          const cv::Matx33d& F, const Quad& il, const Quad& ir,
+                                          const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                          const Quad& image_left, const Quad& image_right,
+                                          const StereoOptions& o) {
+  StereoBook b;
+  b.left = il;
+  b.right = ir;
+  double ep = 0, rep = 0;
+  for (int i = 0; i < 4; ++i) {
+    ep += epipolarDistance(F, il[i], ir[i]);
+    const camera::Triangulated t = camera::triangulate(calib.P_L, calib.P_R, il[i], ir[i]);
+    if (!t.in_front || !std::isfinite(t.X[0])) return std::nullopt;
+    b.corners_world[i] = t.X;
+    rep += t.reprojection_px * t.reprojection_px;
+  }
+  b.epipolar_px = ep / 4;
+  b.reprojection_px = std::sqrt(rep / 4);
+  if (b.epipolar_px > o.max_epipolar_px || b.reprojection_px > o.max_reprojection_px)
+    return std::nullopt;
+  const Corners3& P = b.corners_world;
+  double worst = 0;
+  for (int i = 0; i < 4; ++i) {
+    const cv::Vec3d u = P[(i + 1) % 4] - P[i], v = P[(i + 3) % 4] - P[i];
+    const double nu = cv::norm(u), nv = cv::norm(v);
+    if (nu < o.min_side_m || nu > o.max_side_m) return std::nullopt;
+    const double ang = std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0, 1.0)) * 180.0 / CV_PI;
+    worst = std::max(worst, std::abs(ang - 90.0));
+  }
+  b.corner_angle_error_deg = worst;
+  if (worst > o.max_corner_angle_error_deg) return std::nullopt;
+  // Non-planarity: the two diagonals of a planar quad intersect.
+  {
+    const cv::Vec3d u = P[2] - P[0], v = P[3] - P[1], w = P[0] - P[1];
+    const cv::Vec3d nrm = u.cross(v);
+    const double nn = cv::norm(nrm);
+    const double gap = nn > 1e-12 ? std::abs(w.dot(nrm)) / nn : 0.0;
+    b.nonplanarity = gap / (0.5 * (cv::norm(u) + cv::norm(v)));
+  }
+  if (b.nonplanarity > o.max_nonplanarity) return std::nullopt;
+  b.ncc = quadNcc(grey_L, image_left, grey_R, image_right, 24);
+  if (b.ncc < o.min_ncc) return std::nullopt;
+  b.frame = objectFrame(P);
+  return b;
+}
+
+}  // namespace rovis::stereo

@@ -1,0 +1,68 @@
+#pragma once
+// Stereo stage (paper Section III.D): match each left book outline to its right counterpart,
+// triangulate the four corners by SVD and compute the object frame and Euler angles.
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_calibration.h"
+#include "common/object_frame.h"
+#include "common/quad.h"
+
+namespace rovis::stereo {
+
+struct StereoOptions {
+  double max_epipolar_px = 2.5;      // mean distance of the corners to their epipolar lines
+  double max_reprojection_px = 2.0;  // RMS reprojection error of the triangulated corners
+  double min_ncc = 0.8;              // appearance agreement of the cover between the views
+  double max_corner_angle_error_deg = 15.0;  // the 3D quad must be a rectangle
+  double max_nonplanarity = 0.04;    // gap between the diagonals over the mean diagonal
+  double min_side_m = 0.03, max_side_m = 0.8;  // plausible book sizes
+  void check() const;
+};
+
+// Plane n . X = d in world coordinates, n a unit normal pointing to the cameras' side.
+struct Plane {
+  cv::Vec3d n;
+  double d = 0;
+  double signedDistance(const cv::Vec3d& X) const { return n.dot(X) - d; }
+};
+
+// Least-squares plane through points (>= 3), its normal turned towards `viewpoint`.
+std::optional<Plane> fitPlane(const std::vector<cv::Vec3d>& pts, const cv::Vec3d& viewpoint);
+
+struct StereoBook {
+  Quad left, right;        // ideal (undistorted) pixels, corresponding corners
+  int right_shift = 0;     // right corners = right candidate's corners cyclically shifted
+  Corners3 corners_world;
+  ObjectFrame frame;
+  double epipolar_px = 0;  // mean corner distance to the epipolar lines
+  double reprojection_px = 0;
+  double ncc = 0;
+  double corner_angle_error_deg = 0;  // worst deviation of a 3D corner angle from 90 degrees
+  double nonplanarity = 0;
+};
+
+// Mean symmetric epipolar distance of corresponding ideal pixels under F (x_R^T F x_L = 0).
+double epipolarDistance(const cv::Matx33d& F, const cv::Point2d& xl, const cv::Point2d& xr);
+
+// Triangulates corresponding corners (ideal pixels) and checks the result against the options;
+// nullopt if it fails a check. `grey_L`/`grey_R` and the delivered (distorted) quads are used
+// for the appearance check (NCC of the cover sampled on a grid in both views).
+std::optional<StereoBook> reconstructBook(const camera::StereoCalibration& calib,
+                                          const cv::Matx33d& F, const Quad& ideal_left,
+                                          const Quad& ideal_right, const cv::Mat& grey_L,
+                                          const cv::Mat& grey_R, const Quad& image_left,
+                                          const Quad& image_right, const StereoOptions& options);
+
+// Best cyclic shift s of the right quad (right[(i + s) % 4] pairs with left[i]) by epipolar
+// distance; returns the mean distance for that shift.
+double bestShift(const cv::Matx33d& F, const Quad& left, const Quad& right, int* shift);
+
+// Normalised cross-correlation of two quads, sampled on an n x n grid through the homography
+// between them, over the quad and a 4 % margin around it.
+double quadNcc(const cv::Mat& grey_a, const Quad& a, const cv::Mat& grey_b, const Quad& b,
+               int n = 20);
+
+}  // namespace rovis::stereo

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(ROVIS_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Shared test data (real stereo chessboard images)")
+
+# One test executable per stage folder under tests/core: rovis_<stage>_test.
+file(GLOB _stage_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/core/*)
+foreach(_dir ${_stage_dirs})
+  get_filename_component(_stage ${_dir} NAME)
+  file(GLOB _src CONFIGURE_DEPENDS ${_dir}/*_test.cpp)
+  if(NOT _src)
+    continue()
+  endif()
+  add_executable(rovis_${_stage}_test ${_src})
+  target_link_libraries(rovis_${_stage}_test PRIVATE rovis_eval GTest::gtest
+                        GTest::gtest_main)
+  target_compile_definitions(rovis_${_stage}_test PRIVATE
+      ROVIS_TEST_DATA_DIR="${ROVIS_TEST_DATA_DIR}"
+      ROVIS_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources")
+  gtest_discover_tests(rovis_${_stage}_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+add_subdirectory(app)

@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("rovis_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    const CliRun r = run("simulate --seed 3 --lux 500 --out " + (dir_ / "scene").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static CliRun run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(ROVIS_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+  static std::string scene(const std::string& f) { return (dir_ / "scene" / f).string(); }
+  static std::string tmp(const std::string& f) { return (dir_ / f).string(); }
+  static std::string stereoArgs() {
+    return "--calib " + scene("calib.yml") + " --left " + scene("left.png") + " --right " + scene("right.png");
+  }
+  // A bad-input run: non-zero exit, exactly one line on stderr mentioning `fragment`.
+  static void expectCleanFailure(const std::string& args, const std::string& fragment) {
+    const CliRun r = run(args);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr: " << r.err;
+  }
+  static fs::path dir_;
+};
+
+fs::path Cli::dir_;
+
+TEST_F(Cli, SimulateWritesTheScene) {
+  for (const char* f : {"left.png", "right.png", "calib.yml", "truth.json", "desk.yml"})
+    EXPECT_TRUE(fs::exists(scene(f))) << f;
+  const cv::Mat l = cv::imread(scene("left.png"));
+  EXPECT_EQ(l.cols, 1024);
+  EXPECT_EQ(l.rows, 768);
+  const auto truth = nlohmann::json::parse(slurp(scene("truth.json")));
+  EXPECT_GE(truth["books"].size(), 1u);
+}
+
+TEST_F(Cli, DetectStereoWritesTheDocumentedJson) {
+  const CliRun r = run("detect " + stereoArgs() + " --json " + tmp("out.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("book(s)"), std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(tmp("out.json")));
+  EXPECT_EQ(j["image_size"][0], 1024);
+  EXPECT_EQ(j["image_size"][1], 768);
+  EXPECT_TRUE(j["thresholds"].contains("canny_high"));
+  EXPECT_TRUE(j["thresholds"].contains("hough"));
+  const auto truth = nlohmann::json::parse(slurp(scene("truth.json")));
+  ASSERT_GE(j["books"].size(), 1u);
+  double best = 1e9;
+  for (const auto& b : j["books"]) {
+    EXPECT_EQ(b["corners_left"].size(), 4u);
+    EXPECT_EQ(b["corners_right"].size(), 4u);
+    EXPECT_EQ(b["corners_world"].size(), 4u);
+    EXPECT_EQ(b["position"].size(), 3u);
+    EXPECT_EQ(b["euler_deg"].size(), 3u);
+    for (const auto& t : truth["books"]) {
+      double d = 0;
+      for (int k = 0; k < 3; ++k) d += std::pow(b["position"][k].get<double>() - t["centre"][k].get<double>(), 2);
+      best = std::min(best, std::sqrt(d));
+    }
+  }
+  // The world frame and units are the simulator's (metres, robot base): a book is reported
+  // within 1 cm of a true centre. (Detection rates are the accuracy test's business.)
+  EXPECT_LT(best, 0.01);
+}
+
+TEST_F(Cli, ThresholdOptionsReachTheChain) {
+  const CliRun r = run("detect " + stereoArgs() + " --canny-high 120 --hough-threshold 60 --json " + tmp("t.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(tmp("t.json")));
+  EXPECT_DOUBLE_EQ(j["thresholds"]["canny_high"].get<double>(), 120.0);
+  EXPECT_EQ(j["thresholds"]["hough"].get<int>(), 60);
+}
+
+TEST_F(Cli, DetectLeftOnlyIs2D) {
+  const CliRun r = run("detect --left " + scene("left.png") + " --json " + tmp("2d.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(tmp("2d.json")));
+  ASSERT_GE(j["books"].size(), 1u);
+  EXPECT_EQ(j["books"][0]["corners_left"].size(), 4u);
+  EXPECT_FALSE(j["books"][0].contains("corners_world"));
+}
+
+TEST_F(Cli, ExplicitRoi) {
+  const CliRun r = run("detect " + stereoArgs() + " --roi 100,100,800,600 --json " + tmp("roi.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(tmp("roi.json")));
+  EXPECT_EQ(j["roi"][0], 100);
+  EXPECT_EQ(j["roi"][2], 800);
+}
+
+TEST_F(Cli, BadInputFailsWithOneClearLine) {
+  expectCleanFailure("detect --calib " + scene("calib.yml") + " --left " + tmp("missing.png") +
+                         " --right " + scene("right.png"),
+                     "not found");
+  std::ofstream(tmp("garbage.png")) << "this is not a png";
+  expectCleanFailure("detect --left " + tmp("garbage.png"), "cannot be decoded");
+  cv::Mat small;
+  cv::resize(cv::imread(scene("right.png")), small, {640, 480});
+  cv::imwrite(tmp("small.png"), small);
+  expectCleanFailure("detect --calib " + scene("calib.yml") + " --left " + scene("left.png") +
+                         " --right " + tmp("small.png"),
+                     "differ in size");
+  std::ofstream(tmp("bad_calib.yml")) << "%YAML:1.0\n---\nimage_width: 1024\n";
+  expectCleanFailure("detect --calib " + tmp("bad_calib.yml") + " --left " + scene("left.png") +
+                         " --right " + scene("right.png"),
+                     "P_L");
+  std::ofstream(tmp("sing.yml"))
+      << "%YAML:1.0\n---\nimage_width: 1024\nimage_height: 768\n"
+         "P_L: !!opencv-matrix\n   rows: 3\n   cols: 4\n   dt: d\n   data: [1,2,3,0,2,4,6,0,0,0,0,1]\n"
+         "P_R: !!opencv-matrix\n   rows: 3\n   cols: 4\n   dt: d\n   data: [800,0,512,-96,0,800,384,0,0,0,1,0]\n";
+  expectCleanFailure("detect --calib " + tmp("sing.yml") + " --left " + scene("left.png") +
+                         " --right " + scene("right.png"),
+                     "singular");
+  expectCleanFailure("detect " + stereoArgs() + " --roi 900,700,300,300", "outside");
+  expectCleanFailure("detect " + stereoArgs() + " --roi 1,2,3", "X,Y,W,H");
+  expectCleanFailure("detect " + stereoArgs() + " --canny-high 999", "canny-high");
+  expectCleanFailure("detect " + stereoArgs() + " --bogus 1", "unknown option");
+  expectCleanFailure("detect --left " + scene("left.png") + " --right " + scene("right.png"), "--calib");
+  expectCleanFailure("simulate --seed 1 --lux -5 --out " + tmp("x"), "--lux");
+  expectCleanFailure("detect " + stereoArgs() + " --json /nonexistent-dir/out.json", "cannot write");
+  expectCleanFailure("detect " + stereoArgs() + " --classifier " + tmp("missing.yml"), "not found");
+}
+
+TEST_F(Cli, MarkerOutOfViewIsAClearError) {
+  // Tilt the head up to the wall: the marker is not in view and no ROI is given.
+  const CliRun s = run("simulate --seed 4 --tilt 15 --out " + tmp("away"));
+  ASSERT_EQ(s.code, 0) << s.err;
+  expectCleanFailure("detect --calib " + tmp("away/calib.yml") + " --left " + tmp("away/left.png") +
+                         " --right " + tmp("away/right.png"),
+                     "marker");
+}
+
+TEST_F(Cli, ExistingJsonIsNotLostOnFailure) {
+  std::ofstream(tmp("keep.json")) << "{\"keep\": true}\n";
+  const CliRun r = run("detect --calib " + tmp("bad_calib_missing.yml") + " --left " + scene("left.png") +
+                    " --right " + scene("right.png") + " --json " + tmp("keep.json"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(slurp(tmp("keep.json")), "{\"keep\": true}\n");
+}
+
+}  // namespace

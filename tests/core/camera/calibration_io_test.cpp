@@ -1,0 +1,155 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/calib3d.hpp>
+
+#include "camera/stereo_calibration.h"
+#include "camera/triangulation.h"
+#include "common/error.h"
+
+namespace rovis::camera {
+namespace {
+
+namespace fs = std::filesystem;
+
+class CalibrationIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("rovis_calib_io_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+  }
+  static StereoCalibration sample() {
+    StereoCalibration c;
+    c.P_L = cv::Matx34d(800, 0, 511.5, 0, 0, 800, 383.5, 0, 0, 0, 1, 0);
+    c.P_R = cv::Matx34d(800, 0, 511.5, -96, 0, 800, 383.5, 0, 0, 0, 1, 0);
+    c.image_size = {1024, 768};
+    return c;
+  }
+  static void expectError(const std::string& p, ErrorCode code, const std::string& fragment) {
+    try {
+      loadCalibration(p);
+      FAIL() << "no error for " << p;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), code) << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+  fs::path dir_;
+};
+
+TEST_F(CalibrationIo, RoundTripYamlAndXml) {
+  for (const char* name : {"c.yml", "c.xml", "c.yaml"}) {
+    StereoCalibration c = sample();
+    Lens lens{cv::Matx33d(800, 0, 511.5, 0, 800, 383.5, 0, 0, 1), (cv::Mat_<double>(1, 5) << -0.1, 0.01, 0, 0, 0)};
+    c.lens_L = lens;
+    c.lens_R = lens;
+    saveCalibration(c, path(name));
+    const StereoCalibration r = loadCalibration(path(name));
+    EXPECT_LT(cv::norm(cv::Mat(r.P_L), cv::Mat(c.P_L)), 1e-9);
+    EXPECT_LT(cv::norm(cv::Mat(r.P_R), cv::Mat(c.P_R)), 1e-9);
+    EXPECT_EQ(r.image_size, c.image_size);
+    ASSERT_TRUE(r.lens_L && r.lens_R);
+    EXPECT_LT(cv::norm(r.lens_L->D, lens.D), 1e-12);
+  }
+}
+
+TEST_F(CalibrationIo, MissingFile) { expectError(path("nope.yml"), ErrorCode::kFileNotFound, "nope.yml"); }
+
+TEST_F(CalibrationIo, GarbageFile) {
+  write("g.yml", "this is : : not [ yaml {{{");
+  expectError(path("g.yml"), ErrorCode::kCorruptFile, "g.yml");
+}
+
+TEST_F(CalibrationIo, EmptyFile) {
+  write("e.yml", "");
+  EXPECT_THROW(loadCalibration(path("e.yml")), Error);
+}
+
+TEST_F(CalibrationIo, MissingKey) {
+  write("m.yml", "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n");
+  expectError(path("m.yml"), ErrorCode::kCorruptFile, "P_L");
+}
+
+TEST_F(CalibrationIo, WrongShape) {
+  write("s.yml",
+        "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+        "P_L: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [1,0,0,0,1,0,0,0,1]\n"
+        "P_R: !!opencv-matrix\n   rows: 3\n   cols: 4\n   dt: d\n   data: [1,0,0,0,0,1,0,0,0,0,1,0]\n");
+  expectError(path("s.yml"), ErrorCode::kBadCalibration, "3x4");
+}
+
+TEST_F(CalibrationIo, SingularProjection) {
+  StereoCalibration c = sample();
+  c.P_L = cv::Matx34d(800, 0, 511.5, 0, 1600, 0, 1023, 0, 0, 0, 0, 0);  // rank-deficient M
+  saveCalibration(c, path("sing.yml"));
+  expectError(path("sing.yml"), ErrorCode::kBadCalibration, "singular");
+}
+
+TEST_F(CalibrationIo, NonFiniteEntry) {
+  StereoCalibration c = sample();
+  c.P_R(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  saveCalibration(c, path("nan.yml"));
+  expectError(path("nan.yml"), ErrorCode::kBadCalibration, "non-finite");
+}
+
+TEST_F(CalibrationIo, SameCameraCentre) {
+  StereoCalibration c = sample();
+  c.P_R = c.P_L;
+  saveCalibration(c, path("same.yml"));
+  expectError(path("same.yml"), ErrorCode::kBadCalibration, "same camera centre");
+}
+
+TEST_F(CalibrationIo, BadImageSize) {
+  write("sz.yml",
+        "%YAML:1.0\n---\nimage_width: 0\nimage_height: 480\n"
+        "P_L: !!opencv-matrix\n   rows: 3\n   cols: 4\n   dt: d\n   data: [800,0,320,0,0,800,240,0,0,0,1,0]\n"
+        "P_R: !!opencv-matrix\n   rows: 3\n   cols: 4\n   dt: d\n   data: [800,0,320,-96,0,800,240,0,0,0,1,0]\n");
+  expectError(path("sz.yml"), ErrorCode::kBadCalibration, "image size");
+}
+
+TEST_F(CalibrationIo, DistortionWithoutIntrinsics) {
+  write("d.yml",
+        "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+        "P_L: !!opencv-matrix\n   rows: 3\n   cols: 4\n   dt: d\n   data: [800,0,320,0,0,800,240,0,0,0,1,0]\n"
+        "P_R: !!opencv-matrix\n   rows: 3\n   cols: 4\n   dt: d\n   data: [800,0,320,-96,0,800,240,0,0,0,1,0]\n"
+        "D_L: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [0.1,0,0,0,0]\n");
+  expectError(path("d.yml"), ErrorCode::kCorruptFile, "K_L");
+}
+
+TEST_F(CalibrationIo, UnwritablePath) {
+  EXPECT_THROW(saveCalibration(sample(), "/nonexistent-dir/x/c.yml"), Error);
+}
+
+// With distortion, observed pixels are undistorted before triangulation: distort exact
+// projections with OpenCV's model and recover the world point.
+TEST(CalibrationLens, UndistortBeforeTriangulation) {
+  StereoCalibration c;
+  const cv::Matx33d K(800, 0, 511.5, 0, 800, 383.5, 0, 0, 1);
+  c.P_L = cv::Matx34d(800, 0, 511.5, 0, 0, 800, 383.5, 0, 0, 0, 1, 0);
+  c.P_R = cv::Matx34d(800, 0, 511.5, -96, 0, 800, 383.5, 0, 0, 0, 1, 0);
+  c.image_size = {1024, 768};
+  const cv::Mat D = (cv::Mat_<double>(1, 5) << -0.2, 0.05, 0.001, -0.001, 0);
+  c.lens_L = Lens{K, D};
+  c.lens_R = Lens{K, D};
+  const cv::Vec3d X(0.15, -0.1, 1.1);
+  std::vector<cv::Point3d> obj = {cv::Point3d(X[0], X[1], X[2])};
+  std::vector<cv::Point2d> dl, dr;
+  cv::projectPoints(obj, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, dl);
+  cv::projectPoints(obj, cv::Vec3d(0, 0, 0), cv::Vec3d(-0.12, 0, 0), K, D, dr);
+  const auto ul = c.undistortLeft(dl), ur = c.undistortRight(dr);
+  const auto t = triangulate(c.P_L, c.P_R, ul[0], ur[0]);
+  EXPECT_LT(cv::norm(t.X - X), 1e-5);
+  // Without undistortion the same pixels give a visibly wrong point.
+  const auto wrong = triangulate(c.P_L, c.P_R, dl[0], dr[0]);
+  EXPECT_GT(cv::norm(wrong.X - X), 1e-3);
+}
+
+}  // namespace
+}  // namespace rovis::camera

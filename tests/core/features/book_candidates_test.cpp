@@ -1,0 +1,155 @@
+#include <gtest/gtest.h>
+
+#include "../../support/synthetic.h"
+#include "common/error.h"
+#include "features/book_candidates.h"
+#include "features/corner_refinement.h"
+
+namespace rovis::features {
+namespace {
+
+using segmentation::Line;
+using segmentation::Segmentation;
+
+ImageRoi whole(const cv::Mat& m) { return {cv::Rect(0, 0, m.cols, m.rows), {}, {}}; }
+
+TEST(BookCandidates, OneRectangleGivesOneCandidateWithItsCorners) {
+  const Quad q = test::rotatedRect({320, 240}, 240, 160, 25);
+  const cv::Mat img = test::renderQuads({640, 480}, 60, {{q, 190}});
+  const Segmentation s = segmentation::segment(img, whole(img), {});
+  const auto cands = findCandidates(s, {});
+  ASSERT_EQ(cands.size(), 1u);
+  EXPECT_LT(maxCornerDistance(cands[0].corners, q), 2.5);
+  // Top-left first, clockwise.
+  EXPECT_GT(signedArea(cands[0].corners), 0);
+  EXPECT_EQ(topLeftShift(cands[0].corners), 0);
+  EXPECT_GT(cands[0].minSupport(), 0.9);
+}
+
+TEST(BookCandidates, ParallelToleranceIsTwelveDegrees) {
+  // Four lines by hand: two verticals and two horizontals; tilt one horizontal.
+  cv::Mat edges = cv::Mat::zeros(400, 400, CV_8U);
+  auto make = [&](double tilt_deg) {
+    Segmentation s;
+    s.roi = whole(edges);
+    s.edges = cv::Mat::zeros(400, 400, CV_8U);
+    const double t = tilt_deg * CV_PI / 180;
+    s.lines = {Line{100, 0, 100}, Line{300, 0, 100}, Line{100, CV_PI / 2, 100},
+               Line{300 * std::sin(CV_PI / 2 + t) + 200 * std::cos(CV_PI / 2 + t), CV_PI / 2 + t, 100}};
+    // Draw the lines into the edge map so that every side is fully supported.
+    for (const auto& l : s.lines) {
+      const cv::Point2d f = l.foot(), d = l.direction();
+      cv::line(s.edges, f - d * 1000, f + d * 1000, 255, 1);
+    }
+    // Gradients across the drawn lines, as the border of a filled shape would have.
+    s.dx = cv::Mat::zeros(400, 400, CV_16S);
+    s.dy = cv::Mat::zeros(400, 400, CV_16S);
+    for (const auto& l : s.lines) {
+      const cv::Point2d f = l.foot(), d = l.direction();
+      cv::line(s.dx, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().x)), 1);
+      cv::line(s.dy, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().y)), 1);
+    }
+    return s;
+  };
+  FeatureOptions o;
+  o.perpendicular_tol_deg = 30;  // isolate the parallel test
+  EXPECT_EQ(findCandidates(make(11.0), o).size(), 1u);
+  EXPECT_EQ(findCandidates(make(13.0), o).size(), 0u);
+}
+
+TEST(BookCandidates, PerpendicularToleranceIsTwelveDegrees) {
+  auto make = [&](double skew_deg) {
+    Segmentation s;
+    s.roi = whole(cv::Mat(400, 400, CV_8U));
+    s.edges = cv::Mat::zeros(400, 400, CV_8U);
+    const double t = CV_PI / 2 + skew_deg * CV_PI / 180;
+    s.lines = {Line{100, 0, 100}, Line{300, 0, 100}, Line{100 * std::sin(t) + 200 * std::cos(t), t, 100},
+               Line{300 * std::sin(t) + 200 * std::cos(t), t, 100}};
+    for (const auto& l : s.lines) {
+      const cv::Point2d f = l.foot(), d = l.direction();
+      cv::line(s.edges, f - d * 1000, f + d * 1000, 255, 1);
+    }
+    // Gradients across the drawn lines, as the border of a filled shape would have.
+    s.dx = cv::Mat::zeros(400, 400, CV_16S);
+    s.dy = cv::Mat::zeros(400, 400, CV_16S);
+    for (const auto& l : s.lines) {
+      const cv::Point2d f = l.foot(), d = l.direction();
+      cv::line(s.dx, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().x)), 1);
+      cv::line(s.dy, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().y)), 1);
+    }
+    return s;
+  };
+  EXPECT_EQ(findCandidates(make(11.0), {}).size(), 1u);
+  EXPECT_EQ(findCandidates(make(13.0), {}).size(), 0u);
+}
+
+TEST(BookCandidates, UnsupportedSidesAreRejected) {
+  // Only three sides of the rectangle exist in the image.
+  const Quad q = test::rotatedRect({320, 240}, 240, 160, 0);
+  cv::Mat img = test::renderQuads({640, 480}, 60, {{q, 190}});
+  const Segmentation full = segmentation::segment(img, whole(img), {});
+  Segmentation s = full;
+  s.edges = full.edges.clone();  // cv::Mat copies share pixels
+  // Erase the edges of the bottom side but keep its Hough line.
+  s.edges(cv::Rect(0, 300, 640, 30)).setTo(0);
+  EXPECT_EQ(findCandidates(full, {}).size(), 1u);
+  EXPECT_EQ(findCandidates(s, {}).size(), 0u);
+}
+
+TEST(BookCandidates, BadOptions) {
+  FeatureOptions o;
+  o.parallel_tol_deg = -1;
+  EXPECT_THROW(o.check(), Error);
+  o = {};
+  o.min_side_support = 2;
+  EXPECT_THROW(o.check(), Error);
+}
+
+TEST(CornerRefinement, SubPixelCornersOnAntiAliasedEdges) {
+  for (double angle : {0.0, 7.3, 25.0, 41.0, 63.0}) {
+    const Quad q = test::rotatedRect({320.37, 241.81}, 231.4, 163.9, angle);
+    const cv::Mat img = test::renderQuads({640, 480}, 55, {{q, 185}});
+    cv::Mat smooth;
+    cv::GaussianBlur(img, smooth, cv::Size(), 1.2);
+    // Start from corners off by up to 1.5 px, as Hough quantisation leaves them.
+    Quad rough = q;
+    const cv::Point2d jitter[4] = {{1.2, -0.8}, {-1.1, 1.0}, {0.9, 1.4}, {-1.3, -0.6}};
+    for (int k = 0; k < 4; ++k) rough[k] += jitter[k];
+    const Quad r = refineCorners(smooth, {0, 0}, rough, {});
+    EXPECT_LT(maxCornerDistance(r, q), 0.15) << "angle " << angle;
+    EXPECT_GT(maxCornerDistance(rough, q), 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace rovis::features
+
+namespace rovis::features {
+namespace {
+
+// Seen obliquely, a book turned 45 degrees on the desk has image angles far from 90 degrees; the
+// paper's 12 degree tolerance then holds only when angles are measured on the desk plane.
+TEST(BookCandidates, AnglesOnTheDeskPlane) {
+  const cv::Matx33d H(1400, 0, 150, 0, 700, 150, 0, 1.2, 1);  // strong foreshortening in y
+  Quad desk_rect = test::rotatedRect({0.25, 0.22}, 0.22, 0.16, 45);
+  Quad img_rect;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Vec3d h = H * cv::Vec3d(desk_rect[k].x, desk_rect[k].y, 1);
+    img_rect[k] = {h[0] / h[2], h[1] / h[2]};
+  }
+  img_rect = orderTopLeftClockwise(img_rect);
+  const cv::Mat img = test::renderQuads({800, 600}, 60, {{img_rect, 190}});
+  segmentation::Segmentation s = segmentation::segment(img, {cv::Rect(0, 0, 800, 600), {}, {}}, {});
+  // The image angle at a corner is well off 90 degrees.
+  const cv::Point2d u = img_rect[1] - img_rect[0], v = img_rect[3] - img_rect[0];
+  const double ang = std::acos(u.dot(v) / (cv::norm(u) * cv::norm(v))) * 180 / CV_PI;
+  EXPECT_GT(std::abs(ang - 90), 15.0);
+  EXPECT_EQ(findCandidates(s, {}).size(), 0u);
+  s.roi.image_from_desk = H;
+  const auto c = findCandidates(s, {});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_LT(maxCornerDistance(c[0].corners, img_rect), 2.5);
+}
+
+}  // namespace
+}  // namespace rovis::features

@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include "../../support/synthetic.h"
+#include "common/error.h"
+#include "segmentation/boundary_segmentation.h"
+
+#include <opencv2/imgproc.hpp>
+
+namespace rovis::segmentation {
+namespace {
+
+ImageRoi whole(const cv::Mat& m) { return {cv::Rect(0, 0, m.cols, m.rows), {}, {}}; }
+
+TEST(BoundarySegmentation, FindsTheFourSidesOfARotatedRectangle) {
+  const Quad q = test::rotatedRect({320, 240}, 260, 170, 20);
+  const cv::Mat img = test::renderQuads({640, 480}, 60, {{q, 180}});
+  BoundaryOptions o;
+  const Segmentation s = segment(img, whole(img), o);
+  ASSERT_GE(s.lines.size(), 4u);
+  // Each true side has a Hough line within 1.5 degrees and 1.5 px.
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d a = q[k], b = q[(k + 1) % 4];
+    const cv::Point2d mid = (a + b) * 0.5, d = (b - a) / cv::norm(b - a);
+    bool found = false;
+    for (const auto& l : s.lines) {
+      const double cross = std::abs(l.direction().x * d.y - l.direction().y * d.x);
+      if (cross < std::sin(1.5 * CV_PI / 180) && std::abs(l.distance(mid)) < 1.5) found = true;
+    }
+    EXPECT_TRUE(found) << "side " << k;
+  }
+  // Strong, clean edges: the strongest four lines are the sides (no texture in this image).
+  EXPECT_EQ(s.lines.size(), 4u);
+}
+
+TEST(BoundarySegmentation, LowThresholdIsFourTenthsOfHigh) {
+  // A faint edge joined to a strong one survives hysteresis only if it is above 0.4 T_H.
+  BoundaryOptions o;
+  EXPECT_DOUBLE_EQ(o.low_ratio, 0.4);
+  const Quad q = test::rotatedRect({160, 120}, 150, 100, 0);
+  const cv::Mat img = test::renderQuads({320, 240}, 100, {{q, 200}});
+  cv::Mat dx, dy;
+  gradients(smoothRoi(img, whole(img), 1.2), &dx, &dy);
+  const cv::Mat e1 = cannyEdges(dx, dy, whole(img), 90, 0.4);
+  const cv::Mat e2 = cannyEdges(dx, dy, whole(img), 1500, 0.4);
+  EXPECT_GT(cv::countNonZero(e1), 400);
+  EXPECT_EQ(cv::countNonZero(e2), 0);
+}
+
+TEST(BoundarySegmentation, HoughThresholdRemovesShortLines) {
+  const Quad big = test::rotatedRect({200, 200}, 200, 150, 10);
+  const Quad small = test::rotatedRect({500, 300}, 40, 30, 50);
+  const cv::Mat img = test::renderQuads({640, 480}, 50, {{big, 200}, {small, 200}});
+  BoundaryOptions o;
+  o.hough_threshold = 20;
+  const size_t low = segment(img, whole(img), o).lines.size();
+  o.hough_threshold = 80;
+  const size_t high = segment(img, whole(img), o).lines.size();
+  EXPECT_EQ(low, 8u);
+  EXPECT_EQ(high, 4u);
+}
+
+TEST(BoundarySegmentation, MaskAndRoiOffset) {
+  const Quad q = test::rotatedRect({400, 300}, 200, 120, 0);
+  const cv::Mat img = test::renderQuads({640, 480}, 50, {{q, 200}});
+  ImageRoi roi{cv::Rect(250, 200, 300, 200), {}, {}};
+  const Segmentation s = segment(img, roi, {});
+  ASSERT_EQ(s.lines.size(), 4u);
+  // Lines are reported in full-image coordinates.
+  bool top = false;
+  for (const auto& l : s.lines) top |= std::abs(l.distance({400, 240})) < 1.5 && std::abs(l.normal().y) > 0.99;
+  EXPECT_TRUE(top);
+  // A mask that hides the right half removes the right side.
+  roi.mask = cv::Mat::zeros(roi.rect.size(), CV_8U);
+  roi.mask(cv::Rect(0, 0, 150, 200)).setTo(255);
+  const Segmentation m = segment(img, roi, {});
+  for (const auto& l : m.lines) EXPECT_GT(std::abs(l.distance({500, 300})), 3.0);
+}
+
+TEST(BoundarySegmentation, BadInput) {
+  const cv::Mat img(100, 100, CV_8U, cv::Scalar(0));
+  EXPECT_THROW(segment(cv::Mat(), whole(img), {}), Error);
+  EXPECT_THROW(segment(img, {cv::Rect(50, 50, 100, 100), {}, {}}, {}), Error);
+  EXPECT_THROW(segment(cv::Mat(100, 100, CV_32F), whole(img), {}), Error);
+  BoundaryOptions o;
+  o.low_ratio = 0;
+  EXPECT_THROW(o.check(), Error);
+  o = {};
+  o.hough_threshold = -1;
+  EXPECT_THROW(o.check(), Error);
+}
+
+TEST(Line, IntersectionOfPerpendicularLines) {
+  const Line a{10, 0, 0};             // x = 10
+  const Line b{20, CV_PI / 2, 0};     // y = 20
+  cv::Point2d p;
+  ASSERT_TRUE(intersect(a, b, &p));
+  EXPECT_NEAR(p.x, 10, 1e-12);
+  EXPECT_NEAR(p.y, 20, 1e-12);
+  EXPECT_FALSE(intersect(a, Line{30, 0, 0}, &p));
+}
+
+}  // namespace
+}  // namespace rovis::segmentation
+
+namespace rovis::segmentation {
+namespace {
+
+// Two colours of (almost) equal grey value: no edge in grey, a clear one in colour.
+TEST(BoundarySegmentation, IsoluminantColourEdgesAreFound) {
+  cv::Mat img(240, 320, CV_8UC3, cv::Scalar(60, 150, 200));  // BGR: a warm wooden tone
+  const cv::Scalar lavender(231, 120, 160);  // about the same luminance
+  cv::Mat grey_a, grey_b;
+  cv::cvtColor(cv::Mat(1, 1, CV_8UC3, cv::Scalar(60, 150, 200)), grey_a, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(cv::Mat(1, 1, CV_8UC3, lavender), grey_b, cv::COLOR_BGR2GRAY);
+  ASSERT_LT(std::abs(grey_a.at<uchar>(0) - grey_b.at<uchar>(0)), 12);
+  cv::rectangle(img, cv::Rect(80, 60, 160, 120), lavender, cv::FILLED);
+  const ImageRoi roi{cv::Rect(0, 0, 320, 240), {}, {}};
+  EXPECT_EQ(segment(img, roi, {}).lines.size(), 4u);
+  cv::Mat grey;
+  cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(segment(grey, roi, {}).lines.size(), 0u);
+}
+
+}  // namespace
+}  // namespace rovis::segmentation
