@@ -21,6 +21,8 @@ void FeatureOptions::check() const {
   if (!(min_side_support >= 0 && min_side_support <= 1) || !(min_mean_support >= 0 && min_mean_support <= 1))
     bad("support fractions must be in [0, 1]");
   if (max_candidates < 1) bad("max_candidates must be at least 1");
+  if (!(corner_reach_px > 0) || min_backed_corners < 0 || min_backed_corners > 4)
+    bad("corner reach must be positive and min_backed_corners in [0, 4]");
 }
 
 double Candidate::minSupport() const {
@@ -207,6 +209,20 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
         bg += sc.background;
       }
       if (!ok || c.meanSupport() < o.min_mean_support) continue;
+      // Corner k joins side k-1 (ending at q[k]) and side k (starting at q[k]).
+      int corners_ok = 0;
+      for (int k = 0; k < 4; ++k) {
+        const int prev = (k + 3) % 4;
+        const cv::Point2d& at = q[k];
+        const cv::Point2d next_dir = q[(k + 1) % 4] - at, prev_dir = q[prev] - at;
+        const double rn = std::min(o.corner_reach_px, 0.2 * cv::norm(next_dir));
+        const double rp = std::min(o.corner_reach_px, 0.2 * cv::norm(prev_dir));
+        const SideCount a = support.count(side_line[k], at, at + next_dir * (rn / cv::norm(next_dir)));
+        const SideCount b = support.count(side_line[prev], at, at + prev_dir * (rp / cv::norm(prev_dir)));
+        if (2 * a.backed >= a.samples && 2 * b.backed >= b.samples) ++corners_ok;
+      }
+      if (corners_ok < o.min_backed_corners) continue;
+      c.backed_corners = corners_ok;
       // Make the quad clockwise on screen, then start at the top-left corner.
       if (signedArea(q) < 0) {
         std::reverse(q.begin(), q.end());

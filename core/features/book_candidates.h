@@ -23,6 +23,11 @@ struct FeatureOptions {
   double alignment_tol_deg = 22.5;      // the edge's gradient must be across the side
   double min_side_support = 0.5;
   double min_mean_support = 0.7;
+  // A corner is backed when both of its sides carry edges right up to it (over corner_reach_px
+  // or a fifth of the side, whichever is shorter). Lines extended past their edges meet in empty
+  // space; a book hidden by less than 30 % keeps at least three corners.
+  double corner_reach_px = 20.0;
+  int min_backed_corners = 3;
   int max_candidates = 20000;           // safety cap on the combinatorial expansion
 
   void check() const;  // throws rovis::Error(kBadArgument)
@@ -32,6 +37,7 @@ struct Candidate {
   Quad corners;                 // top-left first, clockwise on screen, full-image pixels
   std::array<int, 4> lines{};   // line index of side i (from corner i to corner i + 1)
   std::array<double, 4> side_support{};  // fraction of each side backed by edge pixels
+  int backed_corners = 0;
   // The paper's N_f and N_b: edge and non-edge pixels covered by the candidate's Hough lines
   // between its corners, a line covering the pixels within 1 px of it (2 px wide). A clean,
   // straight border gives N_f / N_b near 1, a line through texture more.

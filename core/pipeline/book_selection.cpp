@@ -27,18 +27,33 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   const cv::Matx33d F = calib.fundamental();
   const auto& PL = lv.positives;
   const auto& PR = rv.positives;
-  std::vector<Quad> ideal_R(PR.size());
-  for (size_t j = 0; j < PR.size(); ++j) ideal_R[j] = toQuad(calib.undistortRight(toVec(PR[j].corners)));
+  std::vector<stereo::EpipolarQuad> ER(PR.size());
+  std::vector<double> area_R(PR.size());
+  for (size_t j = 0; j < PR.size(); ++j) {
+    ER[j] = stereo::EpipolarQuad::right(F, toQuad(calib.undistortRight(toVec(PR[j].corners))));
+    area_R[j] = area(ER[j].corners);
+  }
+
+  std::vector<bool> inside(PL.size(), false);
+  for (size_t i = 0; i < PL.size(); ++i)
+    for (size_t j = 0; j < PL.size() && !inside[i]; ++j)
+      if (i != j && PL[j].candidate.area_px > 1.02 * PL[i].candidate.area_px &&
+          overlapFraction(PL[i].corners, PL[j].corners) > 0.95)
+        inside[i] = true;
 
   std::vector<StereoMatch> out;
   for (size_t i = 0; i < PL.size(); ++i) {
-    const Quad il = toQuad(calib.undistortLeft(toVec(PL[i].corners)));
+    const stereo::EpipolarQuad EL = stereo::EpipolarQuad::left(F, toQuad(calib.undistortLeft(toVec(PL[i].corners))));
+    const Quad& il = EL.corners;
+    const double area_L = area(il);
     StereoMatch best;
     for (size_t j = 0; j < PR.size(); ++j) {
+      // The same outline seen from two points a baseline apart keeps roughly its image area.
+      if (area_R[j] < 0.5 * area_L || area_R[j] > 2.0 * area_L) continue;
       int s = 0;
-      if (stereo::bestShift(F, il, ideal_R[j], &s) > o.stereo.max_epipolar_px) continue;
+      if (stereo::bestShift(EL, ER[j], &s) > o.stereo.max_epipolar_px) continue;
       Quad ir, dr;
-      for (int k = 0; k < 4; ++k) ir[k] = ideal_R[j][(k + s) % 4], dr[k] = PR[j].corners[(k + s) % 4];
+      for (int k = 0; k < 4; ++k) ir[k] = ER[j].corners[(k + s) % 4], dr[k] = PR[j].corners[(k + s) % 4];
       auto book = stereo::reconstructBook(calib, F, il, ir, grey_L, grey_R, PL[i].corners, dr, o.stereo);
       if (!book) continue;
       const double score = book->ncc - 0.05 * book->epipolar_px;
@@ -65,6 +80,19 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       const double cos_tilt = std::abs(R(0, 2) * desk->n[0] + R(1, 2) * desk->n[1] + R(2, 2) * desk->n[2]);
       if (cos_tilt < std::cos(o.max_tilt_deg * CV_PI / 180.0)) continue;
       best.height = mean;
+      // Only outermost outlines can be "top + side face": one inside another positive is part of
+      // a cover (its sides on printed lines), and lifting it would invent a book.
+      if (auto lifted = inside[i] ? std::nullopt : liftSideFaces(best.book.corners_world, best.book.left, best.book.right, lv, calib, *desk)) {
+        auto deliver = [](const std::vector<cv::Point2d>& v) { return Quad{v[0], v[1], v[2], v[3]}; };
+        const Quad dl = deliver(calib.distortLeft(toVec(lifted->ideal_left)));
+        const Quad dr = deliver(calib.distortRight(toVec(lifted->ideal_right)));
+        if (auto book = stereo::reconstructBook(calib, F, lifted->ideal_left, lifted->ideal_right, grey_L, grey_R, dl, dr, o.stereo)) {
+          book->right_shift = best.book.right_shift;
+          best.book = *book;
+          best.image_right = dr;
+          best.lifted_left = dl;
+        }
+      }
       best.side_evidence = sideFaceEvidence(best.book.corners_world, lv, calib, *desk);
     }
     out.push_back(best);
@@ -83,7 +111,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // side_faces.h).
   if (desk)
     for (size_t a = 0; a < n; ++a) {
-      const auto outlines = sideFaceOutlines(m[a].book.corners_world, PL[m[a].left].corners, calib, *desk);
+      const auto outlines = sideFaceOutlines(m[a].book.corners_world, m[a].leftCorners(lv), calib, *desk);
       for (size_t b = 0; b < n; ++b) {
         if (a == b || dropped[b]) continue;
         for (const Quad& q : outlines)
@@ -109,7 +137,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         keep = false;
         break;
       }
-      const double ov = smallerOverlap(PL[m[k].left].corners, PL[m[i].left].corners);
+      const double ov = smallerOverlap(m[k].leftCorners(lv), m[i].leftCorners(lv));
       if (ov <= o.max_overlap) continue;
       // One surface: m[i]'s origin lies in m[k]'s plane.
       const cv::Matx33d& R = m[k].book.frame.R;

@@ -15,6 +15,12 @@ struct StereoMatch {
   double score = 0;
   std::optional<double> height;  // mean corner height above the desk
   double side_evidence = 1.0;    // sideFaceEvidence() of its top, 1 without a desk plane
+  // Set when liftSideFaces() moved the outline from "top + side face" to the top face: the left
+  // corners to report instead of the left outline's.
+  std::optional<Quad> lifted_left;
+  const Quad& leftCorners(const ViewResult& left) const {
+    return lifted_left ? *lifted_left : left.positives[this->left].corners;
+  }
 };
 
 // For every left outline the best right outline (appearance, epipolar distance, 3D shape); the

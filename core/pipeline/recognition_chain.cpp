@@ -14,7 +14,6 @@ void ChainOptions::check() const {
   boundary.check();
   features.check();
   classifier.check();
-  refine.check();
   stereo.check();
   desk.check();
   if (!(roi_margin_px >= 0)) throw Error(ErrorCode::kBadArgument, "ROI margin must be >= 0");
@@ -65,7 +64,7 @@ ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& ex
     for (const auto& p : v.positives)
       if (maxCornerDistance(p.candidate.corners, c.corners) < 3.0) dup = true;
     if (dup) continue;
-    b.corners = features::refineCorners(v.segmentation.smoothed, v.roi.rect.tl(), c.corners, o.refine);
+    b.corners = c.corners;  // intersections of sub-pixel lines
     v.positives.push_back(b);
   }
   // 2D result: most edge evidence first (as in book_selection.cpp), an outline
@@ -133,7 +132,7 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
     const StereoMatch* m = &matches[k];
     Book3D b;
     b.id = id++;
-    b.corners_left = PL[m->left].corners;
+    b.corners_left = m->leftCorners(res.left);
     b.corners_right = m->image_right;
     b.corners_world = m->book.corners_world;
     b.frame = m->book.frame;

@@ -10,7 +10,6 @@
 #include "camera/stereo_calibration.h"
 #include "classify/min_distance_classifier.h"
 #include "features/book_candidates.h"
-#include "features/corner_refinement.h"
 #include "roi/desk_geometry.h"
 #include "roi/marker_roi.h"
 #include "segmentation/boundary_segmentation.h"
@@ -22,7 +21,6 @@ struct ChainOptions {
   segmentation::BoundaryOptions boundary;
   features::FeatureOptions features;
   classify::ClassifierOptions classifier;  // the paper's means unless trained ones are loaded
-  features::RefineOptions refine;
   stereo::StereoOptions stereo;
   roi::DeskGeometry desk;
   double roi_margin_px = 12.0;     // the desk polygon from the marker is grown by this
@@ -44,7 +42,7 @@ struct ChainOptions {
 };
 
 struct Book2D {
-  Quad corners;                       // refined, top-left first, clockwise (delivered pixels)
+  Quad corners;                       // top-left first, clockwise (delivered pixels)
   features::Candidate candidate;      // the Hough outline it came from
   classify::BookFeatures features;
   classify::Decision decision;
@@ -56,7 +54,7 @@ struct ViewResult {
   segmentation::Segmentation segmentation;
   std::vector<features::Candidate> candidates;  // all of N_#
   bool candidates_truncated = false;
-  std::vector<Book2D> positives;  // classified as books, duplicates removed, refined
+  std::vector<Book2D> positives;  // classified as books, duplicates removed
   std::vector<Book2D> books;      // 2D result: positives after overlap suppression
 };
 

@@ -36,28 +36,41 @@ int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::P
 
 }  // namespace
 
+bool sideVisible(const Corners3& P, int k, const cv::Vec3d& camera, const stereo::Plane& desk) {
+  const cv::Vec3d centre = (P[0] + P[1] + P[2] + P[3]) * 0.25;
+  const cv::Vec3d mid = (P[k] + P[(k + 1) % 4]) * 0.5;
+  cv::Vec3d out = mid - centre;
+  out -= desk.n * out.dot(desk.n);
+  return out.dot(camera - mid) > 0;
+}
+
+// Evidence for the bottom edge of side face k of the box with top P (backed, total samples);
+// total = 0 when the face looks away or is too thin in the image to judge.
+std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
+                               const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                               const SideFaceOptions& so) {
+  if (!sideVisible(P, k, camera::StereoCalibration::cameraCentre(calib.P_L), desk)) return {0, 0};
+  const cv::Vec3d& a = P[k];
+  const cv::Vec3d& b = P[(k + 1) % 4];
+  const cv::Vec3d a0 = a - desk.n * desk.signedDistance(a);
+  const cv::Vec3d b0 = b - desk.n * desk.signedDistance(b);
+  const auto px = calib.distortLeft({camera::StereoCalibration::project(calib.P_L, a),
+                                     camera::StereoCalibration::project(calib.P_L, b),
+                                     camera::StereoCalibration::project(calib.P_L, a0),
+                                     camera::StereoCalibration::project(calib.P_L, b0)});
+  if (std::min(cv::norm(px[2] - px[0]), cv::norm(px[3] - px[1])) < so.min_band_px) return {0, 0};
+  int t = 0;
+  const int backed = backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[2], px[3], so, &t);
+  return {backed, t};
+}
+
 double sideFaceEvidence(const Corners3& P, const ViewResult& lv,
                         const camera::StereoCalibration& calib, const stereo::Plane& desk,
                         const SideFaceOptions& so) {
-  const cv::Vec3d centre = (P[0] + P[1] + P[2] + P[3]) * 0.25;
-  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(calib.P_L);
   int backed = 0, total = 0;
   for (int k = 0; k < 4; ++k) {
-    const cv::Vec3d& a = P[k];
-    const cv::Vec3d& b = P[(k + 1) % 4];
-    const cv::Vec3d mid = (a + b) * 0.5;
-    cv::Vec3d out = mid - centre;
-    out -= desk.n * out.dot(desk.n);
-    if (out.dot(C - mid) <= 0) continue;  // this side face looks away from the camera
-    const cv::Vec3d a0 = a - desk.n * desk.signedDistance(a);
-    const cv::Vec3d b0 = b - desk.n * desk.signedDistance(b);
-    const auto px = calib.distortLeft({camera::StereoCalibration::project(calib.P_L, a),
-                                       camera::StereoCalibration::project(calib.P_L, b),
-                                       camera::StereoCalibration::project(calib.P_L, a0),
-                                       camera::StereoCalibration::project(calib.P_L, b0)});
-    if (std::min(cv::norm(px[2] - px[0]), cv::norm(px[3] - px[1])) < so.min_band_px) continue;
-    int t = 0;
-    backed += backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[2], px[3], so, &t);
+    const auto [b, t] = sideBottom(P, k, lv, calib, desk, so);
+    backed += b;
     total += t;
   }
   return total > 0 ? static_cast<double>(backed) / total : 1.0;
@@ -124,6 +137,76 @@ std::vector<Quad> sideFaceOutlines(const Corners3& P, const Quad& q,
     }
   }
   return out;
+}
+
+}  // namespace rovis::pipeline
+
+namespace rovis::pipeline {
+namespace {
+
+std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const cv::Vec3d& n,
+                                     double d) {
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(P);
+  const cv::Vec3d dir = P.get_minor<3, 3>(0, 0).inv() * cv::Vec3d(x.x, x.y, 1.0);
+  const double den = n.dot(dir);
+  if (std::abs(den) < 1e-12) return std::nullopt;
+  return C + dir * ((d - n.dot(C)) / den);
+}
+
+}  // namespace
+
+std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left,
+                                       const Quad& ideal_right, const ViewResult& lv,
+                                       const camera::StereoCalibration& calib,
+                                       const stereo::Plane& desk, const SideFaceOptions& so) {
+  const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
+  std::array<Quad, 2> q = {ideal_left, ideal_right};
+  const std::array<const cv::Matx34d*, 2> Ps = {&calib.P_L, &calib.P_R};
+  bool changed = false;
+  for (int k = 0; k < 4; ++k) {
+    if (!sideVisible(P, k, C_L, desk)) continue;
+    // Height of the top from the opposite side, whose corners are real top corners either way.
+    const double h = 0.5 * (desk.signedDistance(P[(k + 2) % 4]) + desk.signedDistance(P[(k + 3) % 4]));
+    std::array<Quad, 2> moved = q;
+    bool ok = true;
+    for (int v = 0; v < 2 && ok; ++v) {
+      const auto b0 = backProject(*Ps[v], q[v][k], desk.n, desk.d);
+      const auto b1 = backProject(*Ps[v], q[v][(k + 1) % 4], desk.n, desk.d);
+      if (!b0 || !b1) {
+        ok = false;
+        break;
+      }
+      const cv::Point2d t0 = camera::StereoCalibration::project(*Ps[v], *b0 + desk.n * h);
+      const cv::Point2d t1 = camera::StereoCalibration::project(*Ps[v], *b1 + desk.n * h);
+      const cv::Vec3d top = lineThrough(t0, t1);
+      const cv::Vec3d prev = lineThrough(q[v][(k + 3) % 4], q[v][k]);
+      const cv::Vec3d next = lineThrough(q[v][(k + 1) % 4], q[v][(k + 2) % 4]);
+      ok = meet(top, prev, &moved[v][k]) && meet(top, next, &moved[v][(k + 1) % 4]);
+      if (ok && std::min(cv::norm(moved[v][k] - q[v][k]), cv::norm(moved[v][(k + 1) % 4] - q[v][(k + 1) % 4])) < so.min_band_px)
+        ok = false;
+    }
+    if (!ok) continue;
+    // Hypothesis "side k is a side face's bottom": the box's vertical edges at the lifted top
+    // corners run down to it, and nothing lies on the desk below side k.
+    int vb = 0, vt = 0;
+    for (int e : {k, (k + 1) % 4}) {
+      const auto X = backProject(calib.P_L, moved[0][e], desk.n, desk.d + h);
+      if (!X) continue;
+      const cv::Point2d foot = camera::StereoCalibration::project(calib.P_L, *X - desk.n * h);
+      const auto px = calib.distortLeft({moved[0][e], foot});
+      int t = 0;
+      vb += backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[0], px[1], so, &t);
+      vt += t;
+    }
+    const auto [bb, bt] = sideBottom(P, k, lv, calib, desk, so);
+    const double vertical = vt > 0 ? static_cast<double>(vb) / vt : 0.0;
+    const double below = bt > 0 ? static_cast<double>(bb) / bt : 0.0;
+    if (vt == 0 || vertical < so.min_lift_evidence || below > so.max_below_evidence) continue;
+    q = moved;
+    changed = true;
+  }
+  if (!changed) return std::nullopt;
+  return LiftedTop{q[0], q[1]};
 }
 
 }  // namespace rovis::pipeline

@@ -8,6 +8,7 @@
 // above the desk implies where the bottom edges of its visible side faces are in the image (the
 // top's near edges dropped onto the desk plane). For the true top face an edge is there (side
 // face against desk); for "top + side" the predicted bottom lies on the empty desk beyond.
+#include <optional>
 #include <vector>
 
 #include "camera/stereo_calibration.h"
@@ -21,6 +22,10 @@ struct SideFaceOptions {
   double min_band_px = 3.0;   // a side face thinner than this in the image says nothing
   double search_px = 1.5;     // the bottom edge must be within this of its prediction
   double min_gradient = 6.0;  // grey levels per pixel across the bottom edge
+  // liftSideFaces: the box's vertical edges must be backed over this fraction, the desk below
+  // the supposed bottom edge over at most that one.
+  double min_lift_evidence = 0.6;
+  double max_below_evidence = 0.3;
 };
 
 // Fraction of the predicted side-face bottom edges (visible sides of the box whose top is
@@ -37,5 +42,19 @@ double sideFaceEvidence(const Corners3& top, const ViewResult& left,
 std::vector<Quad> sideFaceOutlines(const Corners3& top, const Quad& top_left,
                                    const camera::StereoCalibration& calib,
                                    const stereo::Plane& desk, const SideFaceOptions& so = {});
+
+// An outline whose visible side k is really the bottom of a side face, while the top face's
+// near edge has no contrast (a dark spine under a dark cover band, light pages under a light
+// cover): the top's height h is known from the far corners, so the top's near edge is side k's
+// image line put on the desk plane and lifted by h. Accepted when the box's vertical edges at
+// the lifted corners are seen and no side-face bottom lies below side k. Returns the corrected
+// corresponding quads (ideal pixels), or nullopt.
+struct LiftedTop {
+  Quad ideal_left, ideal_right;
+};
+std::optional<LiftedTop> liftSideFaces(const Corners3& top, const Quad& ideal_left,
+                                       const Quad& ideal_right, const ViewResult& left,
+                                       const camera::StereoCalibration& calib,
+                                       const stereo::Plane& desk, const SideFaceOptions& so = {});
 
 }  // namespace rovis::pipeline

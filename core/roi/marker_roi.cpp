@@ -28,9 +28,9 @@ cv::Point2d apply(const cv::Matx33d& H, const cv::Point2d& p) {
 
 }  // namespace
 
-std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) {
-  if (grey.empty() || grey.type() != CV_8UC1)
-    throw Error(ErrorCode::kBadImage, "marker detection needs an 8-bit grey image");
+namespace {
+
+std::optional<MarkerDetection> detectAt(const cv::Mat& grey, int marker_id) {
   const cv::Ptr<cv::aruco::Dictionary> dict =
       cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
   cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
@@ -46,6 +46,32 @@ std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) 
     return m;
   }
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) {
+  if (grey.empty() || grey.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadImage, "marker detection needs an 8-bit grey image");
+  // Large images: find the marker at half resolution (a quarter of the work), then refine its
+  // corners at full resolution. Fall back to full resolution for markers too small for that.
+  if (grey.cols >= 800) {
+    cv::Mat half;
+    cv::pyrDown(grey, half);
+    if (auto m = detectAt(half, marker_id)) {
+      // Detect again at full resolution in a window around it.
+      std::vector<cv::Point> pts;
+      for (auto& c : m->corners) pts.emplace_back(static_cast<int>(2 * c.x), static_cast<int>(2 * c.y));
+      cv::Rect box = cv::boundingRect(pts);
+      const int pad = std::max(box.width, box.height) / 2 + 8;
+      box = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, grey.cols, grey.rows);
+      if (auto full = detectAt(grey(box), marker_id)) {
+        for (auto& c : full->corners) c += cv::Point2d(box.tl());
+        return full;
+      }
+    }
+  }
+  return detectAt(grey, marker_id);
 }
 
 std::array<cv::Point2d, 4> deskPolygon(const MarkerDetection& m, const DeskGeometry& g) {
@@ -78,12 +104,30 @@ ImageRoi deskRoi(const MarkerDetection& m, const DeskGeometry& g, const cv::Size
   ImageRoi roi;
   roi.rect = rect;
   roi.mask = cv::Mat::zeros(rect.size(), CV_8U);
+  // The desk polygon grown by the margin: every edge moved outwards, neighbouring edges
+  // intersected (a mitre join; the polygon is convex).
+  std::array<cv::Point2d, 4> grown = desk;
+  {
+    double sa = 0;
+    for (int i = 0; i < 4; ++i) sa += desk[i].x * desk[(i + 1) % 4].y - desk[(i + 1) % 4].x * desk[i].y;
+    const double orient = sa >= 0 ? 1.0 : -1.0;  // outward normal side
+    std::array<cv::Vec3d, 4> edge;
+    for (int i = 0; i < 4; ++i) {
+      const cv::Point2d a = desk[i], b = desk[(i + 1) % 4];
+      cv::Point2d n(b.y - a.y, a.x - b.x);  // right-hand normal
+      n *= orient / std::max(1e-12, cv::norm(n));
+      const cv::Point2d a2 = a + n * margin, b2 = b + n * margin;
+      edge[i] = cv::Vec3d(a2.x, a2.y, 1).cross(cv::Vec3d(b2.x, b2.y, 1));
+    }
+    for (int i = 0; i < 4; ++i) {
+      const cv::Vec3d h = edge[(i + 3) % 4].cross(edge[i]);
+      if (std::abs(h[2]) > 1e-12) grown[i] = {h[0] / h[2], h[1] / h[2]};
+    }
+  }
   std::vector<cv::Point> local;
-  for (const auto& p : poly) local.push_back(p - rect.tl());
+  for (const auto& p : grown)
+    local.emplace_back(static_cast<int>(std::lround(p.x - rect.x)), static_cast<int>(std::lround(p.y - rect.y)));
   cv::fillConvexPoly(roi.mask, local, 255, cv::LINE_8);
-  if (margin > 0)
-    cv::dilate(roi.mask, roi.mask,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * margin + 1, 2 * margin + 1}));
   // Cut out the marker and the paper it is printed on.
   const cv::Matx33d H = markerHomography(m, g.marker_size_m);
   const double s = g.marker_size_m, h = 0.5 * s * g.marker_exclusion_scale;

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "segmentation/line_refinement.h"
 
 namespace rovis::segmentation {
 namespace {
@@ -37,6 +39,7 @@ void BoundaryOptions::check() const {
   if (!(merge_angle_deg >= 0) || !(merge_distance_px >= 0)) bad("merge tolerances must be >= 0");
   if (max_lines < 1) bad("max_lines must be at least 1");
   if (!(alignment_tol_deg > 0 && alignment_tol_deg <= 90)) bad("alignment tolerance must be in (0, 90] degrees");
+  if (max_gap_px < 1) bad("max gap must be at least 1 px");
 }
 
 bool intersect(const Line& a, const Line& b, cv::Point2d* p) {
@@ -140,7 +143,8 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
   // degrees off a strong edge, crossing it, which collect tens of votes from its pixel
   // staircase) and lines strung through text and wood grain, without merging nearby parallel
   // borders.
-  cv::Mat claimed = cv::Mat::zeros(edges.size(), CV_8U);
+  // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
+  cv::Mat claimed(edges.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   cv::Mat stamp = cv::Mat::zeros(edges.size(), CV_32S);
   std::vector<cv::Point> own;
   std::vector<Line> lines;
@@ -150,8 +154,10 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
     const double rho = raw[r][0], theta = raw[r][1];
     const double c = std::cos(theta), s = std::sin(theta);
     own.clear();
-    int fresh = 0;
-    // Walk the line across the edge image; visit the pixels within 1 px of it.
+    // Fresh evidence counts in runs: pixels more than max_gap_px apart (along the walk) start a
+    // new run, and the line needs one run of more than T_HG. A long line through texture or
+    // wood grain collects scattered votes across the whole ROI; a border's are contiguous.
+    int fresh = 0, run = 0, last = -1000000;
     const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
     const int n = steep ? edges.rows : edges.cols;
     const int stamp_id = static_cast<int>(r) + 1;
@@ -159,6 +165,7 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
       // Point on the line at this row (steep) or column.
       const double x0 = steep ? (rho - i * s) / c : i;
       const double y0 = steep ? i : (rho - i * c) / s;
+      bool hit = false;
       for (int k = -1; k <= 1; ++k) {
         const int x = steep ? static_cast<int>(std::lround(x0)) + k : i;
         const int y = steep ? i : static_cast<int>(std::lround(y0)) + k;
@@ -168,8 +175,24 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
         if (!aligned(dx.at<short>(y, x), dy.at<short>(y, x), c, s, cos_tol)) continue;
         stamp.at<int>(y, x) = stamp_id;
         own.emplace_back(x, y);
-        if (!claimed.at<uchar>(y, x)) ++fresh;
+        // Claimed by a stronger line that explains this pixel's gradient at least as well: not
+        // evidence for this one (an accumulator side lobe). A border crossing a strong line
+        // keeps the shared pixels whose gradient is its own.
+        // "At least as well" with a margin of merge_angle_deg against gradient noise.
+        const float owner = claimed.at<float>(y, x);
+        if (std::isfinite(owner)) {
+          const double gx = dx.at<short>(y, x), gy = dy.at<short>(y, x), g = std::hypot(gx, gy);
+          const double a_owner = std::acos(std::min(1.0, std::abs(gx * std::cos(owner) + gy * std::sin(owner)) / g));
+          const double a_this = std::acos(std::min(1.0, std::abs(gx * c + gy * s) / g));
+          if (a_this + max_dt >= a_owner) continue;
+        }
+        hit = true;
       }
+      // One vote per row or column, so that a blob of edge pixels does not count thrice.
+      if (!hit) continue;
+      if (i - last > o.max_gap_px) run = 0;
+      last = i;
+      fresh = std::max(fresh, ++run);
     }
     if (fresh <= need) continue;  // like the accumulator test: more than T_HG
     Line l;
@@ -184,7 +207,8 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
       if (dt <= max_dt && dr <= o.merge_distance_px) duplicate = true;
     }
     if (duplicate) continue;
-    for (const auto& p : own) claimed.at<uchar>(p) = 1;
+    for (const auto& p : own)
+      if (!std::isfinite(claimed.at<float>(p))) claimed.at<float>(p) = static_cast<float>(theta);
     lines.push_back(l);
     if (static_cast<int>(lines.size()) >= o.max_lines) break;
   }
@@ -204,6 +228,7 @@ Segmentation segment(const cv::Mat& image, const ImageRoi& roi, const BoundaryOp
   gradients(s.smoothed, &s.dx, &s.dy);
   s.edges = cannyEdges(s.dx, s.dy, roi, o.canny_high, o.low_ratio);
   s.lines = houghLines(s.edges, s.dx, s.dy, roi.rect.tl(), o, &s.raw_line_count);
+  if (o.refine_lines) refineLines(s, o.alignment_tol_deg, {}, &s.lines);
   return s;
 }
 

@@ -23,6 +23,10 @@ struct BoundaryOptions {
   // An edge pixel is evidence for a line only if its gradient is within this angle of the
   // line's normal (texture and text crossing a line do not count; cf. LSD's aligned points).
   double alignment_tol_deg = 22.5;
+  // A line's evidence must be contiguous: gaps longer than this (rows or columns along the line)
+  // split it, and one piece must have more than T_HG pixels.
+  int max_gap_px = 8;
+  bool refine_lines = true;     // sub-pixel line fit (line_refinement.h); off = raw Hough lines
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };
@@ -48,7 +52,7 @@ struct Segmentation {
   // the largest gradient (as cv::Canny does for colour images). What Canny thresholds.
   cv::Mat dx, dy;
   cv::Mat edges;      // CV_8U 0/255, roi.rect-sized, masked by roi.mask
-  std::vector<Line> lines;  // strongest first, after merging, full-image coordinates
+  std::vector<Line> lines;  // strongest first, after merging, sub-pixel, full-image coordinates
   int raw_line_count = 0;   // Hough maxima above T_HG before merging
 };
 

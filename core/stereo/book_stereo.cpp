@@ -48,14 +48,45 @@ double epipolarDistance(const cv::Matx33d& F, const cv::Point2d& xl, const cv::P
   return 0.5 * (dr + dl);
 }
 
-double bestShift(const cv::Matx33d& F, const Quad& left, const Quad& right, int* shift) {
+namespace {
+
+EpipolarQuad makeEpipolar(const cv::Matx33d& G, const Quad& q) {
+  EpipolarQuad e;
+  e.corners = q;
+  for (int i = 0; i < 4; ++i) {
+    cv::Vec3d l = G * cv::Vec3d(q[i].x, q[i].y, 1.0);
+    const double n = std::hypot(l[0], l[1]);
+    e.lines[i] = n > 1e-12 ? l / n : cv::Vec3d(0, 0, 1e12);
+  }
+  return e;
+}
+
+}  // namespace
+
+EpipolarQuad EpipolarQuad::left(const cv::Matx33d& F, const Quad& q) { return makeEpipolar(F, q); }
+EpipolarQuad EpipolarQuad::right(const cv::Matx33d& F, const Quad& q) {
+  return makeEpipolar(F.t(), q);
+}
+
+double bestShift(const EpipolarQuad& L, const EpipolarQuad& R, int* shift) {
+  double d[4][4];  // d[i][j]: left corner i against right corner j
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      const cv::Vec3d& lr = L.lines[i];  // in the right image
+      const cv::Vec3d& ll = R.lines[j];  // in the left image
+      d[i][j] = 0.5 * (std::abs(lr[0] * R.corners[j].x + lr[1] * R.corners[j].y + lr[2]) +
+                       std::abs(ll[0] * L.corners[i].x + ll[1] * L.corners[i].y + ll[2]));
+    }
   double best = 1e300;
   for (int s = 0; s < 4; ++s) {
-    double sum = 0;
-    for (int i = 0; i < 4; ++i) sum += epipolarDistance(F, left[i], right[(i + s) % 4]);
+    const double sum = d[0][s] + d[1][(1 + s) % 4] + d[2][(2 + s) % 4] + d[3][(3 + s) % 4];
     if (sum < best) best = sum, *shift = s;
   }
   return best / 4.0;
+}
+
+double bestShift(const cv::Matx33d& F, const Quad& left, const Quad& right, int* shift) {
+  return bestShift(EpipolarQuad::left(F, left), EpipolarQuad::right(F, right), shift);
 }
 
 double quadNcc(const cv::Mat& a_img, const Quad& a, const cv::Mat& b_img, const Quad& b, int n) {

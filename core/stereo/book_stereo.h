@@ -60,6 +60,15 @@ std::optional<StereoBook> reconstructBook(const camera::StereoCalibration& calib
 // distance; returns the mean distance for that shift.
 double bestShift(const cv::Matx33d& F, const Quad& left, const Quad& right, int* shift);
 
+// The same for many pairs: each quad's four epipolar lines in the other view are computed once.
+struct EpipolarQuad {
+  Quad corners;                   // ideal pixels
+  std::array<cv::Vec3d, 4> lines; // epipolar lines in the other image, (a, b) of unit length
+  static EpipolarQuad left(const cv::Matx33d& F, const Quad& q);   // lines F x
+  static EpipolarQuad right(const cv::Matx33d& F, const Quad& q);  // lines F^T x'
+};
+double bestShift(const EpipolarQuad& left, const EpipolarQuad& right, int* shift);
+
 // Normalised cross-correlation of two quads, sampled on an n x n grid through the homography
 // between them, over the quad and a 4 % margin around it.
 double quadNcc(const cv::Mat& grey_a, const Quad& a, const cv::Mat& grey_b, const Quad& b,

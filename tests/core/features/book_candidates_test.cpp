@@ -3,7 +3,6 @@
 #include "../../support/synthetic.h"
 #include "common/error.h"
 #include "features/book_candidates.h"
-#include "features/corner_refinement.h"
 
 namespace rovis::features {
 namespace {
@@ -105,19 +104,23 @@ TEST(BookCandidates, BadOptions) {
   EXPECT_THROW(o.check(), Error);
 }
 
-TEST(CornerRefinement, SubPixelCornersOnAntiAliasedEdges) {
+// Corners are intersections of sub-pixel lines (segmentation/line_refinement.h): a small
+// fraction of a pixel from the exact corners of anti-aliased renders, against up to 2 px for
+// raw Hough lines.
+TEST(BookCandidates, SubPixelCornersOnAntiAliasedEdges) {
   for (double angle : {0.0, 7.3, 25.0, 41.0, 63.0}) {
     const Quad q = test::rotatedRect({320.37, 241.81}, 231.4, 163.9, angle);
     const cv::Mat img = test::renderQuads({640, 480}, 55, {{q, 185}});
-    cv::Mat smooth;
-    cv::GaussianBlur(img, smooth, cv::Size(), 1.2);
-    // Start from corners off by up to 1.5 px, as Hough quantisation leaves them.
-    Quad rough = q;
-    const cv::Point2d jitter[4] = {{1.2, -0.8}, {-1.1, 1.0}, {0.9, 1.4}, {-1.3, -0.6}};
-    for (int k = 0; k < 4; ++k) rough[k] += jitter[k];
-    const Quad r = refineCorners(smooth, {0, 0}, rough, {});
-    EXPECT_LT(maxCornerDistance(r, q), 0.15) << "angle " << angle;
-    EXPECT_GT(maxCornerDistance(rough, q), 1.0);
+    segmentation::BoundaryOptions bo;
+    const auto refined = findCandidates(segmentation::segment(img, whole(img), bo), {});
+    bo.refine_lines = false;
+    const auto raw = findCandidates(segmentation::segment(img, whole(img), bo), {});
+    ASSERT_EQ(refined.size(), 1u) << angle;
+    ASSERT_EQ(raw.size(), 1u) << angle;
+    EXPECT_LT(maxCornerDistance(refined[0].corners, q), 0.15) << "angle " << angle;
+    if (angle != 0.0) {
+      EXPECT_GT(maxCornerDistance(raw[0].corners, q), 0.3) << "angle " << angle;
+    }
   }
 }
 

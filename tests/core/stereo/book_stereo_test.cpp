@@ -117,7 +117,8 @@ TEST(BookStereo, ChainOnRenderedPair) {
   const auto res = pipeline::recognizeStereo(L, R, c, cv::Rect(150, 100, 724, 600), opt);
   ASSERT_EQ(res.books.size(), 1u);
   const auto& b = res.books[0];
-  EXPECT_LT(cv::norm(b.frame.origin - cv::Vec3d(0.72, 0.03, 0.025)), 0.002);
+  EXPECT_LT(maxCornerDistance(b.corners_left, project(c.P_L, X)), 0.25);
+  EXPECT_LT(cv::norm(b.frame.origin - cv::Vec3d(0.72, 0.03, 0.025)), 0.001);
   EXPECT_LT(angleDifferenceDeg(b.frame.psi_deg, objectFrame(X).psi_deg, 90.0), 0.3);
   EXPECT_FALSE(b.height_above_desk_m.has_value());  // no marker: desk plane unknown
 }
