@@ -200,13 +200,22 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
       for (int k = 0; k < 4 && ok; ++k) ok = cv::norm(q[(k + 1) % 4] - q[k]) >= o.min_side_px;
       if (!ok || !isConvex(q)) continue;
       Candidate c;
-      int fg = 0, bg = 0;
+      double fg = 0, bg = 0;
       for (int k = 0; k < 4 && ok; ++k) {
         const SideCount sc = support.count(side_line[k], q[k], q[(k + 1) % 4]);
         c.side_support[k] = static_cast<double>(sc.backed) / sc.samples;
         ok = c.side_support[k] >= o.min_side_support;
-        fg += sc.foreground;
-        bg += sc.background;
+        // A perfect digital edge (a 4-connected staircase, as Canny leaves it) fills
+        // (1 + tan a) cos a / 2 of a 2 px wide band at angle a from the pixel axes: half of it
+        // when axis-aligned, 0.71 at 45 degrees. Counts are normalised to the axis-aligned case
+        // so that R_px does not depend on how a book is turned.
+        const double th = lines[side_line[k]].theta;
+        double a = std::fmod(th, CV_PI / 2);
+        if (a > CV_PI / 4) a = CV_PI / 2 - a;
+        const double w = 0.5 / ((1 + std::tan(a)) * std::cos(a) / 2);
+        const double f = sc.foreground * w;
+        fg += f;
+        bg += std::max(0.0, sc.foreground + sc.background - f);
       }
       if (!ok || c.meanSupport() < o.min_mean_support) continue;
       // Corner k joins side k-1 (ending at q[k]) and side k (starting at q[k]).
@@ -242,8 +251,8 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
       }
       const std::array<double, 4> sup = c.side_support;
       for (int k = 0; k < 4; ++k) c.side_support[k] = sup[(k + shift) % 4];
-      c.foreground_px = fg;
-      c.background_px = bg;
+      c.foreground_px = static_cast<int>(std::lround(fg));
+      c.background_px = static_cast<int>(std::lround(bg));
       c.area_px = area(c.corners);
       out.push_back(c);
       if (static_cast<int>(out.size()) >= o.max_candidates) {

@@ -40,7 +40,8 @@ struct Candidate {
   int backed_corners = 0;
   // The paper's N_f and N_b: edge and non-edge pixels covered by the candidate's Hough lines
   // between its corners, a line covering the pixels within 1 px of it (2 px wide). A clean,
-  // straight border gives N_f / N_b near 1, a line through texture more.
+  // straight border gives N_f / N_b near 1, a line through texture more. Counts are normalised
+  // for the side's angle (see findCandidates), as the paper's books were axis-aligned.
   int foreground_px = 0;
   int background_px = 0;
   double area_px = 0;

@@ -97,7 +97,23 @@ void gradients(const cv::Mat& smoothed, cv::Mat* dx, cv::Mat* dy) {
   cv::Sobel(smoothed, *dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
   const int cn = smoothed.channels();
   if (cn == 1) return;
-  // Per pixel the channel with the largest squared magnitude (first one on ties).
+  // Per pixel the channel with the largest gradient energy in its 3x3 neighbourhood (first one
+  // on ties). Choosing by the pixel's own magnitude, as cv::Canny does for colour, can switch
+  // channels between neighbours across an edge and break non-maximum suppression into double
+  // edges; the neighbourhood keeps one channel across the edge profile.
+  std::vector<cv::Mat> energy(cn);
+  {
+    std::vector<cv::Mat> gx, gy;
+    cv::split(*dx, gx);
+    cv::split(*dy, gy);
+    for (int c = 0; c < cn; ++c) {
+      cv::Mat fx, fy;
+      gx[c].convertTo(fx, CV_32F);
+      gy[c].convertTo(fy, CV_32F);
+      energy[c] = fx.mul(fx) + fy.mul(fy);
+      cv::boxFilter(energy[c], energy[c], -1, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+    }
+  }
   cv::Mat ox(smoothed.size(), CV_16S), oy(smoothed.size(), CV_16S);
   for (int y = 0; y < smoothed.rows; ++y) {
     const short* px = dx->ptr<short>(y);
@@ -105,11 +121,11 @@ void gradients(const cv::Mat& smoothed, cv::Mat* dx, cv::Mat* dy) {
     short* qx = ox.ptr<short>(y);
     short* qy = oy.ptr<short>(y);
     for (int x = 0; x < smoothed.cols; ++x) {
-      int best = 0, best_m = -1;
+      int best = 0;
+      float best_e = -1;
       for (int c = 0; c < cn; ++c) {
-        const int gx = px[x * cn + c], gy = py[x * cn + c];
-        const int m = gx * gx + gy * gy;
-        if (m > best_m) best_m = m, best = c;
+        const float e = energy[c].at<float>(y, x);
+        if (e > best_e) best_e = e, best = c;
       }
       qx[x] = px[x * cn + best];
       qy[x] = py[x * cn + best];

@@ -49,7 +49,7 @@ struct Segmentation {
   ImageRoi roi;
   cv::Mat smoothed;   // CV_8UC1 or CV_8UC3 as the input, roi.rect-sized, blurred
   // CV_16S 3x3 Sobel derivatives of `smoothed`; for colour, per pixel those of the channel with
-  // the largest gradient (as cv::Canny does for colour images). What Canny thresholds.
+  // the most gradient energy around the pixel (see gradients()). What Canny thresholds.
   cv::Mat dx, dy;
   cv::Mat edges;      // CV_8U 0/255, roi.rect-sized, masked by roi.mask
   std::vector<Line> lines;  // strongest first, after merging, sub-pixel, full-image coordinates
