@@ -107,8 +107,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   const size_t n = m.size();
   std::vector<bool> dropped(n, false);
   // An outline that the box of another outline's top face explains as "top + side face(s)" is
-  // replaced by that top face, unless its own side faces are clearly better seen (see
-  // side_faces.h).
+  // replaced by that top face when that box's side faces are clearly better seen than those
+  // the outline's own box predicts (see side_faces.h).
   if (desk)
     for (size_t a = 0; a < n; ++a) {
       const auto outlines = sideFaceOutlines(m[a].book.corners_world, m[a].leftCorners(lv), calib, *desk);
@@ -116,7 +116,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         if (a == b || dropped[b]) continue;
         for (const Quad& q : outlines)
           if (maxCornerDistance(PL[m[b].left].corners, q) < o.side_face_match_px &&
-              m[a].side_evidence + 0.1 >= m[b].side_evidence)
+              m[a].side_evidence >= m[b].side_evidence + o.side_face_margin)
             dropped[b] = true;
       }
     }

@@ -37,6 +37,10 @@ struct ChainOptions {
   // An outline within this of the "top + side face" outline that another book's box predicts
   // is that book's side face, not a book (pipeline/side_faces.h).
   double side_face_match_px = 4.0;
+  // ... and only when the smaller outline's box explains the side faces clearly better than the
+  // larger outline's own box (by this much of sideFaceEvidence): a cover frame inset by about a
+  // side face's height would otherwise replace its cover.
+  double side_face_margin = 0.2;
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };
