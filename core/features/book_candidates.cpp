@@ -61,7 +61,7 @@ LineSupport::LineSupport(const segmentation::Segmentation& s, double tolerance_p
     for (int k = 0; k < n; ++k) {
       const int major = p.first + k;
       const double minor = p.steep ? (l.rho - major * sn) / c : (l.rho - major * c) / sn;
-      const int mi = static_cast<int>(std::lround(minor));
+      const int mi = cvRound(minor);
       int on = 0, f = 0, b = 0;
       auto at = [&](const cv::Mat& m, int mn) -> int {
         const int x = (p.steep ? mn : major) - rect.x, y = (p.steep ? major : mn) - rect.y;

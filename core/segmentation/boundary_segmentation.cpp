@@ -178,13 +178,14 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
     const int n = steep ? edges.rows : edges.cols;
     const int stamp_id = static_cast<int>(r) + 1;
     for (int i = 0; i < n; ++i) {
+      if (std::max(fresh, run + (n - i)) <= need) break;  // cannot reach T_HG any more
       // Point on the line at this row (steep) or column.
       const double x0 = steep ? (rho - i * s) / c : i;
       const double y0 = steep ? i : (rho - i * c) / s;
       bool hit = false;
       for (int k = -1; k <= 1; ++k) {
-        const int x = steep ? static_cast<int>(std::lround(x0)) + k : i;
-        const int y = steep ? i : static_cast<int>(std::lround(y0)) + k;
+        const int x = steep ? cvRound(x0) + k : i;
+        const int y = steep ? i : cvRound(y0) + k;
         if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
         if (!edges.at<uchar>(y, x) || stamp.at<int>(y, x) == stamp_id) continue;
         if (std::abs(x * c + y * s - rho) > 1.0) continue;

@@ -31,6 +31,32 @@ Line fromPointDirection(const cv::Point2d& p, const cv::Point2d& d, int votes) {
   return l;
 }
 
+// Total least squares line through points, reweighted three times with Huber weights (residuals
+// beyond 1 px count linearly): texture pixels near a border do not pull it.
+bool fitHuberLine(const std::vector<cv::Point2f>& pts, cv::Point2d* point, cv::Point2d* dir) {
+  std::vector<double> w(pts.size(), 1.0);
+  for (int it = 0; it < 4; ++it) {
+    double sw = 0, mx = 0, my = 0;
+    for (size_t i = 0; i < pts.size(); ++i) sw += w[i], mx += w[i] * pts[i].x, my += w[i] * pts[i].y;
+    if (sw <= 0) return false;
+    mx /= sw, my /= sw;
+    double sxx = 0, syy = 0, sxy = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const double dx = pts[i].x - mx, dy = pts[i].y - my;
+      sxx += w[i] * dx * dx, syy += w[i] * dy * dy, sxy += w[i] * dx * dy;
+    }
+    const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);  // major axis
+    *point = {mx, my};
+    *dir = {std::cos(angle), std::sin(angle)};
+    const cv::Point2d n(-dir->y, dir->x);
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const double r = std::abs((pts[i].x - mx) * n.x + (pts[i].y - my) * n.y);
+      w[i] = r <= 1.0 ? 1.0 : 1.0 / r;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 void LineRefineOptions::check() const {
@@ -57,7 +83,7 @@ void refineLines(const Segmentation& s, double alignment_tol_deg, const LineRefi
     for (int k = 0; k < n; ++k) {
       const int major = first + k;
       const double minor = steep ? (l.rho - major * sn) / c : (l.rho - major * c) / sn;
-      const int mi = static_cast<int>(std::lround(minor));
+      const int mi = cvRound(minor);
       for (int d = -reach; d <= reach; ++d) {
         const int X = steep ? mi + d : major, Y = steep ? major : mi + d;
         const int x = X - rect.x, y = Y - rect.y;
@@ -75,9 +101,9 @@ void refineLines(const Segmentation& s, double alignment_tol_deg, const LineRefi
       }
     }
     if (static_cast<int>(pts.size()) < o.min_points) continue;
-    cv::Vec4f f;
-    cv::fitLine(pts, f, cv::DIST_HUBER, 0, 1e-4, 1e-5);
-    const Line r = fromPointDirection({f[2], f[3]}, {f[0], f[1]}, l.votes);
+    cv::Point2d fp, fd;
+    if (!fitHuberLine(pts, &fp, &fd)) continue;
+    const Line r = fromPointDirection(fp, fd, l.votes);
     // Accept only a small correction: over the extent of its own edge pixels the refined line
     // stays within max_shift_px of the Hough line (the accumulator is off by up to half a cell
     // in rho and theta, which is a few pixels at the ends of a long line).
