@@ -90,7 +90,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
           book->right_shift = best.book.right_shift;
           best.book = *book;
           best.image_right = dr;
-          best.lifted_left = dl;
+          best.outline_left = dl;
         }
       }
       best.side_evidence = sideFaceEvidence(best.book.corners_world, lv, calib, *desk);
@@ -149,6 +149,93 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
       }
     }
     if (keep) kept.push_back(i);
+  }
+  return kept;
+}
+
+namespace {
+
+// Side i of a (from a[i] to a[i+1]) and side j of b lie on one line.
+bool collinear(const Quad& a, int i, const Quad& b, int j, double tol_px) {
+  const cv::Point2d p = a[i], q = a[(i + 1) % 4];
+  const cv::Point2d d = (q - p) / std::max(1e-9, cv::norm(q - p)), n(-d.y, d.x);
+  const cv::Point2d r = b[j], t = b[(j + 1) % 4];
+  if (std::abs((r - p).dot(n)) > tol_px || std::abs((t - p).dot(n)) > tol_px) return false;
+  const cv::Point2d e = (t - r) / std::max(1e-9, cv::norm(t - r));
+  return std::abs(d.x * e.y - d.y * e.x) < std::sin(3.0 * CV_PI / 180.0);
+}
+
+}  // namespace
+
+std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const ViewResult& lv,
+                                         const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                         const camera::StereoCalibration& calib,
+                                         const ChainOptions& o) {
+  const cv::Matx33d F = calib.fundamental();
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (size_t a = 0; a < kept.size() && !merged; ++a)
+      for (size_t b = a + 1; b < kept.size() && !merged; ++b) {
+        const StereoMatch& A = kept[a];
+        const StereoMatch& B = kept[b];
+        const cv::Matx33d& R = A.book.frame.R;
+        const cv::Vec3d nA(R(0, 2), R(1, 2), R(2, 2));
+        if (std::abs(nA.dot(B.book.frame.origin - A.book.frame.origin)) > o.same_plane_m) continue;
+        const Quad& qa = A.leftCorners(lv);
+        const Quad& qb = B.leftCorners(lv);
+        for (int i = 0; i < 2 && !merged; ++i)
+          for (int j = 0; j < 4 && !merged; ++j) {
+            // Sides i and i+2 of A on the lines of sides j and j+2 of B (either direction).
+            int jj = -1;
+            if (collinear(qa, i, qb, j, 2.5) && collinear(qa, i + 2, qb, (j + 2) % 4, 2.5)) jj = j;
+            if (jj < 0) continue;
+            // Extremes along the shared direction, corner by corner (left and right views alike).
+            const cv::Point2d d = qa[(i + 1) % 4] - qa[i];
+            // Line 1 holds A[i], A[i+1], B[j], B[j+1]; line 2 A[i+2], A[i+3], B[j+2], B[j+3].
+            auto extreme = [&](const std::array<std::pair<int, int>, 4>& cand, bool lowest) {
+              std::pair<int, int> best = cand[0];
+              double bv = 0;
+              for (size_t k = 0; k < cand.size(); ++k) {
+                const Quad& q = cand[k].first == 0 ? qa : qb;
+                const double v = q[cand[k].second].dot(d);
+                if (k == 0 || (lowest ? v < bv : v > bv)) bv = v, best = cand[k];
+              }
+              return best;
+            };
+            const std::array<std::pair<int, int>, 4> l1 = {{{0, i}, {0, (i + 1) % 4}, {1, jj}, {1, (jj + 1) % 4}}};
+            const std::array<std::pair<int, int>, 4> l2 = {{{0, (i + 2) % 4}, {0, (i + 3) % 4}, {1, (jj + 2) % 4}, {1, (jj + 3) % 4}}};
+            const std::array<std::pair<int, int>, 4> pick = {extreme(l1, true), extreme(l1, false), extreme(l2, false), extreme(l2, true)};
+            // The parts must touch: the union is barely longer than the two together.
+            const double len_a = std::abs((qa[(i + 1) % 4] - qa[i]).dot(d)) / cv::norm(d);
+            const double len_b = std::abs((qb[(jj + 1) % 4] - qb[jj]).dot(d)) / cv::norm(d);
+            const auto corner = [&](std::pair<int, int> c, bool right) {
+              const StereoMatch& s = c.first == 0 ? A : B;
+              return right ? s.image_right[c.second] : (c.first == 0 ? qa : qb)[c.second];
+            };
+            const double len_u = std::abs((corner(pick[1], false) - corner(pick[0], false)).dot(d)) / cv::norm(d);
+            if (len_u > len_a + len_b + 10.0) continue;
+            Quad ul, ur;
+            for (int k = 0; k < 4; ++k) ul[k] = corner(pick[k], false), ur[k] = corner(pick[k], true);
+            if (!isConvex(ul)) continue;
+            const int s = signedArea(ul) < 0 ? 1 : 0;
+            if (s) std::reverse(ul.begin(), ul.end()), std::reverse(ur.begin(), ur.end());
+            const int shift = topLeftShift(ul);
+            Quad ol, orr;
+            for (int k = 0; k < 4; ++k) ol[k] = ul[(k + shift) % 4], orr[k] = ur[(k + shift) % 4];
+            const Quad il = toQuad(calib.undistortLeft(toVec(ol)));
+            const Quad ir = toQuad(calib.undistortRight(toVec(orr)));
+            auto book = stereo::reconstructBook(calib, F, il, ir, grey_L, grey_R, ol, orr, o.stereo);
+            if (!book) continue;
+            StereoMatch u = A;
+            u.book = *book;
+            u.image_right = orr;
+            u.outline_left = ol;
+            kept[a] = u;
+            kept.erase(kept.begin() + static_cast<long>(b));
+            merged = true;
+          }
+      }
   }
   return kept;
 }

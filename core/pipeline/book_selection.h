@@ -15,11 +15,11 @@ struct StereoMatch {
   double score = 0;
   std::optional<double> height;  // mean corner height above the desk
   double side_evidence = 1.0;    // sideFaceEvidence() of its top, 1 without a desk plane
-  // Set when liftSideFaces() moved the outline from "top + side face" to the top face: the left
-  // corners to report instead of the left outline's.
-  std::optional<Quad> lifted_left;
+  // Set when the reported corners differ from the left outline's: liftSideFaces() moved it from
+  // "top + side face" to the top face, or mergeCoverParts() joined it with its neighbour.
+  std::optional<Quad> outline_left;
   const Quad& leftCorners(const ViewResult& left) const {
-    return lifted_left ? *lifted_left : left.positives[this->left].corners;
+    return outline_left ? *outline_left : left.positives[this->left].corners;
   }
 };
 
@@ -41,5 +41,13 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& matches, const View
                              const std::optional<stereo::Plane>& desk, const ChainOptions& o);
 
 
+
+// Parts of one cover (cut by a printed band or the spine) come out as separate coplanar
+// rectangles sharing two collinear opposite sides and touching. Joins them into one book while
+// the union passes the stereo checks; returns the merged list of kept matches.
+std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const ViewResult& left,
+                                         const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                         const camera::StereoCalibration& calib,
+                                         const ChainOptions& o);
 
 }  // namespace rovis::pipeline
