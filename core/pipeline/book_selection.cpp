@@ -147,6 +147,20 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         keep = false;
         break;
       }
+      // Different planes: a book lying on a book. Then the upper one's side faces end on the
+      // lower one's top, where its box model puts them; outlines strung between the edges of a
+      // stack at some other height do not show that.
+      if (desk) {
+        const bool i_upper = desk->signedDistance(m[i].book.frame.origin) > desk->signedDistance(m[k].book.frame.origin);
+        const StereoMatch& up = i_upper ? m[i] : m[k];
+        const StereoMatch& low = i_upper ? m[k] : m[i];
+        stereo::Plane support = *desk;
+        support.d += desk->signedDistance(low.book.frame.origin);
+        if (sideFaceEvidence(up.book.corners_world, lv, calib, support) < o.min_stack_evidence) {
+          keep = false;
+          break;
+        }
+      }
     }
     if (keep) kept.push_back(i);
   }

@@ -41,6 +41,9 @@ struct ChainOptions {
   // larger outline's own box (by this much of sideFaceEvidence): a cover frame inset by about a
   // side face's height would otherwise replace its cover.
   double side_face_margin = 0.2;
+  // Two overlapping books on different planes are a stack only if the upper one's side faces are
+  // seen ending on the lower one's top over at least this fraction (see book_selection.cpp).
+  double min_stack_evidence = 0.5;
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };
