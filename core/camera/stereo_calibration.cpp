@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "common/file_storage.h"
 
 namespace rovis::camera {
 namespace {
@@ -157,15 +158,7 @@ cv::Point2d StereoCalibration::project(const cv::Matx34d& P, const cv::Vec3d& X)
 }
 
 StereoCalibration loadCalibration(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw Error(ErrorCode::kFileNotFound, "calibration file not found: " + path);
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::READ))
-      throw Error(ErrorCode::kCorruptFile, path + ": not an OpenCV YAML/XML file");
-  } catch (const cv::Exception& e) {
-    throw Error(ErrorCode::kCorruptFile, path + ": cannot be parsed as OpenCV YAML/XML");
-  }
+  cv::FileStorage fs = openForReading(path, "calibration");
   StereoCalibration c;
   c.P_L = toMatx<3, 4>(readMatrix(fs, "P_L", path, true), "P_L", path);
   c.P_R = toMatx<3, 4>(readMatrix(fs, "P_R", path, true), "P_R", path);
@@ -193,14 +186,7 @@ StereoCalibration loadCalibration(const std::string& path) {
 }
 
 void saveCalibration(const StereoCalibration& c, const std::string& path) {
-  cv::FileStorage fs;
-  bool ok = false;
-  try {
-    ok = fs.open(path, cv::FileStorage::WRITE);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw Error(ErrorCode::kFileNotFound, "cannot write calibration file: " + path);
+  cv::FileStorage fs = openForWriting(path, "calibration");
   fs << "image_width" << c.image_size.width << "image_height" << c.image_size.height;
   fs << "P_L" << cv::Mat(c.P_L) << "P_R" << cv::Mat(c.P_R);
   if (c.lens_L) fs << "K_L" << cv::Mat(c.lens_L->K) << "D_L" << c.lens_L->D;

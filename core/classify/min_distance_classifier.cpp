@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "common/file_storage.h"
 
 namespace rovis::classify {
 
@@ -55,14 +56,7 @@ ClassifierOptions train(const std::vector<BookFeatures>& pos, const std::vector<
 }
 
 ClassifierOptions loadClassifier(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw Error(ErrorCode::kFileNotFound, "classifier file not found: " + path);
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::READ)) throw cv::Exception();
-  } catch (const cv::Exception&) {
-    throw Error(ErrorCode::kCorruptFile, path + ": cannot be parsed as OpenCV YAML/XML");
-  }
+  cv::FileStorage fs = openForReading(path, "classifier");
   ClassifierOptions o;
   double* fields[] = {&o.a1, &o.b1, &o.c1, &o.a2, &o.b2, &o.c2};
   const char* names[] = {"a1", "b1", "c1", "a2", "b2", "c2"};
@@ -82,13 +76,7 @@ ClassifierOptions loadClassifier(const std::string& path) {
 }
 
 void saveClassifier(const ClassifierOptions& o, const std::string& path, int n_pos, int n_neg) {
-  cv::FileStorage fs;
-  bool ok = false;
-  try {
-    ok = fs.open(path, cv::FileStorage::WRITE);
-  } catch (const cv::Exception&) {
-  }
-  if (!ok) throw Error(ErrorCode::kFileNotFound, "cannot write classifier file: " + path);
+  cv::FileStorage fs = openForWriting(path, "classifier");
   fs << "a1" << o.a1 << "b1" << o.b1 << "c1" << o.c1 << "a2" << o.a2 << "b2" << o.b2 << "c2"
      << o.c2 << "positive_samples" << n_pos << "negative_samples" << n_neg;
 }

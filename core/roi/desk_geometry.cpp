@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "common/file_storage.h"
 #include "common/quad.h"
 
 namespace rovis::roi {
@@ -26,14 +27,7 @@ void DeskGeometry::check() const {
 }
 
 DeskGeometry loadDeskGeometry(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw Error(ErrorCode::kFileNotFound, "desk geometry file not found: " + path);
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::READ)) throw cv::Exception();
-  } catch (const cv::Exception&) {
-    throw Error(ErrorCode::kCorruptFile, path + ": cannot be parsed as OpenCV YAML/XML");
-  }
+  cv::FileStorage fs = openForReading(path, "desk geometry");
   DeskGeometry g;
   if (!fs["marker_id"].empty()) g.marker_id = static_cast<int>(fs["marker_id"]);
   if (!fs["marker_size_m"].empty()) g.marker_size_m = static_cast<double>(fs["marker_size_m"]);
@@ -56,13 +50,7 @@ DeskGeometry loadDeskGeometry(const std::string& path) {
 }
 
 void saveDeskGeometry(const DeskGeometry& g, const std::string& path) {
-  cv::FileStorage fs;
-  bool ok = false;
-  try {
-    ok = fs.open(path, cv::FileStorage::WRITE);
-  } catch (const cv::Exception&) {
-  }
-  if (!ok) throw Error(ErrorCode::kFileNotFound, "cannot write desk geometry file: " + path);
+  cv::FileStorage fs = openForWriting(path, "desk geometry");
   cv::Mat m(4, 2, CV_64F);
   for (int i = 0; i < 4; ++i) m.at<double>(i, 0) = g.desk_corners_uv[i].x, m.at<double>(i, 1) = g.desk_corners_uv[i].y;
   fs << "marker_id" << g.marker_id << "marker_size_m" << g.marker_size_m

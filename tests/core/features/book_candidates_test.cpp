@@ -25,30 +25,34 @@ TEST(BookCandidates, OneRectangleGivesOneCandidateWithItsCorners) {
   EXPECT_GT(cands[0].minSupport(), 0.9);
 }
 
+// A segmentation made of the given lines only, each drawn into the edge map with gradients
+// across it (as the border of a filled shape has), so that every side is fully supported.
+Segmentation handMade(const std::vector<Line>& lines) {
+  Segmentation s;
+  s.roi = {cv::Rect(0, 0, 400, 400), {}, {}};
+  s.edges = cv::Mat::zeros(400, 400, CV_8U);
+  s.dx = cv::Mat::zeros(400, 400, CV_16S);
+  s.dy = cv::Mat::zeros(400, 400, CV_16S);
+  s.lines = lines;
+  for (const auto& l : lines) {
+    const cv::Point2d f = l.foot(), d = l.direction();
+    cv::line(s.edges, f - d * 1000, f + d * 1000, 255, 1);
+    cv::line(s.dx, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().x)), 1);
+    cv::line(s.dy, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().y)), 1);
+  }
+  return s;
+}
+
+// A line with normal angle theta through the point (x, y).
+Line through(double theta, double x, double y) {
+  return Line{x * std::cos(theta) + y * std::sin(theta), theta, 100};
+}
+
 TEST(BookCandidates, ParallelToleranceIsTwelveDegrees) {
-  // Four lines by hand: two verticals and two horizontals; tilt one horizontal.
-  cv::Mat edges = cv::Mat::zeros(400, 400, CV_8U);
-  auto make = [&](double tilt_deg) {
-    Segmentation s;
-    s.roi = whole(edges);
-    s.edges = cv::Mat::zeros(400, 400, CV_8U);
-    const double t = tilt_deg * CV_PI / 180;
-    s.lines = {Line{100, 0, 100}, Line{300, 0, 100}, Line{100, CV_PI / 2, 100},
-               Line{300 * std::sin(CV_PI / 2 + t) + 200 * std::cos(CV_PI / 2 + t), CV_PI / 2 + t, 100}};
-    // Draw the lines into the edge map so that every side is fully supported.
-    for (const auto& l : s.lines) {
-      const cv::Point2d f = l.foot(), d = l.direction();
-      cv::line(s.edges, f - d * 1000, f + d * 1000, 255, 1);
-    }
-    // Gradients across the drawn lines, as the border of a filled shape would have.
-    s.dx = cv::Mat::zeros(400, 400, CV_16S);
-    s.dy = cv::Mat::zeros(400, 400, CV_16S);
-    for (const auto& l : s.lines) {
-      const cv::Point2d f = l.foot(), d = l.direction();
-      cv::line(s.dx, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().x)), 1);
-      cv::line(s.dy, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().y)), 1);
-    }
-    return s;
+  // Two verticals and two horizontals; tilt one horizontal.
+  auto make = [](double tilt_deg) {
+    const double t = CV_PI / 2 + tilt_deg * CV_PI / 180;
+    return handMade({Line{100, 0, 100}, Line{300, 0, 100}, Line{100, CV_PI / 2, 100}, through(t, 200, 300)});
   };
   FeatureOptions o;
   o.perpendicular_tol_deg = 30;  // isolate the parallel test
@@ -57,26 +61,9 @@ TEST(BookCandidates, ParallelToleranceIsTwelveDegrees) {
 }
 
 TEST(BookCandidates, PerpendicularToleranceIsTwelveDegrees) {
-  auto make = [&](double skew_deg) {
-    Segmentation s;
-    s.roi = whole(cv::Mat(400, 400, CV_8U));
-    s.edges = cv::Mat::zeros(400, 400, CV_8U);
+  auto make = [](double skew_deg) {
     const double t = CV_PI / 2 + skew_deg * CV_PI / 180;
-    s.lines = {Line{100, 0, 100}, Line{300, 0, 100}, Line{100 * std::sin(t) + 200 * std::cos(t), t, 100},
-               Line{300 * std::sin(t) + 200 * std::cos(t), t, 100}};
-    for (const auto& l : s.lines) {
-      const cv::Point2d f = l.foot(), d = l.direction();
-      cv::line(s.edges, f - d * 1000, f + d * 1000, 255, 1);
-    }
-    // Gradients across the drawn lines, as the border of a filled shape would have.
-    s.dx = cv::Mat::zeros(400, 400, CV_16S);
-    s.dy = cv::Mat::zeros(400, 400, CV_16S);
-    for (const auto& l : s.lines) {
-      const cv::Point2d f = l.foot(), d = l.direction();
-      cv::line(s.dx, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().x)), 1);
-      cv::line(s.dy, f - d * 1000, f + d * 1000, cv::Scalar(std::lround(100 * l.normal().y)), 1);
-    }
-    return s;
+    return handMade({Line{100, 0, 100}, Line{300, 0, 100}, through(t, 200, 100), through(t, 200, 300)});
   };
   EXPECT_EQ(findCandidates(make(11.0), {}).size(), 1u);
   EXPECT_EQ(findCandidates(make(13.0), {}).size(), 0u);
