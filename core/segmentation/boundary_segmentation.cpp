@@ -161,7 +161,6 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
   // borders.
   // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
   cv::Mat claimed(edges.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
-  cv::Mat stamp = cv::Mat::zeros(edges.size(), CV_32S);
   std::vector<cv::Point> own;
   std::vector<Line> lines;
   const double max_dt = o.merge_angle_deg * CV_PI / 180.0;
@@ -175,30 +174,40 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
     // wood grain collects scattered votes across the whole ROI; a border's are contiguous.
     int fresh = 0, run = 0, last = -1000000;
     const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
-    const int n = steep ? edges.rows : edges.cols;
-    const int stamp_id = static_cast<int>(r) + 1;
-    for (int i = 0; i < n; ++i) {
-      if (std::max(fresh, run + (n - i)) <= need) break;  // cannot reach T_HG any more
-      // Point on the line at this row (steep) or column.
-      const double x0 = steep ? (rho - i * s) / c : i;
-      const double y0 = steep ? i : (rho - i * c) / s;
+    const int n = steep ? edges.rows : edges.cols, m = steep ? edges.cols : edges.rows;
+    // Minor coordinate along the walk: minor(i) = m0 + i * dm. Each step visits its own row (or
+    // column), so no pixel is seen twice by one line.
+    const double m0 = steep ? rho / c : rho / s, dm = steep ? -s / c : -c / s;
+    // Steps where the line is within the image (minor in [-1.5, m + 0.5)).
+    int i_lo = 0, i_hi = n;
+    if (std::abs(dm) > 1e-12) {
+      double a = (-1.5 - m0) / dm, b = (m + 0.5 - m0) / dm;
+      if (a > b) std::swap(a, b);
+      i_lo = static_cast<int>(std::clamp(std::floor(a), 0.0, static_cast<double>(n)));
+      i_hi = static_cast<int>(std::clamp(std::ceil(b) + 1, 0.0, static_cast<double>(n)));
+    } else if (m0 < -1.5 || m0 >= m + 0.5) {
+      i_hi = 0;
+    }
+    for (int i = i_lo; i < i_hi; ++i) {
+      if (std::max(fresh, run + (i_hi - i)) <= need) break;  // cannot reach T_HG any more
+      const int mc = cvRound(m0 + i * dm);
       bool hit = false;
       for (int k = -1; k <= 1; ++k) {
-        const int x = steep ? cvRound(x0) + k : i;
-        const int y = steep ? i : cvRound(y0) + k;
+        const int x = steep ? mc + k : i;
+        const int y = steep ? i : mc + k;
         if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
-        if (!edges.at<uchar>(y, x) || stamp.at<int>(y, x) == stamp_id) continue;
+        if (!edges.ptr<uchar>(y)[x]) continue;
         if (std::abs(x * c + y * s - rho) > 1.0) continue;
-        if (!aligned(dx.at<short>(y, x), dy.at<short>(y, x), c, s, cos_tol)) continue;
-        stamp.at<int>(y, x) = stamp_id;
+        const short gxs = dx.ptr<short>(y)[x], gys = dy.ptr<short>(y)[x];
+        if (!aligned(gxs, gys, c, s, cos_tol)) continue;
         own.emplace_back(x, y);
         // Claimed by a stronger line that explains this pixel's gradient at least as well: not
         // evidence for this one (an accumulator side lobe). A border crossing a strong line
         // keeps the shared pixels whose gradient is its own.
         // "At least as well" with a margin of merge_angle_deg against gradient noise.
-        const float owner = claimed.at<float>(y, x);
+        const float owner = claimed.ptr<float>(y)[x];
         if (std::isfinite(owner)) {
-          const double gx = dx.at<short>(y, x), gy = dy.at<short>(y, x), g = std::hypot(gx, gy);
+          const double gx = gxs, gy = gys, g = std::hypot(gx, gy);
           const double a_owner = std::acos(std::min(1.0, std::abs(gx * std::cos(owner) + gy * std::sin(owner)) / g));
           const double a_this = std::acos(std::min(1.0, std::abs(gx * c + gy * s) / g));
           if (a_this + max_dt >= a_owner) continue;
