@@ -74,6 +74,10 @@ double overlapFraction(const Quad& inner, const Quad& outer) {
   return std::clamp(static_cast<double>(inter) / ai, 0.0, 1.0);
 }
 
+double smallerOverlap(const Quad& a, const Quad& b) {
+  return area(a) < area(b) ? overlapFraction(a, b) : overlapFraction(b, a);
+}
+
 double maxCornerDistance(const Quad& a, const Quad& b, int* best_shift) {
   double best = 1e300;
   int bs = 0;

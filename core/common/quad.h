@@ -30,6 +30,9 @@ cv::Point2d diagonalIntersection(const Quad& q);
 // Fraction of `inner`'s area that lies inside `outer` (both convex), in [0, 1].
 double overlapFraction(const Quad& inner, const Quad& outer);
 
+// Fraction of the smaller of the two quads that the larger one covers.
+double smallerOverlap(const Quad& a, const Quad& b);
+
 // Largest corner distance after the best cyclic alignment of b to a.
 double maxCornerDistance(const Quad& a, const Quad& b, int* best_shift = nullptr);
 

@@ -1,21 +1,17 @@
 #include "pipeline/book_selection.h"
 
-#include "pipeline/side_faces.h"
-
 #include <algorithm>
 #include <numeric>
 
 #include <opencv2/imgproc.hpp>
+
+#include "pipeline/side_faces.h"
 
 namespace rovis::pipeline {
 namespace {
 
 std::vector<cv::Point2d> toVec(const Quad& q) { return {q.begin(), q.end()}; }
 Quad toQuad(const std::vector<cv::Point2d>& v) { return {v[0], v[1], v[2], v[3]}; }
-
-double smallerOverlap(const Quad& a, const Quad& b) {
-  return area(a) < area(b) ? overlapFraction(a, b) : overlapFraction(b, a);
-}
 
 }  // namespace
 
@@ -83,9 +79,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       // Only outermost outlines can be "top + side face": one inside another positive is part of
       // a cover (its sides on printed lines), and lifting it would invent a book.
       if (auto lifted = inside[i] ? std::nullopt : liftSideFaces(best.book.corners_world, best.book.left, best.book.right, lv, calib, *desk)) {
-        auto deliver = [](const std::vector<cv::Point2d>& v) { return Quad{v[0], v[1], v[2], v[3]}; };
-        const Quad dl = deliver(calib.distortLeft(toVec(lifted->ideal_left)));
-        const Quad dr = deliver(calib.distortRight(toVec(lifted->ideal_right)));
+        const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
+        const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));
         if (auto book = stereo::reconstructBook(calib, F, lifted->ideal_left, lifted->ideal_right, grey_L, grey_R, dl, dr, o.stereo)) {
           book->right_shift = best.book.right_shift;
           best.book = *book;

@@ -35,15 +35,6 @@ ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_ro
   return roi::deskRoi(**marker, o.desk, grey.size(), o.roi_margin_px);
 }
 
-namespace {
-
-double smallerOverlap(const Quad& a, const Quad& b) {
-  // Fraction of the smaller quad covered by the larger one.
-  return area(a) < area(b) ? overlapFraction(a, b) : overlapFraction(b, a);
-}
-
-}  // namespace
-
 ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
                          const ChainOptions& o) {
   o.check();
@@ -83,7 +74,6 @@ ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& ex
 }
 
 namespace {
-
 
 std::optional<stereo::Plane> deskPlane(const ViewResult& l, const ViewResult& r,
                                        const camera::StereoCalibration& calib) {
