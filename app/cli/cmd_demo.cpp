@@ -2,6 +2,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <string>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -20,7 +22,8 @@ std::string helpText() {
          "  --seed N       first scene seed (default 1)\n"
          "  --scenes K     number of scenes, [1, 10000] (default 3)\n"
          "  --lux L        illuminance (default 500)\n"
-         "  --daylight F   share of daylight, [0, 1] (default 0)\n" +
+         "  --daylight F   share of daylight, [0, 1] (default 0)\n"
+         "  --diagnose     say for every book that was not found at which stage it was lost\n" +
          chainUsage();
 }
 }  // namespace
@@ -32,7 +35,8 @@ int runDemo(const std::vector<std::string>& argv) {
   }
   std::set<std::string> keys = chainKeys();
   keys.insert({"seed", "scenes", "lux", "daylight"});
-  const Args a(argv, keys);
+  const Args a(argv, keys, {"diagnose"});
+  std::map<std::string, int> losses;
   const pipeline::ChainOptions o = chainOptions(a);
   const int first = a.integer("seed", 1, 0, 2000000000);
   const int n = a.integer("scenes", 3, 1, 10000);
@@ -65,6 +69,12 @@ int runDemo(const std::vector<std::string>& argv) {
       sum_psi += e.psi_error_deg;
       ++matched;
     }
+    if (a.has("diagnose"))
+      for (const auto& d : eval::diagnoseScene(r.truth, res)) {
+        ++losses[eval::lossName(d.loss)];
+        if (d.loss != eval::Loss::kFound)
+          std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
+      }
     required += sc.required;
     found += sc.found;
     detections += sc.detections;
@@ -76,6 +86,10 @@ int runDemo(const std::vector<std::string>& argv) {
               n, light.lux, found, required, required ? 100.0 * found / required : 100.0, falses,
               detections, matched ? 1000 * sum_pos / matched : 0.0, matched ? sum_psi / matched : 0.0,
               sum_ms / n);
+  if (a.has("diagnose")) {
+    std::printf("where the books that had to be found went:\n");
+    for (const auto& [name, count] : losses) std::printf("  %-30s %d\n", name.c_str(), count);
+  }
   return 0;
 }
 

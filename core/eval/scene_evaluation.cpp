@@ -46,4 +46,48 @@ SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::
   return s;
 }
 
+const char* lossName(Loss l) {
+  switch (l) {
+    case Loss::kFound: return "found";
+    case Loss::kNoCandidate: return "no candidate outline";
+    case Loss::kNotClassified: return "rejected by the classifier";
+    case Loss::kNoRightOutline: return "no outline in the right view";
+    case Loss::kNotSelected: return "another outline chosen";
+  }
+  return "?";
+}
+
+std::vector<BookDiagnosis> diagnoseScene(const sim::SceneTruth& truth,
+                                         const pipeline::StereoResult& res, const MatchOptions& o,
+                                         double candidate_px) {
+  std::vector<BookDiagnosis> out;
+  auto nearest = [](const auto& items, const Quad& q, auto corners) {
+    double best = 1e300;
+    for (const auto& it : items) best = std::min(best, maxCornerDistance(corners(it), q));
+    return best;
+  };
+  for (const auto& t : truth.books) {
+    if (std::max(t.occluded_left, t.occluded_right) >= o.max_occlusion ||
+        std::min(t.in_image_left, t.in_image_right) < o.min_in_image)
+      continue;
+    BookDiagnosis d;
+    d.truth_id = t.id;
+    const auto cand = [](const features::Candidate& c) { return c.corners; };
+    const auto pos = [](const pipeline::Book2D& b) { return b.corners; };
+    const auto book = [](const pipeline::Book3D& b) { return b.corners_left; };
+    if (nearest(res.books, t.corners_left, book) <= o.max_corner_px)
+      d.loss = Loss::kFound;
+    else if (nearest(res.left.candidates, t.corners_left, cand) > candidate_px)
+      d.loss = Loss::kNoCandidate;
+    else if (nearest(res.left.positives, t.corners_left, pos) > candidate_px)
+      d.loss = Loss::kNotClassified;
+    else if (nearest(res.right.positives, t.corners_right, pos) > candidate_px)
+      d.loss = Loss::kNoRightOutline;
+    else
+      d.loss = Loss::kNotSelected;
+    out.push_back(d);
+  }
+  return out;
+}
+
 }  // namespace rovis::eval

@@ -38,4 +38,25 @@ struct SceneScore {
 SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::Book3D>& books,
                       const MatchOptions& options = {});
 
+// Where each book that had to be found was lost, stage by stage (for development: which stage
+// to work on). An outline "exists" at a stage when one is within candidate_px of the truth.
+enum class Loss {
+  kFound,           // reported, within MatchOptions::max_corner_px
+  kNoCandidate,     // no candidate outline in the left view
+  kNotClassified,   // a candidate, but the classifier rejected it
+  kNoRightOutline,  // classified in the left view, no such outline among the right positives
+  kNotSelected,     // the outline existed in both views, another one (or none) was reported
+};
+const char* lossName(Loss l);
+
+struct BookDiagnosis {
+  int truth_id = -1;
+  Loss loss = Loss::kFound;
+};
+
+std::vector<BookDiagnosis> diagnoseScene(const sim::SceneTruth& truth,
+                                         const pipeline::StereoResult& result,
+                                         const MatchOptions& options = {},
+                                         double candidate_px = 3.0);
+
 }  // namespace rovis::eval
