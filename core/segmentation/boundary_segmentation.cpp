@@ -161,6 +161,11 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
   // borders.
   // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
   cv::Mat claimed(edges.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  // Edge pixel within one row above or below (for walks along columns) or one column left or
+  // right (walks along rows): one look-up skips a step without edges, as most steps are.
+  cv::Mat near_v, near_h;
+  cv::dilate(edges, near_v, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
+  cv::dilate(edges, near_h, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
   std::vector<cv::Point> own;
   std::vector<Line> lines;
   const double max_dt = o.merge_angle_deg * CV_PI / 180.0;
@@ -191,6 +196,10 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
     for (int i = i_lo; i < i_hi; ++i) {
       if (std::max(fresh, run + (i_hi - i)) <= need) break;  // cannot reach T_HG any more
       const int mc = cvRound(m0 + i * dm);
+      if (mc >= 0 && mc < m) {
+        const uchar any = steep ? near_h.ptr<uchar>(i)[mc] : near_v.ptr<uchar>(mc)[i];
+        if (!any) continue;
+      }
       bool hit = false;
       for (int k = -1; k <= 1; ++k) {
         const int x = steep ? mc + k : i;
