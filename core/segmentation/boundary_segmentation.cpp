@@ -101,32 +101,27 @@ void gradients(const cv::Mat& smoothed, cv::Mat* dx, cv::Mat* dy) {
   // on ties). Choosing by the pixel's own magnitude, as cv::Canny does for colour, can switch
   // channels between neighbours across an edge and break non-maximum suppression into double
   // edges; the neighbourhood keeps one channel across the edge profile.
-  std::vector<cv::Mat> energy(cn);
-  {
-    std::vector<cv::Mat> gx, gy;
-    cv::split(*dx, gx);
-    cv::split(*dy, gy);
-    for (int c = 0; c < cn; ++c) {
-      cv::Mat fx, fy;
-      gx[c].convertTo(fx, CV_32F);
-      gy[c].convertTo(fy, CV_32F);
-      energy[c] = fx.mul(fx) + fy.mul(fy);
-      cv::boxFilter(energy[c], energy[c], -1, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
-    }
+  // One buffer for all channels' energies (allocating large images is slow on some systems).
+  cv::Mat energy(smoothed.size(), CV_32FC(cn));
+  for (int y = 0; y < smoothed.rows; ++y) {
+    const short* px = dx->ptr<short>(y);
+    const short* py = dy->ptr<short>(y);
+    float* e = energy.ptr<float>(y);
+    for (int i = 0; i < smoothed.cols * cn; ++i)
+      e[i] = static_cast<float>(px[i]) * px[i] + static_cast<float>(py[i]) * py[i];
   }
+  cv::boxFilter(energy, energy, -1, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
   cv::Mat ox(smoothed.size(), CV_16S), oy(smoothed.size(), CV_16S);
   for (int y = 0; y < smoothed.rows; ++y) {
     const short* px = dx->ptr<short>(y);
     const short* py = dy->ptr<short>(y);
+    const float* e = energy.ptr<float>(y);
     short* qx = ox.ptr<short>(y);
     short* qy = oy.ptr<short>(y);
     for (int x = 0; x < smoothed.cols; ++x) {
       int best = 0;
-      float best_e = -1;
-      for (int c = 0; c < cn; ++c) {
-        const float e = energy[c].at<float>(y, x);
-        if (e > best_e) best_e = e, best = c;
-      }
+      for (int c = 1; c < cn; ++c)
+        if (e[x * cn + c] > e[x * cn + best]) best = c;
       qx[x] = px[x * cn + best];
       qy[x] = py[x * cn + best];
     }
