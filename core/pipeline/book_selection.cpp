@@ -119,9 +119,11 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   std::iota(order.begin(), order.end(), 0);
   // Most edge evidence first (Candidate::evidence): a cover wins over its inner frames and over
   // the parts a spine band cuts it into (same support, longer sides), a book over the outline
-  // that runs on along its sides to the desk edge (the gaps count against it), a top face whose
-  // side faces are where the box model puts them over one whose are not.
-  auto rank = [&](int i) { return lv.positives[m[i].left].candidate.evidence() * m[i].side_evidence; };
+  // that runs on along its sides to the desk edge (the gaps count against it). Side-face
+  // evidence is not part of the rank: a dark spine against a shadowed desk has none, while a
+  // cover frame inset by a side face's height finds it by coincidence (82 against 77 % of the
+  // books found on scenes 101-140 without it).
+  auto rank = [&](int i) { return lv.positives[m[i].left].candidate.evidence(); };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
   std::vector<int> kept;
   for (int i : order) {
