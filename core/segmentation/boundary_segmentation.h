@@ -11,10 +11,11 @@ namespace rovis::segmentation {
 
 struct BoundaryOptions {
   // Open-loop defaults chosen as the paper does, at the reference illumination (500 lx): best
-  // on simulated scenes 1-40 over a grid, checked on scenes 101-140 (docs/paper-notes.md).
-  double canny_high = 60.0;     // T_H, on the L2 magnitude of the 3x3 Sobel gradient, [0, 255]
+  // on simulated scenes 1-40 over a grid, checked on scenes 101-140; a compromise with time
+  // (docs/paper-notes.md).
+  double canny_high = 70.0;     // T_H, on the L2 magnitude of the 3x3 Sobel gradient, [0, 255]
   double low_ratio = 0.4;       // T_L = low_ratio * T_H (paper Eq. 3)
-  int hough_threshold = 35;     // T_HG, accumulator votes (edge pixels on the line), [0, 100]
+  int hough_threshold = 40;     // T_HG, accumulator votes (edge pixels on the line), [0, 100]
   double blur_sigma_px = 1.2;   // Gaussian smoothing before the derivative (Canny's scale sigma)
   double rho_step_px = 1.0;     // Hough accumulator resolution
   double theta_step_deg = 1.0;
