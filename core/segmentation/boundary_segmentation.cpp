@@ -140,7 +140,6 @@ cv::Mat cannyEdges(const cv::Mat& dx, const cv::Mat& dy, const ImageRoi& roi, do
 
 std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
                              const cv::Point& offset, const BoundaryOptions& o, int* raw_count) {
-  const double cos_tol = std::cos(o.alignment_tol_deg * CV_PI / 180.0);
   std::vector<cv::Vec3f> raw;
   cv::HoughLines(edges, raw, o.rho_step_px, o.theta_step_deg * CV_PI / 180.0,
                  std::max(o.hough_threshold, 1));
@@ -161,6 +160,27 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
   cv::Mat near_v, near_h;
   cv::dilate(edges, near_v, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
   cv::dilate(edges, near_h, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
+  // Gradient direction of every edge pixel, in [0, pi): the alignment and ownership tests below
+  // are then angle comparisons.
+  cv::Mat gang(edges.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  for (int y = 0; y < edges.rows; ++y) {
+    const uchar* e = edges.ptr<uchar>(y);
+    const short* gx = dx.ptr<short>(y);
+    const short* gy = dy.ptr<short>(y);
+    float* a = gang.ptr<float>(y);
+    for (int x = 0; x < edges.cols; ++x) {
+      if (!e[x] || (gx[x] == 0 && gy[x] == 0)) continue;
+      float t = std::atan2(static_cast<float>(gy[x]), static_cast<float>(gx[x]));
+      if (t < 0) t += static_cast<float>(CV_PI);
+      if (t >= static_cast<float>(CV_PI)) t -= static_cast<float>(CV_PI);
+      a[x] = t;
+    }
+  }
+  const double tol = o.alignment_tol_deg * CV_PI / 180.0;
+  auto apart = [](double a, double b) {  // undirected angle between two directions in [0, pi)
+    const double d = std::abs(a - b);
+    return std::min(d, CV_PI - d);
+  };
   std::vector<cv::Point> own;
   std::vector<Line> lines;
   const double max_dt = o.merge_angle_deg * CV_PI / 180.0;
@@ -200,22 +220,18 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
         const int x = steep ? mc + k : i;
         const int y = steep ? i : mc + k;
         if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
-        if (!edges.ptr<uchar>(y)[x]) continue;
+        const float ga = gang.ptr<float>(y)[x];
+        if (!(ga == ga)) continue;  // not an edge pixel (NaN)
         if (std::abs(x * c + y * s - rho) > 1.0) continue;
-        const short gxs = dx.ptr<short>(y)[x], gys = dy.ptr<short>(y)[x];
-        if (!aligned(gxs, gys, c, s, cos_tol)) continue;
+        const double a_this = apart(ga, theta);
+        if (a_this > tol) continue;  // gradient not across the line
         own.emplace_back(x, y);
         // Claimed by a stronger line that explains this pixel's gradient at least as well: not
         // evidence for this one (an accumulator side lobe). A border crossing a strong line
         // keeps the shared pixels whose gradient is its own.
         // "At least as well" with a margin of merge_angle_deg against gradient noise.
         const float owner = claimed.ptr<float>(y)[x];
-        if (std::isfinite(owner)) {
-          const double gx = gxs, gy = gys, g = std::hypot(gx, gy);
-          const double a_owner = std::acos(std::min(1.0, std::abs(gx * std::cos(owner) + gy * std::sin(owner)) / g));
-          const double a_this = std::acos(std::min(1.0, std::abs(gx * c + gy * s) / g));
-          if (a_this + max_dt >= a_owner) continue;
-        }
+        if (owner == owner && a_this + max_dt >= apart(ga, owner)) continue;
         hit = true;
       }
       // One vote per row or column, so that a blob of edge pixels does not count thrice.
