@@ -152,6 +152,16 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
   const double perp_tol = o.perpendicular_tol_deg * CV_PI / 180.0;
   // Angles are compared on the desk plane when its homography is known (the paper's 12 degree
   // tolerances then hold for any viewing angle), in the image otherwise.
+  // cos and sin of every line once: intersections below are the inner loop.
+  std::vector<double> cs(n), sn(n);
+  for (int i = 0; i < n; ++i) cs[i] = std::cos(lines[i].theta), sn[i] = std::sin(lines[i].theta);
+  auto meet = [&](int a, int b, cv::Point2d* p) {
+    const double det = cs[a] * sn[b] - sn[a] * cs[b];
+    if (std::abs(det) < 1e-9) return false;
+    p->x = (lines[a].rho * sn[b] - lines[b].rho * sn[a]) / det;
+    p->y = (lines[b].rho * cs[a] - lines[a].rho * cs[b]) / det;
+    return true;
+  };
   std::vector<double> ang(n);
   for (int i = 0; i < n; ++i)
     ang[i] = s.roi.image_from_desk ? deskAngle(lines[i], *s.roi.image_from_desk) : lineAngle(lines[i]);
@@ -176,8 +186,28 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
                           s.roi.rect.height);
   auto inside = [&](const cv::Point2d& p) { return bounds.contains(p); };
 
+  // Pairs sorted by direction: the perpendicular partners of a pair lie in one or two index
+  // ranges (the direction interval wraps at pi), found by binary search.
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const ParallelPair& x, const ParallelPair& y) { return x.angle < y.angle; });
+  std::vector<double> pair_angle(pairs.size());
+  for (size_t k = 0; k < pairs.size(); ++k) pair_angle[k] = pairs[k].angle;
+  std::vector<size_t> partners;
   for (size_t u = 0; u < pairs.size(); ++u) {
-    for (size_t v = u + 1; v < pairs.size(); ++v) {
+    partners.clear();
+    const double lo = pairs[u].angle + CV_PI / 2 - perp_tol, hi = pairs[u].angle + CV_PI / 2 + perp_tol;
+    auto add_range = [&](double a, double b) {  // angles in [a, b], within [0, pi)
+      const auto first = std::lower_bound(pair_angle.begin(), pair_angle.end(), a);
+      const auto last = std::upper_bound(pair_angle.begin(), pair_angle.end(), b);
+      for (auto it = first; it < last; ++it) {
+        const size_t v = static_cast<size_t>(it - pair_angle.begin());
+        if (v > u) partners.push_back(v);
+      }
+    };
+    for (const double shift : {-CV_PI, 0.0, CV_PI}) add_range(std::max(0.0, lo + shift), std::min(CV_PI, hi + shift));
+    std::sort(partners.begin(), partners.end());
+    partners.erase(std::unique(partners.begin(), partners.end()), partners.end());
+    for (const size_t v : partners) {
       const ParallelPair& P = pairs[u];
       const ParallelPair& Q = pairs[v];
       if (std::abs(angleDiff(P.angle, Q.angle) - CV_PI / 2) > perp_tol) continue;
@@ -191,10 +221,10 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
       if (!perp) continue;
       // Corners around the quad: a^c, a^d, b^d, b^c; sides on a, d, b, c.
       Quad q;
-      if (!segmentation::intersect(lines[P.a], lines[Q.a], &q[0]) || !inside(q[0])) continue;
-      if (!segmentation::intersect(lines[P.a], lines[Q.b], &q[1]) || !inside(q[1])) continue;
-      if (!segmentation::intersect(lines[P.b], lines[Q.b], &q[2]) || !inside(q[2])) continue;
-      if (!segmentation::intersect(lines[P.b], lines[Q.a], &q[3]) || !inside(q[3])) continue;
+      if (!meet(P.a, Q.a, &q[0]) || !inside(q[0])) continue;
+      if (!meet(P.a, Q.b, &q[1]) || !inside(q[1])) continue;
+      if (!meet(P.b, Q.b, &q[2]) || !inside(q[2])) continue;
+      if (!meet(P.b, Q.a, &q[3]) || !inside(q[3])) continue;
       std::array<int, 4> side_line = {P.a, Q.b, P.b, Q.a};
       bool ok = true;
       for (int k = 0; k < 4 && ok; ++k) ok = cv::norm(q[(k + 1) % 4] - q[k]) >= o.min_side_px;
