@@ -261,7 +261,6 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
         if (2 * a.backed >= a.samples && 2 * b.backed >= b.samples) ++corners_ok;
       }
       if (corners_ok < o.min_backed_corners) continue;
-      c.backed_corners = corners_ok;
       // Make the quad clockwise on screen, then start at the top-left corner.
       if (signedArea(q) < 0) {
         std::reverse(q.begin(), q.end());

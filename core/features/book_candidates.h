@@ -37,7 +37,6 @@ struct Candidate {
   Quad corners;                 // top-left first, clockwise on screen, full-image pixels
   std::array<int, 4> lines{};   // line index of side i (from corner i to corner i + 1)
   std::array<double, 4> side_support{};  // fraction of each side backed by edge pixels
-  int backed_corners = 0;
   // The paper's N_f and N_b: edge and non-edge pixels covered by the candidate's Hough lines
   // between its corners, a line covering the pixels within 1 px of it (2 px wide). A clean,
   // straight border gives N_f / N_b near 1, a line through texture more. Counts are normalised

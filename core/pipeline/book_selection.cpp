@@ -57,7 +57,6 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       best.left = static_cast<int>(i);
       best.right = static_cast<int>(j);
       best.book = *book;
-      best.book.right_shift = s;
       best.image_right = dr;
       best.score = score;
     }
@@ -82,7 +81,6 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
         const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
         const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));
         if (auto book = stereo::reconstructBook(calib, F, lifted->ideal_left, lifted->ideal_right, grey_L, grey_R, dl, dr, o.stereo)) {
-          book->right_shift = best.book.right_shift;
           best.book = *book;
           best.image_right = dr;
           best.outline_left = dl;

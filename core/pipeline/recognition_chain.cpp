@@ -35,10 +35,11 @@ ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_ro
   return roi::deskRoi(**marker, o.desk, grey.size(), o.roi_margin_px);
 }
 
-ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
-                         const ChainOptions& o) {
-  o.check();
-  const cv::Mat grey = segmentation::toGrey(image);
+namespace {
+
+// recognizeView for an image whose grey version the caller already has (options checked).
+ViewResult recognizeView(const cv::Mat& image, const cv::Mat& grey,
+                         const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
   ViewResult v;
   v.roi = findRoi(grey, explicit_roi, o, &v.marker);
   v.segmentation = segmentation::segment(image, v.roi, o.boundary);
@@ -71,6 +72,14 @@ ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& ex
     if (keep) v.books.push_back(v.positives[i]);
   }
   return v;
+}
+
+}  // namespace
+
+ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
+                         const ChainOptions& o) {
+  o.check();
+  return recognizeView(image, segmentation::toGrey(image), explicit_roi, o);
 }
 
 namespace {
@@ -109,8 +118,8 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
                     std::to_string(calib.image_size.height));
   StereoResult res;
   const cv::Mat grey_L = segmentation::toGrey(left), grey_R = segmentation::toGrey(right);
-  res.left = recognizeView(left, explicit_roi, o);
-  res.right = recognizeView(right, explicit_roi, o);
+  res.left = recognizeView(left, grey_L, explicit_roi, o);
+  res.right = recognizeView(right, grey_R, explicit_roi, o);
   res.desk_plane = deskPlane(res.left, res.right, calib);
 
   const std::vector<StereoMatch> matches =

@@ -34,6 +34,26 @@ int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::P
   return backed;
 }
 
+std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const cv::Vec3d& n,
+                                     double d) {
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(P);
+  const cv::Vec3d dir = P.get_minor<3, 3>(0, 0).inv() * cv::Vec3d(x.x, x.y, 1.0);
+  const double den = n.dot(dir);
+  if (std::abs(den) < 1e-12) return std::nullopt;
+  return C + dir * ((d - n.dot(C)) / den);
+}
+
+cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b) {
+  return cv::Vec3d(a.x, a.y, 1).cross(cv::Vec3d(b.x, b.y, 1));
+}
+
+bool meet(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p) {
+  const cv::Vec3d h = l1.cross(l2);
+  if (std::abs(h[2]) < 1e-12) return false;
+  *p = {h[0] / h[2], h[1] / h[2]};
+  return true;
+}
+
 }  // namespace
 
 bool sideVisible(const Corners3& P, int k, const cv::Vec3d& camera, const stereo::Plane& desk) {
@@ -75,21 +95,6 @@ double sideFaceEvidence(const Corners3& P, const ViewResult& lv,
   }
   return total > 0 ? static_cast<double>(backed) / total : 1.0;
 }
-
-namespace {
-
-cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b) {
-  return cv::Vec3d(a.x, a.y, 1).cross(cv::Vec3d(b.x, b.y, 1));
-}
-
-bool meet(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p) {
-  const cv::Vec3d h = l1.cross(l2);
-  if (std::abs(h[2]) < 1e-12) return false;
-  *p = {h[0] / h[2], h[1] / h[2]};
-  return true;
-}
-
-}  // namespace
 
 std::vector<Quad> sideFaceOutlines(const Corners3& P, const Quad& q,
                                    const camera::StereoCalibration& calib,
@@ -138,22 +143,6 @@ std::vector<Quad> sideFaceOutlines(const Corners3& P, const Quad& q,
   }
   return out;
 }
-
-}  // namespace rovis::pipeline
-
-namespace rovis::pipeline {
-namespace {
-
-std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const cv::Vec3d& n,
-                                     double d) {
-  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(P);
-  const cv::Vec3d dir = P.get_minor<3, 3>(0, 0).inv() * cv::Vec3d(x.x, x.y, 1.0);
-  const double den = n.dot(dir);
-  if (std::abs(den) < 1e-12) return std::nullopt;
-  return C + dir * ((d - n.dot(C)) / den);
-}
-
-}  // namespace
 
 std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left,
                                        const Quad& ideal_right, const ViewResult& lv,

@@ -34,7 +34,6 @@ std::optional<Plane> fitPlane(const std::vector<cv::Vec3d>& pts, const cv::Vec3d
 
 struct StereoBook {
   Quad left, right;        // ideal (undistorted) pixels, corresponding corners
-  int right_shift = 0;     // right corners = right candidate's corners cyclically shifted
   Corners3 corners_world;
   ObjectFrame frame;
   double epipolar_px = 0;  // mean corner distance to the epipolar lines
