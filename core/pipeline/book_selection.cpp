@@ -30,13 +30,6 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     area_R[j] = area(ER[j].corners);
   }
 
-  std::vector<bool> inside(PL.size(), false);
-  for (size_t i = 0; i < PL.size(); ++i)
-    for (size_t j = 0; j < PL.size() && !inside[i]; ++j)
-      if (i != j && PL[j].candidate.area_px > 1.02 * PL[i].candidate.area_px &&
-          overlapFraction(PL[i].corners, PL[j].corners) > 0.95)
-        inside[i] = true;
-
   std::vector<StereoMatch> out;
   for (size_t i = 0; i < PL.size(); ++i) {
     const stereo::EpipolarQuad EL = stereo::EpipolarQuad::left(F, toQuad(calib.undistortLeft(toVec(PL[i].corners))));
@@ -75,20 +68,33 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       const double cos_tilt = std::abs(R(0, 2) * desk->n[0] + R(1, 2) * desk->n[1] + R(2, 2) * desk->n[2]);
       if (cos_tilt < std::cos(o.max_tilt_deg * CV_PI / 180.0)) continue;
       best.height = mean;
-      // Only outermost outlines can be "top + side face": one inside another positive is part of
-      // a cover (its sides on printed lines), and lifting it would invent a book.
-      if (auto lifted = inside[i] ? std::nullopt : liftSideFaces(best.book.corners_world, best.book.left, best.book.right, lv, calib, *desk)) {
+    }
+    out.push_back(best);
+  }
+  if (!desk) return out;
+  // Only outermost outlines can be "top + side face": one inside another plausible book is part
+  // of a cover (its sides on printed lines), and lifting it would invent a book. Outlines that
+  // failed the stereo or desk checks (the desk's own border, a sheet) do not count as outer.
+  for (StereoMatch& m : out) {
+    const auto& ci = PL[m.left].candidate;
+    bool inside = false;
+    for (const StereoMatch& n : out)
+      if (&n != &m && PL[n.left].candidate.area_px > 1.02 * ci.area_px &&
+          overlapFraction(PL[m.left].corners, PL[n.left].corners) > 0.95) {
+        inside = true;
+        break;
+      }
+    if (!inside)
+      if (auto lifted = liftSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk)) {
         const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
         const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));
         if (auto book = stereo::reconstructBook(calib, F, lifted->ideal_left, lifted->ideal_right, grey_L, grey_R, dl, dr, o.stereo)) {
-          best.book = *book;
-          best.image_right = dr;
-          best.outline_left = dl;
+          m.book = *book;
+          m.image_right = dr;
+          m.outline_left = dl;
         }
       }
-      best.side_evidence = sideFaceEvidence(best.book.corners_world, lv, calib, *desk);
-    }
-    out.push_back(best);
+    m.side_evidence = sideFaceEvidence(m.book.corners_world, lv, calib, *desk);
   }
   return out;
 }

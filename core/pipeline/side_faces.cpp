@@ -70,17 +70,24 @@ std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
                                const camera::StereoCalibration& calib, const stereo::Plane& desk,
                                const SideFaceOptions& so) {
   if (!sideVisible(P, k, camera::StereoCalibration::cameraCentre(calib.P_L), desk)) return {0, 0};
-  const cv::Vec3d& a = P[k];
-  const cv::Vec3d& b = P[(k + 1) % 4];
-  const cv::Vec3d a0 = a - desk.n * desk.signedDistance(a);
-  const cv::Vec3d b0 = b - desk.n * desk.signedDistance(b);
-  const auto px = calib.distortLeft({camera::StereoCalibration::project(calib.P_L, a),
-                                     camera::StereoCalibration::project(calib.P_L, b),
-                                     camera::StereoCalibration::project(calib.P_L, a0),
-                                     camera::StereoCalibration::project(calib.P_L, b0)});
-  if (std::min(cv::norm(px[2] - px[0]), cv::norm(px[3] - px[1])) < so.min_band_px) return {0, 0};
+  // A corner's height is the weak part of its triangulation (it slides along the left ray); the
+  // top is flat, so each corner is put on the top's mean plane along its left ray.
+  double h = 0;
+  for (const auto& X : P) h += 0.25 * desk.signedDistance(X);
+  const cv::Point2d pa = camera::StereoCalibration::project(calib.P_L, P[k]);
+  const cv::Point2d pb = camera::StereoCalibration::project(calib.P_L, P[(k + 1) % 4]);
+  const auto a = backProject(calib.P_L, pa, desk.n, desk.d + h);
+  const auto b = backProject(calib.P_L, pb, desk.n, desk.d + h);
+  if (!a || !b) return {0, 0};
+  const auto px = calib.distortLeft({pa, pb, camera::StereoCalibration::project(calib.P_L, *a - desk.n * h),
+                                     camera::StereoCalibration::project(calib.P_L, *b - desk.n * h)});
+  const double band = std::min(cv::norm(px[2] - px[0]), cv::norm(px[3] - px[1]));
+  if (band < so.min_band_px) return {0, 0};
+  // The height is known to a few per cent: the search grows with the band.
+  SideFaceOptions wide = so;
+  wide.search_px = std::max(so.search_px, so.search_fraction * band);
   int t = 0;
-  const int backed = backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[2], px[3], so, &t);
+  const int backed = backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[2], px[3], wide, &t);
   return {backed, t};
 }
 

@@ -21,6 +21,7 @@ namespace rovis::pipeline {
 struct SideFaceOptions {
   double min_band_px = 3.0;   // a side face thinner than this in the image says nothing
   double search_px = 1.5;     // the bottom edge must be within this of its prediction
+  double search_fraction = 0.15; // ... or within this fraction of the face's image height
   double min_gradient = 6.0;  // grey levels per pixel across the bottom edge
   // liftSideFaces: the box's vertical edges must be backed over this fraction, the desk below
   // the supposed bottom edge over at most that one.
