@@ -45,8 +45,23 @@ struct DeskLayout {
 // The desk geometry in the marker frame that this layout implies (for the ROI stage).
 roi::DeskGeometry deskGeometry(const DeskLayout& desk);
 
+// One book of a fixed collection: what the scene generator otherwise draws at random per book.
+struct BookSpec {
+  double length_m = 0.24, width_m = 0.17, height_m = 0.03;  // length_m >= width_m
+  uint64_t texture_seed = 0;  // cover picture, colours, typeface
+  std::string title;
+};
+
+// n distinct books (titles, covers, and footprints that differ by >= 1 cm in length or width),
+// in the generator's size ranges; deterministic for a seed. The paper's 30 book objects.
+std::vector<BookSpec> libraryCatalog(int n = 30, uint64_t seed = 2010);
+
 struct SceneOptions {
   int min_books = 1, max_books = 5;
+  // Empty: every book is drawn at random. Otherwise each scene's books are drawn from this list
+  // without replacement (at most its size per scene); positions, yaw, stacking and clutter are
+  // drawn as without it. Needs at least min_books entries.
+  std::vector<BookSpec> catalog;
   double stack_probability = 0.25;  // a book rests on another one (flat, centre over it)
   int max_sheets = 2;               // sheets of paper (A4 / A5) with text lines
   int max_pens = 2;
@@ -68,6 +83,7 @@ struct DeskObject {
   int rests_on = -1;           // index in Scene::objects of the book it lies on, or -1
   uint64_t texture_seed = 0;   // cover picture, colours, title
   std::string title;
+  int catalog_index = -1;      // books from SceneOptions::catalog: index in it; else -1
 };
 
 struct Scene {

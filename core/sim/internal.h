@@ -59,6 +59,9 @@ class Rng {
   std::mt19937_64 engine_;
 };
 
+// A title of one to three words ("Hidden Cities", "Maps of Winter"); scene_generator.cpp.
+std::string randomBookTitle(Rng& rng);
+
 // ---- Cameras ----------------------------------------------------------------------------------
 struct PinholeCamera {
   cv::Matx33d K;     // ideal intrinsics, pixels of the delivered image

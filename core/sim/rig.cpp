@@ -77,6 +77,16 @@ void SceneOptions::check() const {
   require(max_pens >= 0 && max_pens <= 10, "SceneOptions: max_pens must be in [0, 10]");
   require(finite(mug_probability) && mug_probability >= 0 && mug_probability <= 1,
           "SceneOptions: mug_probability must be in [0, 1]");
+  require(catalog.empty() || static_cast<int>(catalog.size()) >= min_books,
+          "SceneOptions: the catalog has " + std::to_string(catalog.size()) +
+              " books, fewer than min_books = " + std::to_string(min_books));
+  for (size_t i = 0; i < catalog.size(); ++i) {
+    const BookSpec& b = catalog[i];
+    require(finite(b.length_m) && finite(b.width_m) && finite(b.height_m) && b.width_m > 0 &&
+                b.width_m <= b.length_m && b.length_m <= 1.0 && b.height_m > 0 && b.height_m <= 0.2,
+            "SceneOptions: catalog book " + std::to_string(i) +
+                " needs 0 < width_m <= length_m <= 1 and 0 < height_m <= 0.2");
+  }
   desk.check();
 }
 

@@ -12,6 +12,9 @@
 //    marker paper.
 //  * When a book cannot be placed within its attempt budget and fewer than min_books are on
 //    the desk, the whole scene is drawn again from a derived seed (bounded).
+//  * With a catalog, each book is picked (uniformly among those not yet on the desk) before its
+//    placement attempts and keeps its size, cover and title through them; without one, the
+//    random draws are exactly those made before catalogs existed (scenes stay as they were).
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -99,17 +102,35 @@ struct Placer {
     covered.push_back(false);
   }
 
-  // Places one book; false when the attempt budget runs out.
-  bool placeBook(Rng& rng, int id) {
+  static void setLook(Rng& rng, const BookSpec* spec, DeskObject& b) {
+    if (spec) {
+      b.texture_seed = spec->texture_seed;
+      b.title = spec->title;
+    } else {
+      b.texture_seed = rng.bits();
+      b.title = randomTitle(rng);
+    }
+  }
+
+  // Places one book (drawn at random, or `spec` from the catalog); false when the attempt
+  // budget runs out.
+  bool placeBook(Rng& rng, int id, const BookSpec* spec, int catalog_index) {
     const DeskLayout& desk = opt.desk;
     const bool want_stack = !scene.objects.empty() && rng.chance(opt.stack_probability);
     for (int attempt = 0; attempt < kBookAttempts; ++attempt) {
       DeskObject b;
       b.kind = ObjectKind::kBook;
       b.id = id;
-      b.length_m = rng.uniform(0.17, 0.32);
-      b.width_m = rng.uniform(0.11, std::min(0.24, b.length_m));
-      b.height_m = rng.uniform(0.012, 0.06);
+      b.catalog_index = catalog_index;
+      if (spec) {
+        b.length_m = spec->length_m;
+        b.width_m = spec->width_m;
+        b.height_m = spec->height_m;
+      } else {
+        b.length_m = rng.uniform(0.17, 0.32);
+        b.width_m = rng.uniform(0.11, std::min(0.24, b.length_m));
+        b.height_m = rng.uniform(0.012, 0.06);
+      }
       b.yaw_deg = rng.uniform(0.0, 180.0);
       const bool stack = want_stack && attempt < kBookAttempts / 2;
       if (stack) {
@@ -129,8 +150,7 @@ struct Placer {
         if (detail::closerThan(f, marker, kBookMarkerGap)) continue;
         if (!clearOfAll(f, kBookGap, lower)) continue;
         if (stackOcclusion(lo, b, desk.top_z) > kMaxStackOcclusion) continue;
-        b.texture_seed = rng.bits();
-        b.title = randomTitle(rng);
+        setLook(rng, spec, b);
         covered[lower] = true;
         add(b, level[lower] + 1);
         return true;
@@ -141,8 +161,7 @@ struct Placer {
       if (!detail::insideDesk(f, desk, kDeskMargin)) continue;
       if (detail::closerThan(f, marker, kBookMarkerGap)) continue;
       if (!clearOfAll(f, kBookGap, -1)) continue;
-      b.texture_seed = rng.bits();
-      b.title = randomTitle(rng);
+      setLook(rng, spec, b);
       add(b, 0);
       return true;
     }
@@ -170,9 +189,20 @@ struct Placer {
 
 bool drawScene(Rng& rng, const SceneOptions& opt, Scene& scene) {
   Placer p{opt, scene, detail::markerPaper(opt.desk), {}, {}};
-  const int n_books = rng.uniformInt(opt.min_books, opt.max_books);
+  int n_books = rng.uniformInt(opt.min_books, opt.max_books);
+  std::vector<int> left_in_catalog(opt.catalog.size());
+  for (size_t i = 0; i < opt.catalog.size(); ++i) left_in_catalog[i] = static_cast<int>(i);
+  if (!opt.catalog.empty()) n_books = std::min(n_books, static_cast<int>(opt.catalog.size()));
   for (int i = 0; i < n_books; ++i) {
-    if (!p.placeBook(rng, static_cast<int>(scene.objects.size()))) {
+    const BookSpec* spec = nullptr;
+    int catalog_index = -1;
+    if (!left_in_catalog.empty()) {
+      const int k = rng.uniformInt(0, static_cast<int>(left_in_catalog.size()) - 1);
+      catalog_index = left_in_catalog[k];
+      left_in_catalog.erase(left_in_catalog.begin() + k);
+      spec = &opt.catalog[catalog_index];
+    }
+    if (!p.placeBook(rng, static_cast<int>(scene.objects.size()), spec, catalog_index)) {
       if (static_cast<int>(scene.objects.size()) < opt.min_books) return false;
       break;
     }
@@ -210,6 +240,8 @@ bool drawScene(Rng& rng, const SceneOptions& opt, Scene& scene) {
 }
 
 }  // namespace
+
+std::string detail::randomBookTitle(Rng& rng) { return randomTitle(rng); }
 
 Scene generateScene(uint64_t seed, const SceneOptions& options) {
   options.check();
