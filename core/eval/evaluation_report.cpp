@@ -1,0 +1,384 @@
+// report.md, books.csv, pairs.csv and the writing of the output folder (see evaluation_report.h).
+#include "eval/evaluation_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace rovis::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fmt(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+std::string pct(double fraction) { return fmt(100.0 * fraction, 1) + " %"; }
+std::string ratio(int a, int b) { return std::to_string(a) + " / " + std::to_string(b); }
+
+const MethodSummary* find(const std::vector<MethodSummary>& s, const std::string& name) {
+  for (const auto& m : s)
+    if (m.method == name) return &m;
+  return nullptr;
+}
+
+// Quoted when it holds a separator, a quote or a line break (RFC 4180).
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+std::string num(double v) {  // full precision, compact
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+void tableTwo(std::ostringstream& md, const std::vector<MethodSummary>& summaries) {
+  md << "| method | statistic | X_e [m] | Y_e [m] | Z_e [m] | Psi_e [deg] | books |\n"
+     << "|---|---|---:|---:|---:|---:|---:|\n";
+  for (const auto& s : summaries) {
+    const ErrorSet& e = s.errors;
+    const ErrorStats* c[4] = {&e.x, &e.y, &e.z, &e.psi};
+    const char* names[3] = {"Max error", "Mean", "St. deviation"};
+    for (int row = 0; row < 3; ++row) {
+      md << "| " << (row == 0 ? s.method : "") << " | " << names[row];
+      for (int k = 0; k < 4; ++k) {
+        const double v = row == 0 ? c[k]->max : row == 1 ? c[k]->mean : c[k]->std;
+        md << " | " << (c[k]->n ? fmt(v, k == 3 ? 2 : 4) : "-");
+      }
+      md << " | " << (row == 0 ? std::to_string(e.x.n) : "") << " |\n";
+    }
+  }
+  for (const PaperTable* p : {&paperOpenLoop(), &paperClosedLoop()}) {
+    const char* names[3] = {"Max error", "Mean", "St. deviation"};
+    const double* rows[3] = {p->max, p->mean, p->std};
+    for (int row = 0; row < 3; ++row) {
+      md << "| " << (row == 0 ? std::string("*") + p->label + "*" : "") << " | " << names[row];
+      for (int k = 0; k < 4; ++k) md << " | *" << fmt(rows[row][k], k == 3 ? 0 : 4) << "*";
+      md << " | " << (row == 0 ? "*-*" : "") << " |\n";
+    }
+  }
+}
+
+void detectionTables(std::ostringstream& md, const std::vector<MethodSummary>& summaries) {
+  const auto& bands = illuminationBands();
+  md << "| method | pairs | found / required | detection rate | false / reported | false rate "
+        "| mean / max 3D error [mm] | mean / max Psi_e [deg] | mean time per pair [ms] | "
+        "failed pairs |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& s : summaries) {
+    const Counts& c = s.overall;
+    const ErrorSet& e = s.errors;
+    md << "| " << s.method << " | " << c.pairs << " | " << ratio(c.found, c.required) << " | "
+       << pct(c.detectionRate()) << " | " << ratio(c.false_detections, c.detections) << " | "
+       << pct(c.falseRate()) << " | " << fmt(1000 * e.position.mean, 2) << " / "
+       << fmt(1000 * e.position.max, 2) << " | " << fmt(e.psi.mean, 2) << " / " << fmt(e.psi.max, 2)
+       << " | " << fmt(s.mean_ms, 1) << " | " << c.failed_pairs << " |\n";
+  }
+  auto perBand = [&](const char* title, auto cell) {
+    md << "\n" << title << "\n\n| method |";
+    for (const auto& b : bands) md << " " << b.name << " |";
+    md << "\n|---|";
+    for (size_t i = 0; i < bands.size(); ++i) md << "---:|";
+    md << "\n";
+    for (const auto& s : summaries) {
+      md << "| " << s.method << " |";
+      for (int i = 0; i < kBandCount; ++i) md << " " << cell(s, i) << " |";
+      md << "\n";
+    }
+  };
+  md << "\nPer illumination band (";
+  for (int i = 0; i < kBandCount; ++i)
+    md << (i ? ", " : "") << bands[i].name << " [" << bands[i].lo_lux << ", " << bands[i].hi_lux
+       << (i + 1 < kBandCount ? ")" : "]");
+  md << " lx; pairs per band: ";
+  if (!summaries.empty())
+    for (int i = 0; i < kBandCount; ++i) md << (i ? ", " : "") << summaries[0].bands[i].pairs;
+  md << "):\n";
+  perBand("Detection rate, found / required:", [](const MethodSummary& s, int i) {
+    const Counts& c = s.bands[i];
+    return c.pairs ? pct(c.detectionRate()) + " (" + ratio(c.found, c.required) + ")" : "-";
+  });
+  perBand("False detections, false / reported:", [](const MethodSummary& s, int i) {
+    const Counts& c = s.bands[i];
+    return c.pairs ? pct(c.falseRate()) + " (" + ratio(c.false_detections, c.detections) + ")"
+                   : "-";
+  });
+  perBand("Mean / max 3D position error [mm] of the matched books:",
+          [](const MethodSummary& s, int i) {
+            const ErrorStats& p = s.band_errors[i].position;
+            return p.n ? fmt(1000 * p.mean, 2) + " / " + fmt(1000 * p.max, 2) : "-";
+          });
+  perBand("Mean / max Psi_e [deg] of the matched books:", [](const MethodSummary& s, int i) {
+    const ErrorStats& p = s.band_errors[i].psi;
+    return p.n ? fmt(p.mean, 2) + " / " + fmt(p.max, 2) : "-";
+  });
+}
+
+}  // namespace
+
+const PaperTable& paperOpenLoop() {
+  static const PaperTable t{"paper, open loop",
+                            {0.6294, 0.2513, 0.7881, 34},
+                            {0.0360, 0.0229, 0.0437, 15},
+                            {0.1291, 0.1202, 0.2493, 8}};
+  return t;
+}
+
+const PaperTable& paperClosedLoop() {
+  static const PaperTable t{"paper, ROVIS (closed loop)",
+                            {0.0127, 0.0054, 0.0069, 6},
+                            {0.0101, 0.0134, 0.0011, 4},
+                            {0.0043, 0.0045, 0.0038, 2}};
+  return t;
+}
+
+std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summaries) {
+  std::vector<TargetCheck> out;
+  const MethodSummary* closed = find(summaries, kClosedLoopName);
+  const auto& bands = illuminationBands();
+  auto limit = [&](const std::string& what, double measured, double bound, const char* unit,
+                   int n) {
+    TargetCheck t;
+    t.target = what;
+    t.evaluated = closed != nullptr && n > 0;
+    t.met = t.evaluated && measured <= bound;
+    if (t.evaluated)
+      t.measured = fmt(measured, 2) + " " + unit + " (" + std::to_string(n) + " books)";
+    out.push_back(t);
+  };
+  {
+    TargetCheck t;
+    t.target = "closed loop finds at least 97 % of the books in every band";
+    if (closed) {
+      t.evaluated = true;
+      t.met = true;
+      for (int i = 0; i < kBandCount; ++i) {
+        const Counts& c = closed->bands[i];
+        if (!c.pairs) continue;
+        t.met = t.met && c.detectionRate() >= 0.97;
+        t.measured += std::string(t.measured.empty() ? "" : ", ") + bands[i].name + " " +
+                      pct(c.detectionRate()) + " (" + ratio(c.found, c.required) + ")";
+      }
+    }
+    out.push_back(t);
+  }
+  const ErrorSet e = closed ? closed->errors : ErrorSet{};
+  limit("closed loop: mean 3D position error <= 5 mm", 1000 * e.position.mean, 5, "mm",
+        e.position.n);
+  limit("closed loop: max 3D position error <= 15 mm", 1000 * e.position.max, 15, "mm",
+        e.position.n);
+  limit("closed loop: mean Psi error <= 1 degree", e.psi.mean, 1, "deg", e.psi.n);
+  limit("closed loop: max Psi error <= 4 degrees", e.psi.max, 4, "deg", e.psi.n);
+  for (int band : {0, kBandCount - 1}) {
+    TargetCheck t;
+    t.target =
+        std::string("closed loop beats open loop, median and Otsu on detection rate in the ") +
+        bands[band].name + " band";
+    const MethodSummary* others[3] = {find(summaries, "open"), find(summaries, "median"),
+                                      find(summaries, "otsu")};
+    t.evaluated = closed && closed->bands[band].pairs > 0 && others[0] && others[1] && others[2];
+    if (t.evaluated) {
+      t.met = true;
+      t.measured = "closed " + pct(closed->bands[band].detectionRate());
+      for (const MethodSummary* o : others) {
+        t.met = t.met && closed->bands[band].detectionRate() > o->bands[band].detectionRate();
+        t.measured += ", " + o->method + " " + pct(o->bands[band].detectionRate());
+      }
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSummary>& summaries,
+                           const std::string& command_line) {
+  const SweepOptions& sw = run.sweep;
+  std::ostringstream md;
+  md << "# ROVIS evaluation on the simulated library desk (paper Section V, Table II)\n\n"
+     << "Produced by `" << command_line << "` in " << fmt(run.seconds, 0)
+     << " s (rendering included).\n\n";
+  md << "## Sweep\n\n"
+     << "- " << sw.pairs
+     << " stereo pairs (1024x768, the simulator's default rig and camera "
+        "settings, exposure fixed for 500 lx), sweep seed "
+     << sw.seed << ".\n"
+     << "- Illumination in [" << sw.min_lux << ", " << sw.max_lux
+     << "] lx, stratified log-uniform: the interval is cut into " << sw.pairs
+     << " parts of equal width in log(lux) and each pair draws its value uniformly in its own "
+        "part, so every band holds a share of the pairs proportional to its log width.\n"
+     << "- Share of window daylight uniform in [" << sw.min_daylight << ", " << sw.max_daylight
+     << "] per pair (window gradient " << sw.window_gradient << "); the rest overhead light.\n"
+     << "- Scenes from a catalog of " << sw.catalog_size << " distinct books (catalog seed "
+     << sw.catalog_seed << "), " << sw.min_books << " to " << sw.max_books
+     << " per scene drawn without replacement; stacking (a book partly covering another), "
+        "sheets, pens and a mug as the scene generator places them.\n"
+     << "- A book counts as found when all four left-image corners lie within 8 px of the "
+        "truth; books hidden by 30 % or more, or cut by the image border, need not be found "
+        "(and are no false detection when reported). Errors are those of every matched book "
+        "(detection - truth, world frame), their statistics over absolute values; the standard "
+        "deviation is the sample one.\n\n";
+  md << "## Methods\n\n"
+     << "| method | thresholds |\n|---|---|\n";
+  for (const std::string& name : run.methods) {
+    std::string how;
+    if (name == "open")
+      how = "fixed, the open loop's thresholds chosen at 500 lx artificial light";
+    else if (name == "median")
+      how = "T_H = 1.33 m, T_L = 0.67 m, m the median grey level of the ROI; fixed T_HG";
+    else if (name == "otsu")
+      how = "T_H = Otsu's threshold t of the ROI's grey levels, T_L = t / 2; fixed T_HG";
+    else if (name == kClosedLoopName)
+      how = "closed loop (core/quality): thresholds where the quality measure y is largest";
+    double th = 0, tl = 0, hg = 0;
+    int n = 0;
+    for (const PairRow& r : run.pairs)
+      if (r.method == name && r.error.empty())
+        th += r.info.canny_high, tl += r.info.canny_high * r.info.low_ratio, hg += r.info.hough,
+            ++n;
+    if (n)
+      how += " (mean over the pairs: T_H " + fmt(th / n, 1) + ", T_L " + fmt(tl / n, 1) +
+             ", T_HG " + fmt(hg / n, 1) + ")";
+    md << "| " << name << " | " << how << " |\n";
+  }
+  md << "\n## Table II layout\n\n"
+     << "Absolute errors of the matched books; the paper's own figures in italics as the "
+        "reference (its ROVIS column prints a mean Y_e of 0.0134 m above the max of 0.0054 m; "
+        "it is given as printed).\n\n";
+  tableTwo(md, summaries);
+  md << "\n## Detection\n\n";
+  detectionTables(md, summaries);
+  md << "\n## Targets\n\n";
+  for (const TargetCheck& t : checkTargets(summaries)) {
+    md << "- " << t.target << ": ";
+    if (!t.evaluated)
+      md << "**not evaluated** (no closed-loop method `" << kClosedLoopName << "` in this run)\n";
+    else
+      md << (t.met ? "**met**" : "**not met**") << " (" << t.measured << ")\n";
+  }
+  md << "\nThe same limits applied to the methods of this run, for comparison:\n\n"
+     << "| method | lowest band detection rate | mean / max 3D error [mm] | mean / max Psi_e "
+        "[deg] |\n|---|---:|---:|---:|\n";
+  for (const auto& s : summaries) {
+    double lowest = 1;
+    std::string where;
+    for (int i = 0; i < kBandCount; ++i)
+      if (s.bands[i].pairs && s.bands[i].detectionRate() <= lowest)
+        lowest = s.bands[i].detectionRate(), where = illuminationBands()[i].name;
+    md << "| " << s.method << " | " << pct(lowest) << " (" << where << ", target >= 97 %) | "
+       << fmt(1000 * s.errors.position.mean, 2) << " / " << fmt(1000 * s.errors.position.max, 2)
+       << " (<= 5 / 15) | " << fmt(s.errors.psi.mean, 2) << " / " << fmt(s.errors.psi.max, 2)
+       << " (<= 1 / 4) |\n";
+  }
+  md << "\n## Plots\n\n"
+     << "3D position error against illumination (every matched book; lines: mean per bin):\n\n"
+     << "![position error](position_error.png)\n\n"
+     << "Psi error against illumination:\n\n![psi error](psi_error.png)\n\n"
+     << "Detection rate per illumination band:\n\n![detection rate](detection_rate.png)\n\n"
+     << "Every book of every pair and method: `books.csv`; every pair: `pairs.csv`.\n";
+  return md.str();
+}
+
+void writeBooksCsv(const EvaluationRun& run, std::ostream& out) {
+  out << "pair,lux,daylight,band,method,truth_id,catalog_index,title,occluded,stacked,required,"
+         "matched,found,x_e_m,y_e_m,z_e_m,position_error_m,psi_error_deg,corner_px,canny_high,"
+         "low_ratio,hough,evaluations\n";
+  for (const BookRow& b : run.books) {
+    out << b.pair << ',' << num(b.lux) << ',' << num(b.daylight) << ','
+        << illuminationBands()[bandOf(b.lux)].name << ',' << csvField(b.method) << ',' << b.truth_id
+        << ',' << b.catalog_index << ',' << csvField(b.title) << ',' << num(b.occluded) << ','
+        << int(b.stacked) << ',' << int(b.required) << ',' << int(b.matched) << ','
+        << int(b.matched && b.required);
+    if (b.matched)
+      out << ',' << num(b.position_error[0]) << ',' << num(b.position_error[1]) << ','
+          << num(b.position_error[2]) << ',' << num(b.position_error_m) << ','
+          << num(b.psi_error_deg) << ',' << num(b.corner_px);
+    else
+      out << ",,,,,,";
+    out << ',' << num(b.info.canny_high) << ',' << num(b.info.low_ratio) << ',' << b.info.hough
+        << ',' << b.info.evaluations << '\n';
+  }
+}
+
+void writePairsCsv(const EvaluationRun& run, std::ostream& out) {
+  out << "pair,scene_seed,lux,daylight,band,method,books_on_desk,clutter,required,found,"
+         "detections,false_detections,time_ms,canny_high,low_ratio,hough,evaluations,error\n";
+  for (const PairRow& r : run.pairs)
+    out << r.pair << ',' << r.scene_seed << ',' << num(r.lux) << ',' << num(r.daylight) << ','
+        << illuminationBands()[bandOf(r.lux)].name << ',' << csvField(r.method) << ','
+        << r.books_on_desk << ',' << r.clutter << ',' << r.required << ',' << r.found << ','
+        << r.detections << ',' << r.false_detections << ',' << num(r.time_ms) << ','
+        << num(r.info.canny_high) << ',' << num(r.info.low_ratio) << ',' << r.info.hough << ','
+        << r.info.evaluations << ',' << csvField(r.error) << '\n';
+}
+
+void prepareOutputDir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir))
+    throw Error(ErrorCode::kFileNotFound, "cannot create the output folder " + dir);
+  const fs::path probe = fs::path(dir) / ".rovis-write-test";
+  {
+    std::ofstream f(probe);
+    if (!f || !(f << "ok") || !f.flush())
+      throw Error(ErrorCode::kFileNotFound, "cannot write into the output folder " + dir);
+  }
+  fs::remove(probe, ec);
+}
+
+const std::vector<std::string>& evaluationFiles() {
+  static const std::vector<std::string> f = {"report.md",     "books.csv",
+                                             "pairs.csv",     "position_error.png",
+                                             "psi_error.png", "detection_rate.png"};
+  return f;
+}
+
+void writeEvaluation(const EvaluationRun& run, const std::string& dir,
+                     const std::string& command_line) {
+  prepareOutputDir(dir);
+  const std::vector<MethodSummary> summaries = summarize(run);
+  const auto& names = evaluationFiles();
+  std::vector<fs::path> tmp, final;
+  for (const std::string& n : names) {
+    final.push_back(fs::path(dir) / n);
+    tmp.push_back(fs::path(dir) / ("." + n + ".partial"));
+  }
+  auto fail = [&](const fs::path& p) {
+    std::error_code ec;
+    for (const auto& t : tmp) fs::remove(t, ec);
+    throw Error(ErrorCode::kFileNotFound, "cannot write " + p.string());
+  };
+  auto text = [&](size_t i, const std::string& body) {
+    std::ofstream f(tmp[i], std::ios::binary);
+    if (!(f << body) || !f.flush()) fail(final[i]);
+  };
+  text(0, reportMarkdown(run, summaries, command_line));
+  std::ostringstream books, pairs;
+  writeBooksCsv(run, books);
+  writePairsCsv(run, pairs);
+  text(1, books.str());
+  text(2, pairs.str());
+  const cv::Mat plots[3] = {plotPositionError(run), plotPsiError(run),
+                            plotDetectionRate(summaries)};
+  for (int k = 0; k < 3; ++k) {
+    std::vector<uchar> png;
+    if (!cv::imencode(".png", plots[k], png)) fail(final[3 + k]);
+    text(3 + k, std::string(png.begin(), png.end()));
+  }
+  for (size_t i = 0; i < names.size(); ++i) {
+    std::error_code ec;
+    fs::rename(tmp[i], final[i], ec);
+    if (ec) fail(final[i]);
+  }
+}
+
+}  // namespace rovis::eval
