@@ -5,6 +5,7 @@ add_executable(rovis-cli
   cli/cmd_simulate.cpp
   cli/cmd_detect.cpp
   cli/cmd_demo.cpp
+  cli/cmd_evaluate.cpp
   cli/cmd_train.cpp)
 target_include_directories(rovis-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rovis-cli PRIVATE rovis_eval opencv_imgcodecs)

@@ -8,6 +8,7 @@ namespace rovis::cli {
 int runSimulate(const std::vector<std::string>& args);
 int runDetect(const std::vector<std::string>& args);
 int runDemo(const std::vector<std::string>& args);
+int runEvaluate(const std::vector<std::string>& args);
 int runTrainClassifier(const std::vector<std::string>& args);
 
 }  // namespace rovis::cli

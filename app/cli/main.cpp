@@ -16,6 +16,7 @@ const char* kUsage =
     "  simulate          render a simulated desk: left.png, right.png, calib.yml, truth.json\n"
     "  detect            recognise books in a stereo pair (or one image) and print their poses\n"
     "  demo              simulate scenes, detect the books and compare with the ground truth\n"
+    "  evaluate          the paper's Section V on the simulator: Table II, detection rates, plots\n"
     "  train-classifier  learn the classifier's class means from labelled simulated scenes\n"
     "'rovis-cli <command> --help' lists a command's options.\n";
 
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return rovis::cli::runSimulate(args);
     if (cmd == "detect") return rovis::cli::runDetect(args);
     if (cmd == "demo") return rovis::cli::runDemo(args);
+    if (cmd == "evaluate") return rovis::cli::runEvaluate(args);
     if (cmd == "train-classifier") return rovis::cli::runTrainClassifier(args);
     std::cerr << "rovis-cli: unknown command '" << cmd << "'\n" << kUsage;
     return 2;

@@ -161,6 +161,76 @@ TEST_F(Cli, BadInputFailsWithOneClearLine) {
   expectCleanFailure("detect " + stereoArgs() + " --classifier " + tmp("missing.yml"), "not found");
 }
 
+std::vector<std::string> csvLines(const fs::path& p) {
+  std::ifstream f(p);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(f, l);) lines.push_back(l);
+  return lines;
+}
+
+// Columns of a CSV line, quotes respected (titles and error messages may be quoted).
+size_t csvColumns(const std::string& line) {
+  size_t n = 1;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted) ++n;
+  }
+  return n;
+}
+
+TEST_F(Cli, EvaluateWritesTheReport) {
+  const std::string out = tmp("eval");
+  const CliRun r = run("evaluate --pairs 3 --seed 5 --methods open --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 3) << "one progress line per pair: " << r.err;
+  EXPECT_NE(r.err.find("pair 3/3"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("report: " + out + "/report.md"), std::string::npos) << r.out;
+  for (const char* f : {"report.md", "books.csv", "pairs.csv", "position_error.png", "psi_error.png",
+                        "detection_rate.png"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const std::string md = slurp(fs::path(out) / "report.md");
+  EXPECT_NE(md.find("rovis-cli evaluate --pairs 3 --seed 5 --methods open --out"), std::string::npos);
+  EXPECT_NE(md.find("| open | Max error"), std::string::npos) << md;
+  EXPECT_NE(md.find("paper, open loop"), std::string::npos);
+  const auto pairs = csvLines(fs::path(out) / "pairs.csv");
+  ASSERT_EQ(pairs.size(), 4u);
+  for (const auto& l : pairs) EXPECT_EQ(csvColumns(l), csvColumns(pairs[0])) << l;
+  const auto books = csvLines(fs::path(out) / "books.csv");
+  ASSERT_GE(books.size(), 4u);  // at least one book per pair
+  for (const auto& l : books) EXPECT_EQ(csvColumns(l), csvColumns(books[0])) << l;
+  EXPECT_EQ(csvColumns(books[0]), 23u);
+  EXPECT_EQ(csvColumns(pairs[0]), 18u);
+}
+
+TEST_F(Cli, EvaluateHelpListsTheOptions) {
+  const CliRun r = run("evaluate --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* o : {"--pairs", "--seed", "--out", "--methods", "--min-lux", "--max-lux", "median", "otsu"})
+    EXPECT_NE(r.out.find(o), std::string::npos) << o;
+  EXPECT_NE(run("--help").out.find("evaluate"), std::string::npos);
+}
+
+TEST_F(Cli, EvaluateBadArgumentsFailWithOneLine) {
+  const std::string out = " --out " + tmp("eval_bad");
+  expectCleanFailure("evaluate --pairs 0" + out, "--pairs");
+  expectCleanFailure("evaluate --pairs x" + out, "--pairs");
+  expectCleanFailure("evaluate --min-lux 2000 --max-lux 10" + out, "--min-lux");
+  expectCleanFailure("evaluate --min-lux 0.5" + out, "--min-lux");
+  expectCleanFailure("evaluate --methods open,sobel" + out, "unknown method 'sobel'");
+  expectCleanFailure("evaluate --methods open,open" + out, "twice");
+  expectCleanFailure("evaluate --methods open," + out, "--methods");
+  expectCleanFailure("evaluate --seed -1" + out, "--seed");
+  expectCleanFailure("evaluate --bogus 3" + out, "unknown option");
+  std::ofstream(tmp("a_file")) << "x";
+  expectCleanFailure("evaluate --pairs 1 --out " + tmp("a_file") + "/sub", "output folder");
+  // A failed run leaves an existing report alone.
+  fs::create_directories(tmp("eval_keep"));
+  std::ofstream(tmp("eval_keep/report.md")) << "keep\n";
+  EXPECT_NE(run("evaluate --pairs 0 --out " + tmp("eval_keep")).code, 0);
+  EXPECT_EQ(slurp(tmp("eval_keep/report.md")), "keep\n");
+}
+
 TEST_F(Cli, MarkerOutOfViewIsAClearError) {
   // Tilt the head up to the wall: the marker is not in view and no ROI is given.
   const CliRun s = run("simulate --seed 4 --tilt 15 --out " + tmp("away"));
