@@ -178,11 +178,12 @@ cv::Mat errorPlot(const EvaluationRun& run, const std::string& title, const std:
   text(img, "dots: matched books", {lx, legend_y + 10}, 0.42, kAxis);
   text(img, "line: mean per bin", {lx, legend_y + 30}, 0.42, kAxis);
   text(img, "(n) books per method", {lx, legend_y + 50}, 0.42, kAxis);
-  if (above)
-    text(img,
-         std::to_string(above) + " above the top (max " + label(std::round(above_max * 10) / 10) +
-             ")",
-         {lx, legend_y + 78}, 0.42, kAxis);
+  if (above) {
+    text(img, "triangles: " + std::to_string(above) + " books", {lx, legend_y + 78}, 0.42, kAxis);
+    text(img, "above the top axis", {lx, legend_y + 98}, 0.42, kAxis);
+    text(img, "(largest " + label(std::round(above_max * 10) / 10) + ")", {lx, legend_y + 118},
+         0.42, kAxis);
+  }
 
   cv::rectangle(img, f.area, kAxis, 1);
   centred(img, title, img.cols / 2, 35, 0.7, kBlack, 2);
