@@ -2,3 +2,6 @@
 find_package(benchmark REQUIRED)
 add_executable(rovis_bench chain_benchmark.cpp)
 target_link_libraries(rovis_bench PRIVATE rovis_eval benchmark::benchmark)
+
+add_executable(rovis_quality_bench quality_benchmark.cpp)
+target_link_libraries(rovis_quality_bench PRIVATE rovis_eval rovis_quality benchmark::benchmark)

@@ -1,3 +1,4 @@
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -6,6 +7,7 @@
 #include "cli/image_io.h"
 #include "pipeline/overlay.h"
 #include "pipeline/result_json.h"
+#include "quality/extremum_seeking.h"
 
 namespace rovis::cli {
 
@@ -18,7 +20,11 @@ std::string helpText() {
          "  --roi X,Y,W,H          explicit region of interest (default: from the desk marker)\n"
          "  --json OUT.json        write the result as JSON\n"
          "  --overlay OUT.png      draw ROI, Hough lines and books on the left image\n"
-         "  --overlay-candidates   also draw every candidate outline\n" +
+         "  --overlay-candidates   also draw every candidate outline\n"
+         "  --closed-loop          choose T_H and T_HG by maximising the segmentation quality y\n"
+         "                         (extremum seeking on the left image; overrides --canny-high and\n"
+         "                         --hough-threshold) and report them\n"
+         "  --n-max N              N_max of the quality measure (default 100)\n" +
          chainUsage();
 }
 
@@ -66,11 +72,25 @@ int runDetect(const std::vector<std::string>& argv) {
     return 0;
   }
   std::set<std::string> keys = chainKeys();
-  keys.insert({"calib", "left", "right", "roi", "json", "overlay"});
-  const Args a(argv, keys, {"overlay-candidates"});
-  const pipeline::ChainOptions o = chainOptions(a);
+  keys.insert({"calib", "left", "right", "roi", "json", "overlay", "n-max"});
+  const Args a(argv, keys, {"overlay-candidates", "closed-loop"});
+  pipeline::ChainOptions o = chainOptions(a);
   const std::optional<cv::Rect> roi = a.rect("roi");
   const cv::Mat left = loadImage(a.str("left"), "left");
+  if (a.has("n-max") && !a.has("closed-loop")) throw Error(ErrorCode::kBadArgument, "--n-max needs --closed-loop");
+  if (a.has("closed-loop")) {
+    quality::QualityOptions qo;
+    qo.n_max = a.integer("n-max", qo.n_max, 1, 100000);
+    std::optional<roi::MarkerDetection> marker;
+    const ImageRoi r = pipeline::findRoi(segmentation::toGrey(left), roi, o, &marker);
+    const auto t0 = std::chrono::steady_clock::now();
+    const quality::ControllerResult c = quality::tuneThresholds(left, r, o.boundary, std::nullopt, qo);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    o.boundary.canny_high = c.canny_high;
+    o.boundary.hough_threshold = c.hough;
+    std::printf("closed loop: T_H %d, T_HG %d, y %.5g after %d evaluations (%s, %.0f ms)\n", c.canny_high,
+                c.hough, c.y, c.evaluations, c.converged ? "converged" : "evaluation budget spent", ms);
+  }
   if (a.has("right") != a.has("calib"))
     throw Error(ErrorCode::kBadArgument,
                 "--right and --calib go together (stereo), or give --left alone (2D only)");

@@ -9,5 +9,6 @@ int runSimulate(const std::vector<std::string>& args);
 int runDetect(const std::vector<std::string>& args);
 int runDemo(const std::vector<std::string>& args);
 int runTrainClassifier(const std::vector<std::string>& args);
+int runSurface(const std::vector<std::string>& args);
 
 }  // namespace rovis::cli

@@ -17,6 +17,7 @@ const char* kUsage =
     "  detect            recognise books in a stereo pair (or one image) and print their poses\n"
     "  demo              simulate scenes, detect the books and compare with the ground truth\n"
     "  train-classifier  learn the classifier's class means from labelled simulated scenes\n"
+    "  surface           the segmentation quality y(T_H, T_HG) of one image as CSV and heat map\n"
     "'rovis-cli <command> --help' lists a command's options.\n";
 
 }  // namespace
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
     if (cmd == "detect") return rovis::cli::runDetect(args);
     if (cmd == "demo") return rovis::cli::runDemo(args);
     if (cmd == "train-classifier") return rovis::cli::runTrainClassifier(args);
+    if (cmd == "surface") return rovis::cli::runSurface(args);
     std::cerr << "rovis-cli: unknown command '" << cmd << "'\n" << kUsage;
     return 2;
   } catch (const rovis::Error& e) {

@@ -1,0 +1,69 @@
+// The quality surface y(T_H, T_HG) (full step-1 grid, 256 x 101 points) on the desk ROI of one
+// simulated 1024x768 image, fast against the naive cv::Canny + cv::HoughLines loop in the same
+// run, and the closed-loop controller per stereo pair. Single-threaded.
+//   cmake --build build --target rovis_quality_bench && build/bench/rovis_quality_bench
+// The naive surface takes minutes; --benchmark_filter=-Naive leaves it out.
+#include <benchmark/benchmark.h>
+
+#include <map>
+
+#include <opencv2/core/utility.hpp>
+
+#include "pipeline/recognition_chain.h"
+#include "quality/quality_surface.h"
+#include "sim/desk_scene.h"
+
+namespace {
+
+struct Input {
+  cv::Mat left, right;
+  rovis::camera::StereoCalibration calib;
+  rovis::ImageRoi roi;
+  rovis::quality::SurfaceInput surface;
+};
+
+const Input& sceneInput(int seed) {
+  static std::map<int, Input> cache;
+  auto it = cache.find(seed);
+  if (it != cache.end()) return it->second;
+  const rovis::sim::RigOptions rig;
+  const auto r = rovis::sim::renderStereo(rovis::sim::generateScene(static_cast<uint64_t>(seed)), rig, {}, {},
+                                          static_cast<uint64_t>(seed));
+  Input in{r.left, r.right, rovis::sim::rigCalibration(rig), {}, {}};
+  const rovis::pipeline::ChainOptions o;
+  std::optional<rovis::roi::MarkerDetection> marker;
+  in.roi = rovis::pipeline::findRoi(rovis::segmentation::toGrey(in.left), std::nullopt, o, &marker);
+  in.surface = rovis::quality::surfaceInput(in.left, in.roi, o.boundary);
+  return cache[seed] = in;
+}
+
+void BM_SurfaceFast(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const Input& in = sceneInput(static_cast<int>(state.range(0)));
+  double ymax = 0;
+  for (auto _ : state) {
+    const auto s = rovis::quality::fastSurface(in.surface, {});
+    ymax = s.maximum();
+    benchmark::DoNotOptimize(ymax);
+  }
+  state.counters["y_max"] = ymax;
+  state.counters["roi_px"] = in.surface.area;
+}
+BENCHMARK(BM_SurfaceFast)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+void BM_SurfaceNaive(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const Input& in = sceneInput(static_cast<int>(state.range(0)));
+  double ymax = 0;
+  for (auto _ : state) {
+    const auto s = rovis::quality::naiveSurface(in.surface, {});
+    ymax = s.maximum();
+    benchmark::DoNotOptimize(ymax);
+  }
+  state.counters["y_max"] = ymax;
+}
+BENCHMARK(BM_SurfaceNaive)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

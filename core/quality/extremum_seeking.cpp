@@ -1,0 +1,143 @@
+#include "quality/extremum_seeking.h"
+
+#include <algorithm>
+#include <set>
+
+#include "common/error.h"
+
+namespace rovis::quality {
+
+QualityProbe::QualityProbe(SurfaceInput input, const QualityOptions& options)
+    : in_(std::move(input)), eval_(in_.dx.size(), in_.area, options), acc_(in_.dx.size()),
+      n_max_(options.n_max) {
+  if (in_.dx.empty() || in_.dx.type() != CV_16SC1 || in_.dy.size() != in_.dx.size())
+    throw Error(ErrorCode::kBadArgument, "quality probe: derivatives must be CV_16S of one size");
+  if (!(in_.area > 0)) throw Error(ErrorCode::kBadArgument, "quality probe: empty ROI");
+  last_edges_ = cv::Mat::zeros(in_.dx.size(), CV_8U);
+}
+
+const QualityProbe::Column& QualityProbe::column(int canny_high) {
+  if (canny_high < 0 || canny_high > 255)
+    throw Error(ErrorCode::kBadArgument, "quality probe: T_H outside [0, 255]");
+  auto it = columns_.find(canny_high);
+  if (it == columns_.end()) {
+    const cv::Mat edges = surfaceEdges(in_, canny_high);
+    acc_.update(last_edges_, edges);
+    last_edges_ = edges;
+    Column c;
+    eval_.column(edges, acc_, 100, &c.y, &c.lines);
+    it = columns_.emplace(canny_high, std::move(c)).first;
+  }
+  return it->second;
+}
+
+double QualityProbe::y(int canny_high, int hough) {
+  if (hough < 0 || hough > 100) throw Error(ErrorCode::kBadArgument, "quality probe: T_HG outside [0, 100]");
+  ++evaluations_;
+  return column(canny_high).y[static_cast<size_t>(hough)];
+}
+
+int QualityProbe::lines(int canny_high, int hough) {
+  if (hough < 0 || hough > 100) throw Error(ErrorCode::kBadArgument, "quality probe: T_HG outside [0, 100]");
+  return column(canny_high).lines[static_cast<size_t>(hough)];
+}
+
+void ControllerOptions::check() const {
+  if (th_min < 0 || th_max > 255 || th_min > th_max || thg_min < 0 || thg_max > 100 || thg_min > thg_max)
+    throw Error(ErrorCode::kBadArgument, "controller: threshold ranges must lie in [0, 255] x [0, 100]");
+  if (coarse_th_step < 1 || warm_sweep_step < 1 || initial_step < 1)
+    throw Error(ErrorCode::kBadArgument, "controller: steps must be at least 1");
+  if (max_evaluations < 1) throw Error(ErrorCode::kBadArgument, "controller: max_evaluations must be at least 1");
+}
+
+ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Point>& warm,
+                                const ControllerOptions& o) {
+  o.check();
+  ControllerResult r;
+  // One evaluation is one segmentation at a T_H (Canny and the Hough votes): every T_HG is read
+  // from the same accumulator, so the best T_HG for that T_H comes with it.
+  struct Best {
+    int thg = 0;
+    double y = -1;
+  };
+  std::map<int, Best> profiles;
+  auto budget = [&] { return r.evaluations < o.max_evaluations; };
+  auto profile = [&](int th) {
+    auto it = profiles.find(th);
+    if (it != profiles.end()) return it->second;
+    ++r.evaluations;
+    Best b;
+    for (int thg = o.thg_min; thg <= o.thg_max; ++thg) {
+      const double v = probe.y(th, thg);
+      if (v > b.y) b = {thg, v};  // ties: the lowest T_HG
+    }
+    profiles[th] = b;
+    return b;
+  };
+  int cur = 0;
+  Best bcur;
+  auto consider = [&](int th) {
+    const Best b = profile(th);
+    if (b.y > bcur.y) bcur = b, cur = th;
+  };
+  auto sweep = [&](int step) {
+    for (int t = o.th_min; t <= o.th_max && budget(); t += step) consider(t);
+    if (budget()) consider(o.th_max);
+  };
+  int step = o.initial_step;
+  if (warm) {
+    // Live video: start where the previous frame ended, and look over the range sparsely in
+    // case the light changed a lot.
+    cur = std::clamp(warm->x, o.th_min, o.th_max);
+    bcur = profile(cur);
+    r.path.push_back({cur, bcur.thg});
+    sweep(o.warm_sweep_step);
+  } else {
+    sweep(o.coarse_th_step);
+    step = std::max(1, o.coarse_th_step / 2);
+  }
+  if (r.path.empty() || r.path.back().x != cur) r.path.push_back({cur, bcur.thg});
+  const int widest = o.th_max - o.th_min;
+  while (step >= 1 && budget()) {
+    int best = cur;
+    Best bb = bcur;
+    for (int d : {step, -step}) {
+      const int th = std::clamp(cur + d, o.th_min, o.th_max);
+      if (th == cur || !budget()) continue;
+      const Best b = profile(th);
+      if (b.y > bb.y) bb = b, best = th;  // strict: no wandering along ridges
+    }
+    if (best != cur) {
+      cur = best;
+      bcur = bb;
+      r.path.push_back({cur, bcur.thg});
+      continue;
+    }
+    if (bcur.y <= 0) {
+      // Nothing measurable here (too many lines even at the highest T_HG, or none): further out.
+      if (step >= widest) break;
+      step *= 2;
+      continue;
+    }
+    step /= 2;
+  }
+  r.canny_high = cur;
+  r.hough = bcur.thg;
+  r.y = std::max(0.0, bcur.y);
+  r.converged = step < 1;
+  return r;
+}
+
+}  // namespace rovis::quality
+
+namespace rovis::quality {
+
+ControllerResult tuneThresholds(const cv::Mat& image, const ImageRoi& roi,
+                                const segmentation::BoundaryOptions& boundary,
+                                const std::optional<cv::Point>& warm_start,
+                                const QualityOptions& quality, const ControllerOptions& controller) {
+  QualityProbe probe(surfaceInput(image, roi, boundary), quality);
+  return seekThresholds(probe, warm_start, controller);
+}
+
+}  // namespace rovis::quality

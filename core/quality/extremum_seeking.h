@@ -1,0 +1,88 @@
+#pragma once
+// The closed loop of paper Section IV.B (Fig. 11): an extremum-seeking controller that changes
+// the Canny threshold T_H and the Hough threshold T_HG to maximise the segmentation quality y
+// (quality_measure.h) and stops where the gradient of y vanishes.
+//
+// The reference value of y is unknown (books of any size and colour), so the controller climbs.
+// Its unit of work is one segmentation at a T_H (Canny, then the Hough votes): all T_HG are
+// read from that accumulator, so the best T_HG for a T_H comes with it (a line search in T_HG
+// for free), and extremum seeking runs over T_H on that profile: from a cold start a sampling of
+// the T_H range, then a pattern search (step halved down to 1) that moves only on a strict
+// improvement and stops when neither neighbour at unit step is better (the gradient vanishes).
+// y is 0 wherever there are more than N_max lines (a plateau a local search cannot leave) and
+// many threshold pairs give the same y (ridges, paper Fig. 10): on the zero plateau the step
+// widens, on a ridge the first point reached is kept. From a warm start (the previous frame's
+// thresholds, for live video) it starts there and samples the range only sparsely. The number
+// of segmentations is bounded.
+#include <map>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "quality/hough_accumulator.h"
+#include "quality/quality_surface.h"
+
+namespace rovis::quality {
+
+// y at single threshold points, for one image. A T_H column (all T_HG at once) is computed on
+// first use and kept; the Hough votes are updated from the previous column's edges.
+class QualityProbe {
+ public:
+  QualityProbe(SurfaceInput input, const QualityOptions& options = {});
+  double y(int canny_high, int hough);  // counts one evaluation
+  int lines(int canny_high, int hough);  // N there (part of the same measurement)
+  int evaluations() const { return evaluations_; }
+  int nMax() const { return n_max_; }
+  int columns() const { return static_cast<int>(columns_.size()); }
+
+ private:
+  SurfaceInput in_;
+  ColumnEvaluator eval_;
+  HoughAccumulator acc_;
+  cv::Mat last_edges_;
+  struct Column {
+    std::vector<double> y;
+    std::vector<int> lines;
+  };
+  const Column& column(int canny_high);
+  std::map<int, Column> columns_;
+  int evaluations_ = 0;
+  int n_max_ = 100;
+};
+
+struct ControllerOptions {
+  int th_min = 0, th_max = 255;    // T_H range searched
+  int thg_min = 0, thg_max = 100;  // T_HG range searched
+  int coarse_th_step = 4;          // cold start: T_H sampled at this step first
+  int warm_sweep_step = 16;        // warm start: ... and at this one, besides the start
+  int initial_step = 8;            // then a pattern search in T_H, step halved down to 1
+  int max_evaluations = 100;       // segmentations (T_H columns) per frame
+  void check() const;              // throws rovis::Error(kBadArgument)
+};
+
+struct ControllerResult {
+  int canny_high = 0, hough = 0;
+  double y = 0;
+  int evaluations = 0;
+  bool converged = false;         // stopped because no unit step improves y
+  std::vector<cv::Point> path;    // (T_H, T_HG) of every accepted move, start to end
+};
+
+ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Point>& warm_start,
+                                const ControllerOptions& options = {});
+
+}  // namespace rovis::quality
+
+namespace rovis::quality {
+
+// The closed loop on one image: the ROI's derivatives as the chain computes them (boundary
+// options: blur, low ratio), then seekThresholds(). The chain then runs with the result's
+// thresholds.
+ControllerResult tuneThresholds(const cv::Mat& image, const ImageRoi& roi,
+                                const segmentation::BoundaryOptions& boundary,
+                                const std::optional<cv::Point>& warm_start,
+                                const QualityOptions& quality = {},
+                                const ControllerOptions& controller = {});
+
+}  // namespace rovis::quality

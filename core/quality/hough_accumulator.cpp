@@ -1,0 +1,79 @@
+#include "quality/hough_accumulator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.h"
+
+namespace rovis::quality {
+
+HoughAccumulator::HoughAccumulator(cv::Size image) : size_(image) {
+  if (image.width <= 0 || image.height <= 0)
+    throw Error(ErrorCode::kBadArgument, "Hough accumulator: empty image");
+  // The arithmetic of OpenCV's standard Hough transform with rho = 1 px and theta = 1 degree:
+  // the step is a float, the angle table is accumulated in float.
+  theta_ = static_cast<float>(CV_PI / 180.0);
+  num_angle_ = cvRound(CV_PI / theta_);
+  num_rho_ = cvRound(((image.width + image.height) * 2 + 1) / 1.0f);
+  sin_.resize(num_angle_);
+  cos_.resize(num_angle_);
+  float ang = 0.0f;
+  for (int n = 0; n < num_angle_; ang += theta_, ++n) {
+    sin_[n] = static_cast<float>(std::sin(static_cast<double>(ang)) * 1.0f);
+    cos_[n] = static_cast<float>(std::cos(static_cast<double>(ang)) * 1.0f);
+  }
+  accum_.assign(static_cast<size_t>(num_angle_ + 2) * (num_rho_ + 2), 0);
+}
+
+void HoughAccumulator::clear() { std::fill(accum_.begin(), accum_.end(), 0); }
+
+void HoughAccumulator::vote(int x, int y, int sign) {
+  const int offset = (num_rho_ - 1) / 2;
+  int* a = accum_.data();
+  for (int n = 0; n < num_angle_; ++n) {
+    const float v = static_cast<float>(x) * cos_[n] + static_cast<float>(y) * sin_[n];
+    const int r = cvRound(v) + offset;
+    a[(n + 1) * (num_rho_ + 2) + r + 1] += sign;
+  }
+}
+
+void HoughAccumulator::update(const cv::Mat& old_edges, const cv::Mat& new_edges) {
+  CV_Assert(old_edges.size() == size_ && new_edges.size() == size_);
+  for (int y = 0; y < size_.height; ++y) {
+    const uchar* o = old_edges.ptr<uchar>(y);
+    const uchar* e = new_edges.ptr<uchar>(y);
+    for (int x = 0; x < size_.width; ++x) {
+      const bool was = o[x] != 0, is = e[x] != 0;
+      if (was != is) vote(x, y, is ? 1 : -1);
+    }
+  }
+}
+
+std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes) const {
+  const int stride = num_rho_ + 2;
+  const int* a = accum_.data();
+  std::vector<int> idx;
+  // Same scan order and rule as cv::HoughLines (stage 2 of HoughLinesStandard).
+  for (int r = 0; r < num_rho_; ++r)
+    for (int n = 0; n < num_angle_; ++n) {
+      const int base = (n + 1) * stride + r + 1;
+      const int v = a[base];
+      if (v > min_votes && v > a[base - 1] && v >= a[base + 1] && v > a[base - stride] &&
+          v >= a[base + stride])
+        idx.push_back(base);
+    }
+  std::sort(idx.begin(), idx.end(), [a](int l1, int l2) { return a[l1] > a[l2] || (a[l1] == a[l2] && l1 < l2); });
+  std::vector<cv::Vec3f> out;
+  out.reserve(idx.size());
+  const double scale = 1.0 / stride;
+  for (int i : idx) {
+    const int n = cvFloor(i * scale) - 1;
+    const int r = i - (n + 1) * stride - 1;
+    const float rho = (static_cast<float>(r) - (num_rho_ - 1) * 0.5f) * 1.0f;
+    const float angle = 0.0f + static_cast<float>(n) * theta_;
+    out.emplace_back(rho, angle, static_cast<float>(a[i]));
+  }
+  return out;
+}
+
+}  // namespace rovis::quality

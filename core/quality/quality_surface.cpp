@@ -1,0 +1,246 @@
+#include "quality/quality_surface.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "quality/hough_accumulator.h"
+
+namespace rovis::quality {
+
+void SurfaceGrid::check() const {
+  if (th_step < 1 || thg_step < 1) throw Error(ErrorCode::kBadArgument, "surface step must be at least 1");
+  if (th_min < 0 || th_max > 255 || th_min > th_max)
+    throw Error(ErrorCode::kBadArgument, "surface T_H range must lie in [0, 255]");
+  if (thg_min < 0 || thg_max > 100 || thg_min > thg_max)
+    throw Error(ErrorCode::kBadArgument, "surface T_HG range must lie in [0, 100]");
+}
+
+double QualitySurface::maximum(cv::Point* at) const {
+  double best = -1;
+  for (int r = 0; r < y.rows; ++r)
+    for (int c = 0; c < y.cols; ++c)
+      if (y.at<double>(r, c) > best) {
+        best = y.at<double>(r, c);
+        if (at) *at = {c, r};
+      }
+  return best;
+}
+
+SurfaceInput surfaceInput(const cv::Mat& image, const ImageRoi& roi,
+                          const segmentation::BoundaryOptions& o) {
+  o.check();
+  const cv::Mat work = segmentation::toWorking(image);
+  if ((roi.rect & cv::Rect(0, 0, work.cols, work.rows)) != roi.rect || roi.rect.empty())
+    throw Error(ErrorCode::kBadArgument, "ROI lies outside the image");
+  SurfaceInput in;
+  const cv::Mat smoothed = segmentation::smoothRoi(work, roi, o.blur_sigma_px);
+  segmentation::gradients(smoothed, &in.dx, &in.dy);
+  in.mask = roi.mask;
+  in.low_ratio = o.low_ratio;
+  in.area = roi.area();
+  return in;
+}
+
+cv::Mat surfaceEdges(const SurfaceInput& in, int canny_high) {
+  cv::Mat edges;
+  cv::Canny(in.dx, in.dy, edges, in.low_ratio * canny_high, canny_high, true);
+  if (!in.mask.empty()) edges.setTo(0, in.mask == 0);
+  return edges;
+}
+
+namespace {
+
+QualitySurface emptySurface(const SurfaceGrid& g) {
+  g.check();
+  QualitySurface s;
+  s.grid = g;
+  s.y = cv::Mat::zeros(g.thgCount(), g.thCount(), CV_64F);
+  s.lines = cv::Mat::zeros(g.thgCount(), g.thCount(), CV_32S);
+  return s;
+}
+
+void checkInput(const SurfaceInput& in) {
+  if (in.dx.empty() || in.dx.type() != CV_16SC1 || in.dy.size() != in.dx.size() || in.dy.type() != CV_16SC1)
+    throw Error(ErrorCode::kBadArgument, "surface input: derivatives must be CV_16S of one size");
+  if (!(in.area > 0)) throw Error(ErrorCode::kBadArgument, "surface input: empty ROI");
+}
+
+}  // namespace
+
+QualitySurface naiveSurface(const SurfaceInput& in, const SurfaceGrid& grid, const QualityOptions& o) {
+  checkInput(in);
+  o.check();
+  QualitySurface s = emptySurface(grid);
+  for (int i = 0; i < grid.thCount(); ++i)
+    for (int j = 0; j < grid.thgCount(); ++j) {
+      const cv::Mat edges = surfaceEdges(in, grid.th(i));
+      std::vector<cv::Vec3f> lines;
+      cv::HoughLines(edges, lines, 1, CV_PI / 180, grid.thg(j));
+      const Quality q = qualityOf(edges, lines, in.area, o);
+      s.y.at<double>(j, i) = q.y;
+      s.lines.at<int>(j, i) = q.lines;
+    }
+  return s;
+}
+
+ColumnEvaluator::ColumnEvaluator(cv::Size roi, double area, const QualityOptions& o)
+    : roi_(roi), area_(area), o_(o) {
+  o_.check();
+}
+
+void ColumnEvaluator::column(const cv::Mat& edges, const HoughAccumulator& acc, int thg_max,
+                             std::vector<double>* y, std::vector<int>* n_lines) const {
+  const std::vector<cv::Vec3f> maxima = acc.maxima(0);  // every line of T_HG = 0, strongest first
+  y->assign(thg_max + 1, 0.0);
+  n_lines->assign(thg_max + 1, 0);
+  const int cap = o_.n_max;
+  std::vector<detail::PreparedLine> P;
+  P.reserve(cap + 1);
+  std::vector<std::vector<uint8_t>> rel;
+  std::vector<int> Q;
+  int64_t covered = 0;
+  size_t next = 0;
+  for (int t = thg_max; t >= 0; --t) {
+    // N(t): maxima with more than t votes (a prefix of the sorted list).
+    size_t count = next;
+    while (count < maxima.size() && maxima[count][2] > t) ++count;
+    (*n_lines)[t] = static_cast<int>(count);
+    if (static_cast<int>(count) > cap) {
+      // Every lower T_HG has more lines still: y = 0 there; only N is left to fill in.
+      for (int u = t - 1; u >= 0; --u) {
+        while (count < maxima.size() && maxima[count][2] > u) ++count;
+        (*n_lines)[u] = static_cast<int>(count);
+      }
+      return;
+    }
+    // Add the new lines; the candidates that use line k and earlier lines only are new.
+    for (; next < count; ++next) {
+      const size_t k = next;
+      P.push_back(detail::prepareLine(maxima[k], edges));
+      rel.emplace_back(k + 1, 0);
+      for (size_t a = 0; a < k; ++a) rel[k][a] = static_cast<uint8_t>(detail::relation(P[a], P[k], o_));
+      for (size_t a = 0; a < k; ++a) {
+        if (rel[k][a] != 1) continue;
+        Q.clear();
+        for (size_t x = 0; x < k; ++x) {
+          const uint8_t rxa = x < a ? rel[a][x] : (x > a ? rel[x][a] : 0);
+          if (rxa == 2 && rel[k][x] == 2) Q.push_back(static_cast<int>(x));
+        }
+        for (size_t qc = 0; qc < Q.size(); ++qc)
+          for (size_t qd = qc + 1; qd < Q.size(); ++qd) {
+            const int c = Q[qc], d = Q[qd];  // c < d
+            if (rel[d][c] != 1) continue;
+            int64_t cov = 0;
+            if (detail::candidate(P[a], P[k], P[c], P[d], roi_, o_, &cov)) covered += cov;
+          }
+      }
+    }
+    (*y)[t] = qualityValue(static_cast<int>(count), covered, area_, cap);
+  }
+}
+
+QualitySurface fastSurface(const SurfaceInput& in, const SurfaceGrid& grid, const QualityOptions& o) {
+  checkInput(in);
+  QualitySurface s = emptySurface(grid);
+  const ColumnEvaluator eval(in.dx.size(), in.area, o);
+  HoughAccumulator acc(in.dx.size());
+  cv::Mat previous = cv::Mat::zeros(in.dx.size(), CV_8U);
+  std::vector<double> y;
+  std::vector<int> n;
+  for (int i = 0; i < grid.thCount(); ++i) {
+    const cv::Mat edges = surfaceEdges(in, grid.th(i));
+    acc.update(previous, edges);
+    previous = edges;
+    eval.column(edges, acc, grid.thg_max, &y, &n);
+    for (int j = 0; j < grid.thgCount(); ++j) {
+      s.y.at<double>(j, i) = y[grid.thg(j)];
+      s.lines.at<int>(j, i) = n[grid.thg(j)];
+    }
+  }
+  return s;
+}
+
+void writeSurfaceCsv(const QualitySurface& s, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw Error(ErrorCode::kFileNotFound, "cannot write surface CSV '" + path + "'");
+    f << "canny_high,hough_threshold,y,lines\n";
+    char buf[96];
+    for (int i = 0; i < s.y.cols; ++i)
+      for (int j = 0; j < s.y.rows; ++j) {
+        std::snprintf(buf, sizeof buf, "%d,%d,%.9g,%d\n", s.grid.th(i), s.grid.thg(j),
+                      s.y.at<double>(j, i), s.lines.at<int>(j, i));
+        f << buf;
+      }
+    if (!f.flush()) throw Error(ErrorCode::kFileNotFound, "cannot write surface CSV '" + path + "'");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw Error(ErrorCode::kFileNotFound, "cannot write surface CSV '" + path + "'");
+  }
+}
+
+cv::Mat renderSurface(const QualitySurface& s, const std::vector<cv::Point>& path, int scale) {
+  scale = std::max(1, scale);
+  const int W = s.y.cols * scale, H = s.y.rows * scale;
+  const int left = 60, top = 30, bottom = 50, right = 110;
+  cv::Mat out(H + top + bottom, W + left + right, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double ymax = std::max(1e-12, s.maximum());
+  cv::Mat norm(s.y.size(), CV_8U);
+  for (int r = 0; r < s.y.rows; ++r)
+    for (int c = 0; c < s.y.cols; ++c)
+      norm.at<uchar>(s.y.rows - 1 - r, c) = cv::saturate_cast<uchar>(255.0 * s.y.at<double>(r, c) / ymax);
+  cv::Mat big, colour;
+  cv::resize(norm, big, cv::Size(W, H), 0, 0, cv::INTER_NEAREST);
+  cv::applyColorMap(big, colour, cv::COLORMAP_VIRIDIS);
+  colour.copyTo(out(cv::Rect(left, top, W, H)));
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  const cv::Scalar ink(30, 30, 30);
+  // Pixel centre of grid value (T_H, T_HG).
+  auto at = [&](double th, double thg) {
+    const double c = (th - s.grid.th_min) / s.grid.th_step, r = (thg - s.grid.thg_min) / s.grid.thg_step;
+    return cv::Point(left + static_cast<int>((c + 0.5) * scale), top + H - static_cast<int>((r + 0.5) * scale));
+  };
+  for (int th = 0; th <= 255; th += 50) {
+    if (th < s.grid.th_min || th > s.grid.th_max) continue;
+    const cv::Point p = at(th, s.grid.thg_min);
+    cv::line(out, {p.x, top + H}, {p.x, top + H + 5}, ink);
+    cv::putText(out, std::to_string(th), {p.x - 10, top + H + 20}, font, 0.4, ink, 1, cv::LINE_AA);
+  }
+  for (int thg = 0; thg <= 100; thg += 20) {
+    if (thg < s.grid.thg_min || thg > s.grid.thg_max) continue;
+    const cv::Point p = at(s.grid.th_min, thg);
+    cv::line(out, {left - 5, p.y}, {left, p.y}, ink);
+    cv::putText(out, std::to_string(thg), {left - 32, p.y + 4}, font, 0.4, ink, 1, cv::LINE_AA);
+  }
+  cv::putText(out, "Canny T_H", {left + W / 2 - 40, top + H + 42}, font, 0.5, ink, 1, cv::LINE_AA);
+  cv::putText(out, "T_HG", {4, top + H / 2}, font, 0.5, ink, 1, cv::LINE_AA);
+  cv::putText(out, "quality y(T_H, T_HG)", {left, top - 10}, font, 0.5, ink, 1, cv::LINE_AA);
+  // Colour bar.
+  const int bx = left + W + 20, bw = 18;
+  for (int r = 0; r < H; ++r) {
+    cv::Mat v(1, 1, CV_8U, cv::Scalar(255 - 255 * r / std::max(1, H - 1))), c;
+    cv::applyColorMap(v, c, cv::COLORMAP_VIRIDIS);
+    cv::line(out, {bx, top + r}, {bx + bw, top + r}, cv::Scalar(c.at<cv::Vec3b>(0, 0)));
+  }
+  cv::rectangle(out, {bx, top}, {bx + bw, top + H}, ink);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", ymax);
+  cv::putText(out, buf, {bx + bw + 4, top + 10}, font, 0.4, ink, 1, cv::LINE_AA);
+  cv::putText(out, "0", {bx + bw + 4, top + H}, font, 0.4, ink, 1, cv::LINE_AA);
+  // The controller's path and the operating point (its last point).
+  for (size_t k = 1; k < path.size(); ++k)
+    cv::line(out, at(path[k - 1].x, path[k - 1].y), at(path[k].x, path[k].y), cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  for (const auto& p : path) cv::circle(out, at(p.x, p.y), 2, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+  if (!path.empty()) {
+    cv::drawMarker(out, at(path.back().x, path.back().y), cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 14, 2);
+  }
+  return out;
+}
+
+}  // namespace rovis::quality

@@ -1,0 +1,79 @@
+#pragma once
+// The quality surface y(T_H, T_HG) of paper Fig. 10, computed two ways:
+//
+// - naiveSurface(): for every grid point cv::Canny and cv::HoughLines, then qualityOf(); the
+//   reference, and what a straightforward implementation costs;
+// - fastSurface(): the same numbers using the structure of the problem: the gradients do not
+//   depend on the thresholds (computed once), one Canny per T_H column, the Hough votes are kept
+//   and only the pixels that differ from the previous column's edge map vote again, the votes
+//   do not depend on T_HG (one accumulator scan per column gives the lines of every T_HG as a
+//   prefix of the strongest maxima), and the candidates of a longer prefix are those of the
+//   shorter one plus the ones that use the new lines.
+// Both give identical values (integer sums; tested point for point).
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "common/image_roi.h"
+#include "quality/quality_measure.h"
+#include "segmentation/boundary_segmentation.h"
+
+namespace rovis::quality {
+
+// What the thresholds act on: the ROI's derivatives (as the chain computes them) and its mask.
+struct SurfaceInput {
+  cv::Mat dx, dy;     // CV_16S, ROI-sized
+  cv::Mat mask;       // empty or CV_8U ROI-sized, non-zero = inside
+  double low_ratio = 0.4;  // T_L = low_ratio * T_H (paper Eq. 3)
+  double area = 0;    // A_ROI, pixels
+};
+SurfaceInput surfaceInput(const cv::Mat& image, const ImageRoi& roi,
+                          const segmentation::BoundaryOptions& boundary);
+
+// The ROI's Canny edges at T_H (cv::Canny on the derivatives, L2 magnitude, then the mask).
+cv::Mat surfaceEdges(const SurfaceInput& in, int canny_high);
+
+struct SurfaceGrid {
+  int th_min = 0, th_max = 255, th_step = 1;    // T_H
+  int thg_min = 0, thg_max = 100, thg_step = 1;  // T_HG
+  void check() const;  // throws rovis::Error(kBadArgument)
+  int thCount() const { return (th_max - th_min) / th_step + 1; }
+  int thgCount() const { return (thg_max - thg_min) / thg_step + 1; }
+  int th(int i) const { return th_min + i * th_step; }
+  int thg(int j) const { return thg_min + j * thg_step; }
+};
+
+struct QualitySurface {
+  SurfaceGrid grid;
+  cv::Mat y;      // CV_64F, rows = T_HG values, cols = T_H values
+  cv::Mat lines;  // CV_32S, N at each grid point
+  double maximum(cv::Point* at_index = nullptr) const;  // the largest y and its (col, row)
+};
+
+QualitySurface naiveSurface(const SurfaceInput& in, const SurfaceGrid& grid,
+                            const QualityOptions& options = {});
+QualitySurface fastSurface(const SurfaceInput& in, const SurfaceGrid& grid,
+                           const QualityOptions& options = {});
+
+// One T_H column of the fast surface: y for every T_HG in [0, thg_max] from one edge map and its
+// accumulator. Used by the surface and by the controller (which probes single points).
+class ColumnEvaluator {
+ public:
+  ColumnEvaluator(cv::Size roi, double area, const QualityOptions& options);
+  // y[t] for t = 0..thg_max (lines with more than t votes), N in lines[t].
+  void column(const cv::Mat& edges, const class HoughAccumulator& acc, int thg_max,
+              std::vector<double>* y, std::vector<int>* lines) const;
+
+ private:
+  cv::Size roi_;
+  double area_;
+  QualityOptions o_;
+};
+
+// CSV: "canny_high,hough_threshold,y,lines" one row per grid point.
+void writeSurfaceCsv(const QualitySurface& s, const std::string& path);
+// Heat map with axes, colour bar and an optional marked operating point and path (T_H, T_HG).
+cv::Mat renderSurface(const QualitySurface& s, const std::vector<cv::Point>& path = {},
+                      int scale = 3);
+
+}  // namespace rovis::quality

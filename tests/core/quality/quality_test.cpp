@@ -1,0 +1,151 @@
+// The quality measure y (paper Eq. 10), the exact Hough accumulator and the fast surface.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "pipeline/recognition_chain.h"
+#include "quality/hough_accumulator.h"
+#include "quality/quality_measure.h"
+#include "quality/quality_surface.h"
+#include "sim/desk_scene.h"
+
+using namespace rovis;
+using namespace rovis::quality;
+
+namespace {
+
+// Edge pixels of the axis-aligned rectangle [x0, x1] x [y0, y1].
+cv::Mat rectangleEdges(cv::Size size, int x0, int y0, int x1, int y1) {
+  cv::Mat e = cv::Mat::zeros(size, CV_8U);
+  cv::rectangle(e, {x0, y0}, {x1, y1}, cv::Scalar(255), 1);
+  return e;
+}
+
+const float kHalfPi = static_cast<float>(CV_PI / 2);
+
+}  // namespace
+
+TEST(QualityMeasure, OneRectangleCoversItsPerimeter) {
+  const cv::Mat e = rectangleEdges({200, 150}, 50, 40, 150, 100);
+  const std::vector<cv::Vec3f> lines = {{50, 0, 61}, {150, 0, 61}, {40, kHalfPi, 101}, {100, kHalfPi, 101}};
+  const Quality q = qualityOf(e, lines, 30000.0);
+  EXPECT_EQ(q.lines, 4);
+  EXPECT_EQ(q.candidates, 1);
+  // Vertical sides: y = 40..100 (61 steps), horizontal ones: x = 50..150 (101 steps).
+  EXPECT_EQ(q.covered, 2 * 61 + 2 * 101);
+  EXPECT_DOUBLE_EQ(q.y, std::exp(-4.0 / 100) * 324.0 / 30000.0);
+}
+
+TEST(QualityMeasure, AnInnerLineAddsTwoCandidates) {
+  const cv::Mat e = rectangleEdges({200, 150}, 50, 40, 150, 100);
+  // x = 100 has no edge of its own: it covers only the two pixels where it crosses the
+  // horizontal sides; each half rectangle has 61 + 2 + 2 * 51 = 165.
+  const std::vector<cv::Vec3f> lines = {{50, 0, 61}, {150, 0, 61}, {100, 0, 2}, {40, kHalfPi, 101}, {100, kHalfPi, 101}};
+  const Quality q = qualityOf(e, lines, 30000.0);
+  EXPECT_EQ(q.candidates, 3);
+  EXPECT_EQ(q.covered, 324 + 165 + 165);
+  EXPECT_DOUBLE_EQ(q.y, std::exp(-5.0 / 100) * 654.0 / 30000.0);
+}
+
+TEST(QualityMeasure, DecaysWithTheNumberOfLinesAndVanishesAboveNmax) {
+  const cv::Mat e = rectangleEdges({200, 150}, 50, 40, 150, 100);
+  std::vector<cv::Vec3f> lines = {{50, 0, 61}, {150, 0, 61}, {40, kHalfPi, 101}, {100, kHalfPi, 101}};
+  QualityOptions o;
+  o.n_max = 10;
+  const double y4 = qualityOf(e, lines, 30000.0, o).y;
+  // Lines at 45 degrees form no candidate with the others but count in N.
+  for (int k = 0; k < 6; ++k) lines.push_back({static_cast<float>(10 + 20 * k), static_cast<float>(CV_PI / 4), 3});
+  const Quality q10 = qualityOf(e, lines, 30000.0, o);
+  EXPECT_EQ(q10.candidates, 1);
+  EXPECT_LT(q10.y, y4);  // the text's reading: y decays as N grows
+  EXPECT_DOUBLE_EQ(q10.y, std::exp(-1.0) * 324.0 / 30000.0);
+  lines.push_back({5, static_cast<float>(CV_PI / 4), 3});
+  EXPECT_EQ(qualityOf(e, lines, 30000.0, o).y, 0.0);  // N = 11 > N_max
+}
+
+TEST(QualityMeasure, ToleranceAndCornersDecideWhatIsACandidate) {
+  const cv::Mat e = rectangleEdges({200, 150}, 50, 40, 150, 100);
+  const float tilt = static_cast<float>(15 * CV_PI / 180);  // 15 degrees off: not parallel
+  std::vector<cv::Vec3f> lines = {{50, 0, 61}, {150, tilt, 10}, {40, kHalfPi, 101}, {100, kHalfPi, 101}};
+  EXPECT_EQ(qualityOf(e, lines, 30000.0).candidates, 0);
+  // A corner outside the ROI: the right side beyond the image.
+  lines = {{50, 0, 61}, {250, 0, 0}, {40, kHalfPi, 101}, {100, kHalfPi, 101}};
+  EXPECT_EQ(qualityOf(e, lines, 30000.0).candidates, 0);
+}
+
+TEST(QualityMeasure, BadInputIsRejected) {
+  const cv::Mat e = rectangleEdges({200, 150}, 50, 40, 150, 100);
+  QualityOptions o;
+  o.n_max = 0;
+  EXPECT_THROW(qualityOf(e, {}, 100.0, o), Error);
+  EXPECT_THROW(qualityOf(cv::Mat(), {}, 100.0), Error);
+  EXPECT_THROW(qualityOf(e, {}, 0.0), Error);
+  EXPECT_THROW(qualityOf(cv::Mat::zeros(10, 10, CV_32F), {}, 100.0), Error);
+  SurfaceGrid g;
+  g.th_max = 300;
+  EXPECT_THROW(g.check(), Error);
+  g = {};
+  g.thg_step = 0;
+  EXPECT_THROW(g.check(), Error);
+}
+
+TEST(HoughAccumulator, EqualsCvHoughLinesOnRandomEdges) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    cv::Mat e = cv::Mat::zeros(120 + 30 * trial, 170 - 20 * trial, CV_8U);
+    for (int k = 0; k < 6; ++k)
+      cv::line(e, {static_cast<int>(rng() % e.cols), static_cast<int>(rng() % e.rows)},
+               {static_cast<int>(rng() % e.cols), static_cast<int>(rng() % e.rows)}, cv::Scalar(255));
+    for (int k = 0; k < 300; ++k) e.at<uchar>(rng() % e.rows, rng() % e.cols) = 255;
+    HoughAccumulator acc(e.size());
+    acc.update(cv::Mat::zeros(e.size(), CV_8U), e);
+    for (int t : {0, 5, 20, 60}) {
+      std::vector<cv::Vec3f> ref;
+      cv::HoughLines(e, ref, 1, CV_PI / 180, t);
+      const auto mine = acc.maxima(t);
+      ASSERT_EQ(mine.size(), ref.size()) << "trial " << trial << " threshold " << t;
+      for (size_t i = 0; i < ref.size(); ++i) EXPECT_EQ(mine[i], ref[i]) << i;
+    }
+    // Removing the pixels again leaves nothing.
+    acc.update(e, cv::Mat::zeros(e.size(), CV_8U));
+    EXPECT_TRUE(acc.maxima(0).empty());
+  }
+}
+
+class SceneSurface : public ::testing::TestWithParam<std::pair<int, double>> {};
+
+// The fast surface equals the naive one (cv::Canny + cv::HoughLines per point) exactly, on
+// simulated desks at several illuminations; a coarse grid keeps the naive loop short.
+TEST_P(SceneSurface, FastEqualsNaivePointForPoint) {
+  const auto [seed, lux] = GetParam();
+  sim::RigOptions rig;
+  sim::Illumination light;
+  light.lux = lux;
+  const auto r = sim::renderStereo(sim::generateScene(seed), rig, light, {}, seed);
+  pipeline::ChainOptions o;
+  std::optional<roi::MarkerDetection> marker;
+  const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(r.left), std::nullopt, o, &marker);
+  const SurfaceInput in = surfaceInput(r.left, roi, o.boundary);
+  SurfaceGrid g;
+  g.th_min = 9;
+  g.th_step = 17;
+  g.thg_min = 4;
+  g.thg_step = 8;
+  const QualitySurface naive = naiveSurface(in, g);
+  const QualitySurface fast = fastSurface(in, g);
+  int nonzero = 0;
+  for (int j = 0; j < g.thgCount(); ++j)
+    for (int i = 0; i < g.thCount(); ++i) {
+      ASSERT_EQ(fast.lines.at<int>(j, i), naive.lines.at<int>(j, i)) << "T_H " << g.th(i) << " T_HG " << g.thg(j);
+      ASSERT_EQ(fast.y.at<double>(j, i), naive.y.at<double>(j, i)) << "T_H " << g.th(i) << " T_HG " << g.thg(j);
+      nonzero += naive.y.at<double>(j, i) > 0;
+    }
+  EXPECT_GT(nonzero, 5);  // the comparison covers the interesting part of the surface
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SceneSurface,
+                         ::testing::Values(std::make_pair(1, 500.0), std::make_pair(5, 40.0),
+                                           std::make_pair(12, 1200.0)));
