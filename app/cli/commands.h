@@ -10,5 +10,6 @@ int runDetect(const std::vector<std::string>& args);
 int runDemo(const std::vector<std::string>& args);
 int runEvaluate(const std::vector<std::string>& args);
 int runTrainClassifier(const std::vector<std::string>& args);
+int runSurface(const std::vector<std::string>& args);
 
 }  // namespace rovis::cli
