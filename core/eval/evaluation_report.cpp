@@ -142,56 +142,55 @@ const PaperTable& paperClosedLoop() {
   return t;
 }
 
-std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summaries) {
+std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summaries,
+                                      const std::string& method) {
   std::vector<TargetCheck> out;
-  const MethodSummary* closed = find(summaries, kClosedLoopName);
+  const MethodSummary* m = find(summaries, method);
   const auto& bands = illuminationBands();
   auto limit = [&](const std::string& what, double measured, double bound, const char* unit,
                    int n) {
     TargetCheck t;
     t.target = what;
-    t.evaluated = closed != nullptr && n > 0;
+    t.evaluated = m != nullptr && n > 0;
     t.met = t.evaluated && measured <= bound;
     if (t.evaluated)
-      t.measured = fmt(measured, 2) + " " + unit + " (" + std::to_string(n) + " books)";
+      t.measured = fmt(measured, 2) + " " + unit + " over " + std::to_string(n) + " books";
     out.push_back(t);
   };
   {
     TargetCheck t;
-    t.target = "closed loop finds at least 97 % of the books in every band";
-    if (closed) {
+    t.target = "at least 97 % of the books found in every band";
+    if (m) {
       t.evaluated = true;
       t.met = true;
       for (int i = 0; i < kBandCount; ++i) {
-        const Counts& c = closed->bands[i];
+        const Counts& c = m->bands[i];
         if (!c.pairs) continue;
         t.met = t.met && c.detectionRate() >= 0.97;
         t.measured += std::string(t.measured.empty() ? "" : ", ") + bands[i].name + " " +
-                      pct(c.detectionRate()) + " (" + ratio(c.found, c.required) + ")";
+                      pct(c.detectionRate()) + " of " + std::to_string(c.required);
       }
     }
     out.push_back(t);
   }
-  const ErrorSet e = closed ? closed->errors : ErrorSet{};
-  limit("closed loop: mean 3D position error <= 5 mm", 1000 * e.position.mean, 5, "mm",
-        e.position.n);
-  limit("closed loop: max 3D position error <= 15 mm", 1000 * e.position.max, 15, "mm",
-        e.position.n);
-  limit("closed loop: mean Psi error <= 1 degree", e.psi.mean, 1, "deg", e.psi.n);
-  limit("closed loop: max Psi error <= 4 degrees", e.psi.max, 4, "deg", e.psi.n);
+  const ErrorSet e = m ? m->errors : ErrorSet{};
+  limit("mean 3D position error <= 5 mm", 1000 * e.position.mean, 5, "mm", e.position.n);
+  limit("max 3D position error <= 15 mm", 1000 * e.position.max, 15, "mm", e.position.n);
+  limit("mean Psi error <= 1 degree", e.psi.mean, 1, "deg", e.psi.n);
+  limit("max Psi error <= 4 degrees", e.psi.max, 4, "deg", e.psi.n);
+  if (method != kClosedLoopName) return out;
   for (int band : {0, kBandCount - 1}) {
     TargetCheck t;
-    t.target =
-        std::string("closed loop beats open loop, median and Otsu on detection rate in the ") +
-        bands[band].name + " band";
+    t.target = std::string("beats open loop, median and Otsu on detection rate in the ") +
+               bands[band].name + " band";
     const MethodSummary* others[3] = {find(summaries, "open"), find(summaries, "median"),
                                       find(summaries, "otsu")};
-    t.evaluated = closed && closed->bands[band].pairs > 0 && others[0] && others[1] && others[2];
+    t.evaluated = m && m->bands[band].pairs > 0 && others[0] && others[1] && others[2];
     if (t.evaluated) {
       t.met = true;
-      t.measured = "closed " + pct(closed->bands[band].detectionRate());
+      t.measured = m->method + " " + pct(m->bands[band].detectionRate());
       for (const MethodSummary* o : others) {
-        t.met = t.met && closed->bands[band].detectionRate() > o->bands[band].detectionRate();
+        t.met = t.met && m->bands[band].detectionRate() > o->bands[band].detectionRate();
         t.measured += ", " + o->method + " " + pct(o->bands[band].detectionRate());
       }
     }
@@ -257,7 +256,7 @@ std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSum
   tableTwo(md, summaries);
   md << "\n## Detection\n\n";
   detectionTables(md, summaries);
-  md << "\n## Targets\n\n";
+  md << "\n## Targets\n\nFor the closed loop (method `" << kClosedLoopName << "`):\n\n";
   for (const TargetCheck& t : checkTargets(summaries)) {
     md << "- " << t.target << ": ";
     if (!t.evaluated)
@@ -265,19 +264,17 @@ std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSum
     else
       md << (t.met ? "**met**" : "**not met**") << " (" << t.measured << ")\n";
   }
-  md << "\nThe same limits applied to the methods of this run, for comparison:\n\n"
-     << "| method | lowest band detection rate | mean / max 3D error [mm] | mean / max Psi_e "
-        "[deg] |\n|---|---:|---:|---:|\n";
+  md << "\nThe same limits applied to the other methods of this run, for comparison:\n\n";
   for (const auto& s : summaries) {
-    double lowest = 1;
-    std::string where;
-    for (int i = 0; i < kBandCount; ++i)
-      if (s.bands[i].pairs && s.bands[i].detectionRate() <= lowest)
-        lowest = s.bands[i].detectionRate(), where = illuminationBands()[i].name;
-    md << "| " << s.method << " | " << pct(lowest) << " (" << where << ", target >= 97 %) | "
-       << fmt(1000 * s.errors.position.mean, 2) << " / " << fmt(1000 * s.errors.position.max, 2)
-       << " (<= 5 / 15) | " << fmt(s.errors.psi.mean, 2) << " / " << fmt(s.errors.psi.max, 2)
-       << " (<= 1 / 4) |\n";
+    if (s.method == kClosedLoopName) continue;
+    std::string line;
+    for (const TargetCheck& t : checkTargets(summaries, s.method))
+      line += std::string(line.empty() ? "" : "; ") + t.target + ": " +
+              (!t.evaluated ? "not evaluated"
+               : t.met      ? "met"
+                            : "not met") +
+              (t.measured.empty() ? "" : " (" + t.measured + ")");
+    md << "- " << s.method << ": " << line << ".\n";
   }
   md << "\n## Plots\n\n"
      << "3D position error against illumination (every matched book; lines: mean per bin):\n\n"

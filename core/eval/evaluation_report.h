@@ -24,13 +24,15 @@ const PaperTable& paperClosedLoop();
 inline constexpr const char* kClosedLoopName = "closed";
 
 // The targets for the closed loop, each met or not with the numbers that decide it;
-// `evaluated` is false when the run has no closed-loop method (or lacks what a target compares).
+// `evaluated` is false when the run has no such method (or lacks what a target compares). For
+// another method, the same limits without the comparison with the other methods (the first five).
 struct TargetCheck {
   std::string target;
   bool evaluated = false, met = false;
   std::string measured;
 };
-std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summaries);
+std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summaries,
+                                      const std::string& method = kClosedLoopName);
 
 std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSummary>& summaries,
                            const std::string& command_line);

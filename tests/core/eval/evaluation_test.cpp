@@ -228,6 +228,11 @@ TEST(EvaluationTargets, MetOnlyWithTheNumbers) {
   EXPECT_TRUE(t[6].met);  // 96 % still beats 90 %
   s[3].bands[0].found = 99;
   EXPECT_FALSE(checkTargets(s)[5].met) << "Otsu is better in the dark band";
+  const std::vector<TargetCheck> open = checkTargets(s, "open");
+  ASSERT_EQ(open.size(), 5u) << "no comparison with itself";
+  EXPECT_FALSE(open[0].met);  // 90 % found
+  EXPECT_TRUE(open[1].met);   // 3 mm mean
+  EXPECT_TRUE(open[2].met);   // 9 mm max
   s.erase(s.begin());
   for (const auto& c : checkTargets(s)) EXPECT_FALSE(c.evaluated) << c.target;
 }
