@@ -51,8 +51,8 @@ std::vector<BookSpec> libraryCatalog(int n, uint64_t seed) {
       placed = true;
     }
     // Cannot happen for n <= 60 (see above); an invariant, not a user error.
-    detail::require(placed, "libraryCatalog: could not draw " + std::to_string(n) +
-                                " distinct books");
+    detail::require(placed,
+                    "libraryCatalog: could not draw " + std::to_string(n) + " distinct books");
   }
   return books;
 }

@@ -27,8 +27,8 @@ TEST(SimCatalog, BooksAreDistinctAndInTheGeneratorsRanges) {
     titles.insert(c[i].title);
     seeds.insert(c[i].texture_seed);
     for (size_t j = 0; j < i; ++j) {
-      const double d = std::max(std::abs(c[i].length_m - c[j].length_m),
-                                std::abs(c[i].width_m - c[j].width_m));
+      const double d =
+          std::max(std::abs(c[i].length_m - c[j].length_m), std::abs(c[i].width_m - c[j].width_m));
       EXPECT_GE(d, 0.01) << "books " << i << " and " << j << " have the same footprint";
     }
   }
