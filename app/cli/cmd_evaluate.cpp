@@ -7,6 +7,7 @@
 #include "cli/chain_args.h"
 #include "cli/commands.h"
 #include "common/error.h"
+#include "eval/closed_loop_method.h"
 #include "eval/evaluation.h"
 #include "eval/evaluation_report.h"
 
@@ -20,14 +21,12 @@ using MethodFactory = std::function<eval::Method(const pipeline::ChainOptions&)>
 const std::vector<std::pair<std::string, MethodFactory>>& availableMethods() {
   static const std::vector<std::pair<std::string, MethodFactory>> m = {
       {"open", eval::openLoopMethod}, {"median", eval::medianMethod}, {"otsu", eval::otsuMethod},
-      // TODO(closed loop): add {eval::kClosedLoopName, <the core/quality factory>} here, link
-      // rovis_quality into rovis-cli (app/CMakeLists.txt) and put "closed" into kDefaultMethods.
-      // The report's targets section evaluates the method named "closed" once it is in the run.
+      {eval::kClosedLoopName, [](const pipeline::ChainOptions& o) { return eval::closedLoopMethod(o); }},
   };
   return m;
 }
 
-const char* kDefaultMethods = "open,median,otsu";
+const char* kDefaultMethods = "open,closed,median,otsu";
 
 std::string methodNames() {
   std::string s;

@@ -1,0 +1,30 @@
+#include "eval/closed_loop_method.h"
+
+#include "eval/evaluation_report.h"
+
+namespace rovis::eval {
+
+Method closedLoopMethod(const pipeline::ChainOptions& base, const quality::QualityOptions& quality,
+                        const quality::ControllerOptions& controller) {
+  Method m;
+  m.name = kClosedLoopName;
+  m.run = [base, quality, controller](const cv::Mat& left, const cv::Mat& right,
+                                      const camera::StereoCalibration& calib, MethodInfo* info) {
+    pipeline::ChainOptions o = base;
+    std::optional<roi::MarkerDetection> marker;
+    const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(left), std::nullopt, o, &marker);
+    const quality::ControllerResult c = quality::tuneThresholds(left, roi, o.boundary, std::nullopt, quality, controller);
+    o.boundary.canny_high = c.canny_high;
+    o.boundary.hough_threshold = c.hough;
+    if (info) {
+      info->canny_high = c.canny_high;
+      info->low_ratio = o.boundary.low_ratio;
+      info->hough = c.hough;
+      info->evaluations = c.evaluations;
+    }
+    return pipeline::recognizeStereo(left, right, calib, std::nullopt, o);
+  };
+  return m;
+}
+
+}  // namespace rovis::eval
