@@ -10,6 +10,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "pipeline/recognition_chain.h"
+#include "quality/extremum_seeking.h"
 #include "quality/quality_surface.h"
 #include "sim/desk_scene.h"
 
@@ -63,6 +64,28 @@ void BM_SurfaceNaive(benchmark::State& state) {
   state.counters["y_max"] = ymax;
 }
 BENCHMARK(BM_SurfaceNaive)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The closed loop per stereo pair: the controller on the left image (cold start, and warm from
+// the open-loop thresholds), then the chain with the thresholds it chose.
+void BM_ClosedLoopStereoPair(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const Input& in = sceneInput(static_cast<int>(state.range(0)));
+  const bool warm = state.range(1) != 0;
+  int evaluations = 0;
+  for (auto _ : state) {
+    rovis::pipeline::ChainOptions o;
+    rovis::quality::QualityProbe probe(rovis::quality::surfaceInput(in.left, in.roi, o.boundary));
+    const auto c = rovis::quality::seekThresholds(
+        probe, warm ? std::optional<cv::Point>(cv::Point(70, 40)) : std::nullopt);
+    o.boundary.canny_high = c.canny_high;
+    o.boundary.hough_threshold = c.hough;
+    const auto r = rovis::pipeline::recognizeStereo(in.left, in.right, in.calib, std::nullopt, o);
+    evaluations = c.evaluations;
+    benchmark::DoNotOptimize(r.books.size());
+  }
+  state.counters["evaluations"] = evaluations;
+}
+BENCHMARK(BM_ClosedLoopStereoPair)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
