@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -229,6 +230,58 @@ TEST_F(Cli, EvaluateBadArgumentsFailWithOneLine) {
   std::ofstream(tmp("eval_keep/report.md")) << "keep\n";
   EXPECT_NE(run("evaluate --pairs 0 --out " + tmp("eval_keep")).code, 0);
   EXPECT_EQ(slurp(tmp("eval_keep/report.md")), "keep\n");
+}
+
+TEST_F(Cli, SurfaceWritesCsvAndHeatMap) {
+  const CliRun r = run("surface --calib " + scene("calib.yml") + " --left " + scene("left.png") +
+                       " --step 8 --csv " + tmp("s.csv") + " --png " + tmp("s.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("grid maximum y"), std::string::npos) << r.out;
+  std::ifstream f(tmp("s.csv"));
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line, "canny_high,hough_threshold,y,lines");
+  int rows = 0;
+  double ymax = 0;
+  while (std::getline(f, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 3) << line;
+    std::stringstream ss(line);
+    std::string th, thg, y;
+    std::getline(ss, th, ',');
+    std::getline(ss, thg, ',');
+    std::getline(ss, y, ',');
+    ymax = std::max(ymax, std::stod(y));
+  }
+  EXPECT_EQ(rows, 32 * 13);  // T_H 0, 8, ..., 248 and T_HG 0, 8, ..., 96
+  EXPECT_GT(ymax, 0.0);
+  const cv::Mat png = cv::imread(tmp("s.png"));
+  EXPECT_FALSE(png.empty());
+}
+
+TEST_F(Cli, DetectClosedLoopReportsItsThresholds) {
+  const CliRun r = run("detect " + stereoArgs() + " --closed-loop --json " + tmp("cl.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("closed loop: T_H"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("evaluations"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(tmp("cl.json")));
+  // The JSON reports the thresholds the controller chose, not the defaults.
+  const std::string line = r.out.substr(r.out.find("closed loop: T_H"));
+  int th = -1, thg = -1;
+  ASSERT_EQ(std::sscanf(line.c_str(), "closed loop: T_H %d, T_HG %d", &th, &thg), 2) << line;
+  EXPECT_EQ(j["thresholds"]["canny_high"].get<double>(), th);
+  EXPECT_EQ(j["thresholds"]["hough"].get<int>(), thg);
+}
+
+TEST_F(Cli, SurfaceAndClosedLoopBadArgumentsFailWithOneLine) {
+  expectCleanFailure("surface --left " + scene("left.png"), "--csv");
+  expectCleanFailure("surface --left " + tmp("missing.png") + " --csv " + tmp("x.csv"), "missing.png");
+  expectCleanFailure("surface --left " + scene("left.png") + " --step 0 --csv " + tmp("x.csv"), "step");
+  expectCleanFailure("surface --left " + scene("left.png") + " --n-max 0 --csv " + tmp("x.csv"), "n-max");
+  expectCleanFailure("surface --left " + scene("left.png") + " --csv /nonexistent/dir/s.csv", "s.csv");
+  expectCleanFailure("surface --left " + scene("left.png") + " --roi 5000,0,10,10 --csv " + tmp("x.csv"), "ROI");
+  expectCleanFailure("detect " + stereoArgs() + " --n-max 50", "--closed-loop");
+  expectCleanFailure("detect " + stereoArgs() + " --closed-loop --n-max x", "n-max");
 }
 
 TEST_F(Cli, MarkerOutOfViewIsAClearError) {
