@@ -238,15 +238,20 @@ std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSum
       how = "T_H = Otsu's threshold t of the ROI's grey levels, T_L = t / 2; fixed T_HG";
     else if (name == kClosedLoopName)
       how = "closed loop (core/quality): thresholds where the quality measure y is largest";
-    double th = 0, tl = 0, hg = 0;
+    double th = 0, tl = 0, hg = 0, evaluations = 0;
     int n = 0;
-    for (const PairRow& r : run.pairs)
-      if (r.method == name && r.error.empty())
-        th += r.info.canny_high, tl += r.info.canny_high * r.info.low_ratio, hg += r.info.hough,
-            ++n;
+    for (const PairRow& r : run.pairs) {
+      if (r.method != name || !r.error.empty()) continue;
+      th += r.info.canny_high;
+      tl += r.info.canny_high * r.info.low_ratio;
+      hg += r.info.hough;
+      evaluations += r.info.evaluations;
+      ++n;
+    }
     if (n)
       how += " (mean over the pairs: T_H " + fmt(th / n, 1) + ", T_L " + fmt(tl / n, 1) +
-             ", T_HG " + fmt(hg / n, 1) + ")";
+             ", T_HG " + fmt(hg / n, 1) +
+             (evaluations > 0 ? ", " + fmt(evaluations / n, 1) + " evaluations of y" : "") + ")";
     md << "| " << name << " | " << how << " |\n";
   }
   md << "\n## Table II layout\n\n"
