@@ -3,5 +3,5 @@ find_package(benchmark REQUIRED)
 add_executable(rovis_bench chain_benchmark.cpp)
 target_link_libraries(rovis_bench PRIVATE rovis_eval benchmark::benchmark)
 
-add_executable(rovis_quality_bench quality_benchmark.cpp)
-target_link_libraries(rovis_quality_bench PRIVATE rovis_eval rovis_quality benchmark::benchmark)
+add_executable(rovis_control_bench control_benchmark.cpp)
+target_link_libraries(rovis_control_bench PRIVATE rovis_eval rovis_control benchmark::benchmark)

@@ -21,9 +21,9 @@ rovis_stage(sim DEPS rovis_camera rovis_roi opencv_imgproc opencv_imgcodecs open
                      nlohmann_json::nlohmann_json)
 rovis_stage(segmentation DEPS rovis_common)
 rovis_stage(features DEPS rovis_segmentation)
-rovis_stage(quality DEPS rovis_segmentation opencv_imgproc)
+rovis_stage(control DEPS rovis_segmentation opencv_imgproc)
 rovis_stage(classify DEPS rovis_features)
 rovis_stage(stereo DEPS rovis_camera rovis_features)
 rovis_stage(pipeline DEPS rovis_roi rovis_segmentation rovis_features rovis_classify rovis_stereo
                           opencv_imgcodecs nlohmann_json::nlohmann_json)
-rovis_stage(eval DEPS rovis_pipeline rovis_sim rovis_quality)
+rovis_stage(eval DEPS rovis_pipeline rovis_sim rovis_control)

@@ -13,7 +13,7 @@ foreach(_dir ${_stage_dirs})
     continue()
   endif()
   add_executable(rovis_${_stage}_test ${_src})
-  target_link_libraries(rovis_${_stage}_test PRIVATE rovis_eval rovis_quality GTest::gtest
+  target_link_libraries(rovis_${_stage}_test PRIVATE rovis_eval rovis_control GTest::gtest
                         GTest::gtest_main)
   target_compile_definitions(rovis_${_stage}_test PRIVATE
       ROVIS_TEST_DATA_DIR="${ROVIS_TEST_DATA_DIR}"

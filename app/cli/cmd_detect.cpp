@@ -7,7 +7,7 @@
 #include "cli/image_io.h"
 #include "pipeline/overlay.h"
 #include "pipeline/result_json.h"
-#include "quality/extremum_seeking.h"
+#include "control/extremum_seeking.h"
 
 namespace rovis::cli {
 
@@ -79,12 +79,12 @@ int runDetect(const std::vector<std::string>& argv) {
   const cv::Mat left = loadImage(a.str("left"), "left");
   if (a.has("n-max") && !a.has("closed-loop")) throw Error(ErrorCode::kBadArgument, "--n-max needs --closed-loop");
   if (a.has("closed-loop")) {
-    quality::QualityOptions qo;
+    control::QualityOptions qo;
     qo.n_max = a.integer("n-max", qo.n_max, 1, 100000);
     std::optional<roi::MarkerDetection> marker;
     const ImageRoi r = pipeline::findRoi(segmentation::toGrey(left), roi, o, &marker);
     const auto t0 = std::chrono::steady_clock::now();
-    const quality::ControllerResult c = quality::tuneThresholds(left, r, o.boundary, std::nullopt, qo);
+    const control::ControllerResult c = control::tuneThresholds(left, r, o.boundary, std::nullopt, qo);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     o.boundary.canny_high = c.canny_high;
     o.boundary.hough_threshold = c.hough;

@@ -7,8 +7,8 @@
 #include "cli/chain_args.h"
 #include "cli/commands.h"
 #include "cli/image_io.h"
-#include "quality/extremum_seeking.h"
-#include "quality/quality_surface.h"
+#include "control/extremum_seeking.h"
+#include "control/quality_surface.h"
 
 namespace rovis::cli {
 
@@ -40,9 +40,9 @@ int runSurface(const std::vector<std::string>& argv) {
   if (!a.has("csv") && !a.has("png"))
     throw Error(ErrorCode::kBadArgument, "give --csv OUT.csv and/or --png OUT.png");
   const pipeline::ChainOptions o = chainOptions(a);
-  quality::QualityOptions qo;
+  control::QualityOptions qo;
   qo.n_max = a.integer("n-max", qo.n_max, 1, 100000);
-  quality::SurfaceGrid grid;
+  control::SurfaceGrid grid;
   grid.th_step = grid.thg_step = a.integer("step", 1, 1, 100);
   const cv::Mat left = loadImage(a.str("left"), "left");
   if (a.has("calib")) {
@@ -55,21 +55,21 @@ int runSurface(const std::vector<std::string>& argv) {
   }
   std::optional<roi::MarkerDetection> marker;
   const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(left), a.rect("roi"), o, &marker);
-  const quality::SurfaceInput in = quality::surfaceInput(left, roi, o.boundary);
+  const control::SurfaceInput in = control::surfaceInput(left, roi, o.boundary);
   const auto t0 = std::chrono::steady_clock::now();
-  const quality::QualitySurface s = a.has("naive") ? quality::naiveSurface(in, grid, qo) : quality::fastSurface(in, grid, qo);
+  const control::QualitySurface s = a.has("naive") ? control::naiveSurface(in, grid, qo) : control::fastSurface(in, grid, qo);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   cv::Point at;
   const double ymax = s.maximum(&at);
-  quality::QualityProbe probe(in, qo);
-  const quality::ControllerResult c = quality::seekThresholds(probe, std::nullopt);
+  control::QualityProbe probe(in, qo);
+  const control::ControllerResult c = control::seekThresholds(probe, std::nullopt);
   std::printf("surface %dx%d points in %.0f ms; grid maximum y = %.6g at T_H %d, T_HG %d (%d lines)\n",
               s.y.cols, s.y.rows, ms, ymax, grid.th(at.x), grid.thg(at.y), s.lines.at<int>(at.y, at.x));
   std::printf("controller (cold start): y = %.6g at T_H %d, T_HG %d after %d evaluations\n", c.y,
               c.canny_high, c.hough, c.evaluations);
-  if (a.has("csv")) quality::writeSurfaceCsv(s, a.str("csv"));
+  if (a.has("csv")) control::writeSurfaceCsv(s, a.str("csv"));
   if (a.has("png")) {
-    const cv::Mat img = quality::renderSurface(s, c.path, grid.th_step == 1 ? 3 : 3 * grid.th_step);
+    const cv::Mat img = control::renderSurface(s, c.path, grid.th_step == 1 ? 3 : 3 * grid.th_step);
     if (!cv::imwrite(a.str("png"), img)) throw Error(ErrorCode::kFileNotFound, "cannot write " + a.str("png"));
   }
   return 0;

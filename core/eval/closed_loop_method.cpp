@@ -4,8 +4,8 @@
 
 namespace rovis::eval {
 
-Method closedLoopMethod(const pipeline::ChainOptions& base, const quality::QualityOptions& quality,
-                        const quality::ControllerOptions& controller) {
+Method closedLoopMethod(const pipeline::ChainOptions& base, const control::QualityOptions& quality,
+                        const control::ControllerOptions& controller) {
   Method m;
   m.name = kClosedLoopName;
   m.run = [base, quality, controller](const cv::Mat& left, const cv::Mat& right,
@@ -13,7 +13,7 @@ Method closedLoopMethod(const pipeline::ChainOptions& base, const quality::Quali
     pipeline::ChainOptions o = base;
     std::optional<roi::MarkerDetection> marker;
     const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(left), std::nullopt, o, &marker);
-    const quality::ControllerResult c = quality::tuneThresholds(left, roi, o.boundary, std::nullopt, quality, controller);
+    const control::ControllerResult c = control::tuneThresholds(left, roi, o.boundary, std::nullopt, quality, controller);
     o.boundary.canny_high = c.canny_high;
     o.boundary.hough_threshold = c.hough;
     if (info) {

@@ -15,10 +15,10 @@
 #include <opencv2/core.hpp>
 
 #include "common/image_roi.h"
-#include "quality/quality_measure.h"
+#include "control/quality_measure.h"
 #include "segmentation/boundary_segmentation.h"
 
-namespace rovis::quality {
+namespace rovis::control {
 
 // What the thresholds act on: the ROI's derivatives (as the chain computes them) and its mask.
 struct SurfaceInput {
@@ -76,4 +76,4 @@ void writeSurfaceCsv(const QualitySurface& s, const std::string& path);
 cv::Mat renderSurface(const QualitySurface& s, const std::vector<cv::Point>& path = {},
                       int scale = 3);
 
-}  // namespace rovis::quality
+}  // namespace rovis::control

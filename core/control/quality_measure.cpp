@@ -1,11 +1,11 @@
-#include "quality/quality_measure.h"
+#include "control/quality_measure.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "common/error.h"
 
-namespace rovis::quality {
+namespace rovis::control {
 
 void QualityOptions::check() const {
   if (n_max < 1) throw Error(ErrorCode::kBadArgument, "N_max must be at least 1");
@@ -164,4 +164,4 @@ Quality qualityOf(const cv::Mat& edges, const std::vector<cv::Vec3f>& lines, dou
   return q;
 }
 
-}  // namespace rovis::quality
+}  // namespace rovis::control

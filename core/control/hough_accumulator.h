@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace rovis::quality {
+namespace rovis::control {
 
 class HoughAccumulator {
  public:
@@ -35,4 +35,4 @@ class HoughAccumulator {
   std::vector<int> accum_;  // (num_angle + 2) x (num_rho + 2), as OpenCV lays it out
 };
 
-}  // namespace rovis::quality
+}  // namespace rovis::control

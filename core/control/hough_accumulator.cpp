@@ -1,11 +1,11 @@
-#include "quality/hough_accumulator.h"
+#include "control/hough_accumulator.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "common/error.h"
 
-namespace rovis::quality {
+namespace rovis::control {
 
 HoughAccumulator::HoughAccumulator(cv::Size image) : size_(image) {
   if (image.width <= 0 || image.height <= 0)
@@ -76,4 +76,4 @@ std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes) const {
   return out;
 }
 
-}  // namespace rovis::quality
+}  // namespace rovis::control

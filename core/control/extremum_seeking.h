@@ -20,10 +20,10 @@
 
 #include <opencv2/core.hpp>
 
-#include "quality/hough_accumulator.h"
-#include "quality/quality_surface.h"
+#include "control/hough_accumulator.h"
+#include "control/quality_surface.h"
 
-namespace rovis::quality {
+namespace rovis::control {
 
 // y at single threshold points, for one image. A T_H column (all T_HG at once) is computed on
 // first use and kept; the Hough votes are updated from the previous column's edges.
@@ -72,9 +72,9 @@ struct ControllerResult {
 ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Point>& warm_start,
                                 const ControllerOptions& options = {});
 
-}  // namespace rovis::quality
+}  // namespace rovis::control
 
-namespace rovis::quality {
+namespace rovis::control {
 
 // The closed loop on one image: the ROI's derivatives as the chain computes them (boundary
 // options: blur, low ratio), then seekThresholds(). The chain then runs with the result's
@@ -85,4 +85,4 @@ ControllerResult tuneThresholds(const cv::Mat& image, const ImageRoi& roi,
                                 const QualityOptions& quality = {},
                                 const ControllerOptions& controller = {});
 
-}  // namespace rovis::quality
+}  // namespace rovis::control

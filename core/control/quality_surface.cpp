@@ -1,4 +1,4 @@
-#include "quality/quality_surface.h"
+#include "control/quality_surface.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -7,9 +7,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
-#include "quality/hough_accumulator.h"
+#include "control/hough_accumulator.h"
 
-namespace rovis::quality {
+namespace rovis::control {
 
 void SurfaceGrid::check() const {
   if (th_step < 1 || thg_step < 1) throw Error(ErrorCode::kBadArgument, "surface step must be at least 1");
@@ -243,4 +243,4 @@ cv::Mat renderSurface(const QualitySurface& s, const std::vector<cv::Point>& pat
   return out;
 }
 
-}  // namespace rovis::quality
+}  // namespace rovis::control

@@ -1,7 +1,7 @@
 // The quality surface y(T_H, T_HG) (full step-1 grid, 256 x 101 points) on the desk ROI of one
 // simulated 1024x768 image, fast against the naive cv::Canny + cv::HoughLines loop in the same
 // run, and the closed-loop controller per stereo pair. Single-threaded.
-//   cmake --build build --target rovis_quality_bench && build/bench/rovis_quality_bench
+//   cmake --build build --target rovis_control_bench && build/bench/rovis_control_bench
 // The naive surface takes minutes; --benchmark_filter=-Naive leaves it out.
 #include <benchmark/benchmark.h>
 
@@ -10,8 +10,8 @@
 #include <opencv2/core/utility.hpp>
 
 #include "pipeline/recognition_chain.h"
-#include "quality/extremum_seeking.h"
-#include "quality/quality_surface.h"
+#include "control/extremum_seeking.h"
+#include "control/quality_surface.h"
 #include "sim/desk_scene.h"
 
 namespace {
@@ -20,7 +20,7 @@ struct Input {
   cv::Mat left, right;
   rovis::camera::StereoCalibration calib;
   rovis::ImageRoi roi;
-  rovis::quality::SurfaceInput surface;
+  rovis::control::SurfaceInput surface;
 };
 
 const Input& sceneInput(int seed) {
@@ -34,7 +34,7 @@ const Input& sceneInput(int seed) {
   const rovis::pipeline::ChainOptions o;
   std::optional<rovis::roi::MarkerDetection> marker;
   in.roi = rovis::pipeline::findRoi(rovis::segmentation::toGrey(in.left), std::nullopt, o, &marker);
-  in.surface = rovis::quality::surfaceInput(in.left, in.roi, o.boundary);
+  in.surface = rovis::control::surfaceInput(in.left, in.roi, o.boundary);
   return cache[seed] = in;
 }
 
@@ -43,7 +43,7 @@ void BM_SurfaceFast(benchmark::State& state) {
   const Input& in = sceneInput(static_cast<int>(state.range(0)));
   double ymax = 0;
   for (auto _ : state) {
-    const auto s = rovis::quality::fastSurface(in.surface, {});
+    const auto s = rovis::control::fastSurface(in.surface, {});
     ymax = s.maximum();
     benchmark::DoNotOptimize(ymax);
   }
@@ -57,7 +57,7 @@ void BM_SurfaceNaive(benchmark::State& state) {
   const Input& in = sceneInput(static_cast<int>(state.range(0)));
   double ymax = 0;
   for (auto _ : state) {
-    const auto s = rovis::quality::naiveSurface(in.surface, {});
+    const auto s = rovis::control::naiveSurface(in.surface, {});
     ymax = s.maximum();
     benchmark::DoNotOptimize(ymax);
   }
@@ -74,8 +74,8 @@ void BM_ClosedLoopStereoPair(benchmark::State& state) {
   int evaluations = 0;
   for (auto _ : state) {
     rovis::pipeline::ChainOptions o;
-    rovis::quality::QualityProbe probe(rovis::quality::surfaceInput(in.left, in.roi, o.boundary));
-    const auto c = rovis::quality::seekThresholds(
+    rovis::control::QualityProbe probe(rovis::control::surfaceInput(in.left, in.roi, o.boundary));
+    const auto c = rovis::control::seekThresholds(
         probe, warm ? std::optional<cv::Point>(cv::Point(70, 40)) : std::nullopt);
     o.boundary.canny_high = c.canny_high;
     o.boundary.hough_threshold = c.hough;

@@ -5,11 +5,11 @@
 
 #include "common/error.h"
 #include "pipeline/recognition_chain.h"
-#include "quality/extremum_seeking.h"
+#include "control/extremum_seeking.h"
 #include "sim/desk_scene.h"
 
 using namespace rovis;
-using namespace rovis::quality;
+using namespace rovis::control;
 
 namespace {
 

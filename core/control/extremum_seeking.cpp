@@ -1,11 +1,11 @@
-#include "quality/extremum_seeking.h"
+#include "control/extremum_seeking.h"
 
 #include <algorithm>
 #include <set>
 
 #include "common/error.h"
 
-namespace rovis::quality {
+namespace rovis::control {
 
 QualityProbe::QualityProbe(SurfaceInput input, const QualityOptions& options)
     : in_(std::move(input)), eval_(in_.dx.size(), in_.area, options), acc_(in_.dx.size()),
@@ -128,9 +128,9 @@ ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Poi
   return r;
 }
 
-}  // namespace rovis::quality
+}  // namespace rovis::control
 
-namespace rovis::quality {
+namespace rovis::control {
 
 ControllerResult tuneThresholds(const cv::Mat& image, const ImageRoi& roi,
                                 const segmentation::BoundaryOptions& boundary,
@@ -140,4 +140,4 @@ ControllerResult tuneThresholds(const cv::Mat& image, const ImageRoi& roi,
   return seekThresholds(probe, warm_start, controller);
 }
 
-}  // namespace rovis::quality
+}  // namespace rovis::control

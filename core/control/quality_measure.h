@@ -18,7 +18,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace rovis::quality {
+namespace rovis::control {
 
 struct QualityOptions {
   int n_max = 100;                     // N_max: more Hough lines than this give y = 0
@@ -65,4 +65,4 @@ bool candidate(const PreparedLine& a, const PreparedLine& b, const PreparedLine&
                int64_t* covered);
 
 }  // namespace detail
-}  // namespace rovis::quality
+}  // namespace rovis::control

@@ -7,13 +7,13 @@
 
 #include "common/error.h"
 #include "pipeline/recognition_chain.h"
-#include "quality/hough_accumulator.h"
-#include "quality/quality_measure.h"
-#include "quality/quality_surface.h"
+#include "control/hough_accumulator.h"
+#include "control/quality_measure.h"
+#include "control/quality_surface.h"
 #include "sim/desk_scene.h"
 
 using namespace rovis;
-using namespace rovis::quality;
+using namespace rovis::control;
 
 namespace {
 
