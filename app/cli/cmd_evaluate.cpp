@@ -47,10 +47,12 @@ std::string helpText() {
          "  --seed S         sweep seed: scenes, illumination, daylight, noise (default 1)\n"
          "  --out DIR        output folder (default evaluation)\n"
          "  --methods LIST   comma-separated, from: " +
-         methodNames() + " (default " + kDefaultMethods +
+         methodNames() + "\n                   (default " + kDefaultMethods +
          ")\n"
-         "                   open: fixed thresholds; median: T_H = 1.33 m, T_L = 0.67 m (m the\n"
-         "                   ROI's median grey level); otsu: T_H = Otsu, T_L = T_H / 2\n"
+         "                   open: fixed thresholds; closed: T_H, T_HG where the quality y is\n"
+         "                   largest (extremum seeking per pair); median: T_H = 1.33 m,\n"
+         "                   T_L = 0.67 m (m the ROI's median grey level); otsu: T_H = Otsu,\n"
+         "                   T_L = T_H / 2\n"
          "  --min-lux L      lowest illumination, [1, 100000] (default 15)\n"
          "  --max-lux L      highest illumination, [1, 100000] (default 1200)\n"
          "The chain options set the open loop's thresholds and the fixed Hough threshold of\n"

@@ -1,5 +1,6 @@
 // The thresholding methods the evaluation compares: the paper's open loop and two automatic
-// choices that users pick instead of a closed loop (the closed loop itself lives in core/quality).
+// choices that users pick instead of a closed loop (which is core/control, wrapped as a Method in
+// eval/closed_loop_method.h).
 //
 // The automatic ones follow the usual recipes, on grey levels of the ROI: "auto Canny" from the
 // median (T_L = 0.67 m, T_H = 1.33 m) and Otsu's threshold as T_H with T_L = T_H / 2. The chain's

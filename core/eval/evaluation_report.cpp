@@ -237,7 +237,7 @@ std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSum
     else if (name == "otsu")
       how = "T_H = Otsu's threshold t of the ROI's grey levels, T_L = t / 2; fixed T_HG";
     else if (name == kClosedLoopName)
-      how = "closed loop (core/quality): thresholds where the quality measure y is largest";
+      how = "closed loop (core/control): thresholds where the quality measure y is largest";
     double th = 0, tl = 0, hg = 0, evaluations = 0;
     int n = 0;
     for (const PairRow& r : run.pairs) {

@@ -20,7 +20,8 @@ struct PaperTable {
 const PaperTable& paperOpenLoop();
 const PaperTable& paperClosedLoop();
 
-// The name under which the closed loop (core/quality) enters the method list.
+// The name under which the closed loop (core/control, eval/closed_loop_method.h) enters the
+// method list.
 inline constexpr const char* kClosedLoopName = "closed";
 
 // The targets for the closed loop, each met or not with the numbers that decide it;
