@@ -15,6 +15,9 @@ foreach(_dir ${_stage_dirs})
   add_executable(rovis_${_stage}_test ${_src})
   target_link_libraries(rovis_${_stage}_test PRIVATE rovis_eval rovis_control GTest::gtest
                         GTest::gtest_main)
+  if(TARGET rovis_${_stage})  # a stage outside the evaluation's dependencies (e.g. drivers)
+    target_link_libraries(rovis_${_stage}_test PRIVATE rovis_${_stage})
+  endif()
   target_compile_definitions(rovis_${_stage}_test PRIVATE
       ROVIS_TEST_DATA_DIR="${ROVIS_TEST_DATA_DIR}"
       ROVIS_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources")
