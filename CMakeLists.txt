@@ -23,9 +23,34 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+# The operator GUI `rovis` (ui/, app/gui/): Qt 6 widgets and a VTK 3D view. Only non-Qt VTK
+# modules are asked for (Debian's VTK Qt module is built against Qt5); MPI before VTK because
+# VTK's package refers to VTK::mpi.
+set(ROVIS_VTK_COMPONENTS CommonCore CommonDataModel CommonMath CommonTransforms FiltersSources
+    RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle)
+find_package(Qt6 6.2 QUIET COMPONENTS Widgets OpenGLWidgets LinguistTools)
+find_package(MPI QUIET COMPONENTS C)
+find_package(VTK 9 QUIET COMPONENTS ${ROVIS_VTK_COMPONENTS})
+if(Qt6_FOUND AND VTK_FOUND)
+  set(_rovis_gui_default ON)
+else()
+  set(_rovis_gui_default OFF)
+endif()
+option(ROVIS_BUILD_GUI "Build the Qt operator application rovis and its tests" ${_rovis_gui_default})
+if(ROVIS_BUILD_GUI)
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGLWidgets LinguistTools)
+  find_package(VTK 9 REQUIRED COMPONENTS ${ROVIS_VTK_COMPONENTS})
+  message(STATUS "rovis GUI: Qt ${Qt6_VERSION}, VTK ${VTK_VERSION}")
+else()
+  message(STATUS "rovis GUI: off (needs Qt6 Widgets/OpenGLWidgets/LinguistTools and VTK 9)")
+endif()
+
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(core)
+if(ROVIS_BUILD_GUI)
+  add_subdirectory(ui)
+endif()
 add_subdirectory(app)
 
 if(ROVIS_BUILD_TESTS)

@@ -11,3 +11,7 @@ add_executable(rovis-cli
 target_include_directories(rovis-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rovis-cli PRIVATE rovis_eval rovis_control opencv_imgcodecs)
 target_compile_definitions(rovis-cli PRIVATE ROVIS_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources")
+
+if(ROVIS_BUILD_GUI)
+  add_subdirectory(gui)
+endif()

@@ -25,3 +25,6 @@ foreach(_dir ${_stage_dirs})
 endforeach()
 
 add_subdirectory(app)
+if(ROVIS_BUILD_GUI)
+  add_subdirectory(ui)
+endif()

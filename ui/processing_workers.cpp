@@ -1,0 +1,107 @@
+#include "ui/processing_workers.h"
+
+#include <chrono>
+
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
+#include "common/error.h"
+#include "segmentation/boundary_segmentation.h"
+
+namespace rovis::ui {
+namespace {
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+void registerMetaTypes() {
+  qRegisterMetaType<ProcessedFrame>();
+  qRegisterMetaType<SurfaceRequest>();
+  qRegisterMetaType<SurfaceResult>();
+  qRegisterMetaType<FetchRequest>();
+  qRegisterMetaType<drivers::PanTiltState>();
+  qRegisterMetaType<drivers::StereoFrame>();
+}
+
+ChainWorker::ChainWorker(std::shared_ptr<FrameMailbox> box, const pipeline::ChainOptions& options)
+    : box_(std::move(box)), options_(options) {
+  options_.check();
+}
+
+void ChainWorker::setThresholds(int canny_high, int hough) {
+  options_.boundary.canny_high = canny_high;
+  options_.boundary.hough_threshold = hough;
+  warm_start_ = cv::Point(canny_high, hough);
+}
+
+void ChainWorker::setClosedLoop(bool on) {
+  closed_loop_ = on;
+  warm_start_ = cv::Point(static_cast<int>(options_.boundary.canny_high),
+                          options_.boundary.hough_threshold);
+}
+
+void ChainWorker::processNewest() {
+  std::optional<drivers::StereoFrame> f = box_->take();
+  if (!f) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  ProcessedFrame out;
+  out.frame = std::move(*f);
+  pipeline::ChainOptions o = options_;
+  try {
+    if (closed_loop_) {
+      std::optional<roi::MarkerDetection> marker;
+      const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(out.frame.left), std::nullopt,
+                                             o, &marker);
+      const control::ControllerResult c = control::tuneThresholds(
+          out.frame.left, roi, o.boundary, warm_start_, quality_, controller_);
+      o.boundary.canny_high = c.canny_high;
+      o.boundary.hough_threshold = c.hough;
+      options_.boundary = o.boundary;  // the manual values follow the controller
+      warm_start_ = cv::Point(c.canny_high, c.hough);
+      out.controller = {true, c.y, c.evaluations, c.converged, c.path};
+    }
+    out.result = std::make_shared<const pipeline::StereoResult>(pipeline::recognizeStereo(
+        out.frame.left, out.frame.right, out.frame.calibration, std::nullopt, o));
+    out.marker_seen = out.result->left.marker.has_value();
+  } catch (const Error& e) {
+    out.error = e.what();
+    out.marker_seen = e.code() != ErrorCode::kNotFound;
+  } catch (const std::exception& e) {  // OpenCV asserts: report, keep running
+    out.error = e.what();
+  }
+  out.canny_high = static_cast<int>(o.boundary.canny_high);
+  out.hough = o.boundary.hough_threshold;
+  out.process_ms = msSince(t0);
+  out.dropped_frames = box_->dropped();
+  out.processed_frames = ++processed_;
+  emit markerObservation(out.marker_seen);
+  emit processed(out);
+}
+
+void SurfaceWorker::compute(const SurfaceRequest& request) {
+#ifdef __linux__
+  // A background view: on 2 cores it must not take time from the chain. QThread priorities do
+  // nothing under SCHED_OTHER; a per-thread nice value does.
+  static thread_local bool niced = [] {
+    return setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 5) == 0;
+  }();
+  (void)niced;
+#endif
+  const auto t0 = std::chrono::steady_clock::now();
+  SurfaceResult r;
+  r.sequence = request.sequence;
+  try {
+    const control::SurfaceInput in = control::surfaceInput(request.image, request.roi, request.boundary);
+    r.surface = control::fastSurface(in, request.grid);
+  } catch (const std::exception& e) {
+    r.error = e.what();
+  }
+  r.compute_ms = msSince(t0);
+  emit ready(r);
+}
+
+}  // namespace rovis::ui
