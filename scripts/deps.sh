@@ -7,6 +7,11 @@ ROVIS_PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
   libopencv-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
+  # The operator GUI (rovis): Qt 6 widgets + OpenGL widgets, lrelease/lupdate for the
+  # translations, VTK 9 (its non-Qt modules only are used), and for the GUI tests and
+  # screenshots an X server with Mesa's llvmpipe.
+  qt6-base-dev qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools libgl-dev libvtk9-dev
+  xvfb xauth libgl1-mesa-dri libglx-mesa0 python3
 )
 
 rovis_install_missing() {

@@ -111,7 +111,8 @@ void ImageView::setImage(const drivers::StereoFrame& frame) {
     if (image_size_ != img.size()) {
       image_size_ = img.size();
       scene()->setSceneRect(bounds);
-      fitInView(bounds, Qt::KeepAspectRatio);
+      fit_ = bounds;
+      fitInView(fit_, Qt::KeepAspectRatio);
     }
   }
   ++frames_shown_;
@@ -124,6 +125,16 @@ void ImageView::setFrame(const ProcessedFrame& frame) {
   edges_stale_ = true;
   if (result_) {
     const pipeline::ViewResult& v = side_ == Side::kLeft ? result_->left : result_->right;
+    // Show the desk region large (where all the overlays are), not the whole image.
+    const cv::Rect& r = v.roi.rect;
+    const QRectF roi = QRectF(r.x, r.y, r.width, r.height)
+                           .adjusted(-24, -24, 24, 24)
+                           .intersected(scene()->sceneRect());
+    if (std::abs(roi.left() - fit_.left()) + std::abs(roi.top() - fit_.top()) +
+            std::abs(roi.width() - fit_.width()) + std::abs(roi.height() - fit_.height()) > 40) {
+      fit_ = roi;
+      fitInView(fit_, Qt::KeepAspectRatio);
+    }
     drawRoi(v);
     if (layers_.edges) drawEdges(v);  // the costly layer is built only when shown
     drawLines(v);
@@ -217,7 +228,7 @@ void ImageView::drawBooks() {
 
 void ImageView::resizeEvent(QResizeEvent* e) {
   QGraphicsView::resizeEvent(e);
-  if (!scene()->sceneRect().isEmpty()) fitInView(scene()->sceneRect(), Qt::KeepAspectRatio);
+  if (!fit_.isEmpty()) fitInView(fit_, Qt::KeepAspectRatio);
 }
 
 void ImageView::mousePressEvent(QMouseEvent* e) {

@@ -68,6 +68,7 @@ class ImageView : public QGraphicsView {
   unsigned long long frames_shown_ = 0, results_shown_ = 0;
   unsigned long long image_sequence_ = 0;
   cv::Size image_size_;
+  QRectF fit_;  // the part of the image shown: the ROI with a margin, or all of it
 };
 
 }  // namespace rovis::ui

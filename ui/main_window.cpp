@@ -108,7 +108,7 @@ void MainWindow::createViews() {
   dock_log_ = dock("dockLog", log_, this, Qt::BottomDockWidgetArea);
   splitDockWidget(dock_3d_, dock_log_, Qt::Horizontal);
   resizeDocks({dock_3d_, dock_log_}, {560, 260}, Qt::Horizontal);
-  resizeDocks({dock_3d_}, {480}, Qt::Vertical);
+  resizeDocks({dock_3d_}, {380}, Qt::Vertical);
   resizeDocks({dock_books_, dock_thresholds_}, {400, 420}, Qt::Horizontal);
 
   status_rate_ = new QLabel(this);

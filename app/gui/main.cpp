@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   QCommandLineParser p;
   p.setApplicationDescription("ROVIS desk operator application (simulated stereo rig)");
   p.addHelpOption();
-  QCommandLineOption seed("seed", "first scene seed (default 1)", "N", "1");
+  QCommandLineOption seed("seed", "scene seed (default 6: four books)", "N", "6");
   QCommandLineOption lux("lux", "illuminance of the simulated desk (default 500)", "LUX", "500");
   QCommandLineOption closed("closed-loop", "start with the closed loop on");
   QCommandLineOption contrast("high-contrast", "start in the high-contrast theme");
