@@ -8,7 +8,7 @@
 namespace rovis::control {
 
 QualityProbe::QualityProbe(SurfaceInput input, const QualityOptions& options)
-    : in_(std::move(input)), eval_(in_.dx.size(), in_.area, options), acc_(in_.dx.size()),
+    : in_(std::move(input)), eval_(in_, options), acc_(in_.dx.size()),
       n_max_(options.n_max) {
   if (in_.dx.empty() || in_.dx.type() != CV_16SC1 || in_.dy.size() != in_.dx.size())
     throw Error(ErrorCode::kBadArgument, "quality probe: derivatives must be CV_16S of one size");

@@ -30,6 +30,8 @@ namespace rovis::control {
 class QualityProbe {
  public:
   QualityProbe(SurfaceInput input, const QualityOptions& options = {});
+  QualityProbe(const QualityProbe&) = delete;  // the evaluator refers to the input
+  QualityProbe& operator=(const QualityProbe&) = delete;
   double y(int canny_high, int hough);  // counts one evaluation
   int lines(int canny_high, int hough);  // N there (part of the same measurement)
   int evaluations() const { return evaluations_; }
@@ -52,9 +54,9 @@ class QualityProbe {
 };
 
 struct ControllerOptions {
-  int th_min = 0, th_max = 255;    // T_H range searched
+  int th_min = 15, th_max = 255;   // T_H range searched (below 15 the edges are sensor noise)
   int thg_min = 0, thg_max = 100;  // T_HG range searched
-  int coarse_th_step = 4;          // cold start: T_H sampled at this step first
+  int coarse_th_step = 8;          // cold start: T_H sampled at this step first
   int warm_sweep_step = 16;        // warm start: ... and at this one, besides the start
   int initial_step = 8;            // then a pattern search in T_H, step halved down to 1
   int max_evaluations = 100;       // segmentations (T_H columns) per frame

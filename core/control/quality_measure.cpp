@@ -13,6 +13,8 @@ void QualityOptions::check() const {
       !(perpendicular_tol_deg >= 0 && perpendicular_tol_deg < 45))
     throw Error(ErrorCode::kBadArgument, "candidate angle tolerances must be in [0, 45) degrees");
   if (!(min_side_px >= 0)) throw Error(ErrorCode::kBadArgument, "minimum side must be >= 0 px");
+  if (!(alignment_tol_deg > 0 && alignment_tol_deg <= 90))
+    throw Error(ErrorCode::kBadArgument, "alignment tolerance must be in (0, 90] degrees");
 }
 
 double qualityValue(int lines, int64_t covered, double roi_area, int n_max) {
@@ -34,7 +36,8 @@ int PreparedLine::covered(double ta, double tb) const {
   return prefix[i1 + 1] - prefix[i0];
 }
 
-PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges) {
+PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges, const cv::Mat& angles,
+                         double alignment_tol_deg) {
   PreparedLine p;
   p.rho = line[0];
   p.theta = line[1];
@@ -60,8 +63,15 @@ PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges) {
   p.t0 = std::ceil(lo);
   const int steps = static_cast<int>(std::floor(hi) - p.t0) + 1;
   p.prefix.reserve(static_cast<size_t>(std::max(steps, 0)) + 1);
+  const double tol = alignment_tol_deg * CV_PI / 180.0;
+  const bool check_angle = !angles.empty();
   auto edge = [&](int x, int y) {
-    return x >= 0 && y >= 0 && x < edges.cols && y < edges.rows && edges.at<uchar>(y, x) != 0;
+    if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows || edges.at<uchar>(y, x) == 0) return false;
+    if (!check_angle) return true;
+    const float a = angles.at<float>(y, x);
+    if (!(a == a)) return false;
+    const double d = std::abs(static_cast<double>(a) - p.theta);
+    return std::min(d, CV_PI - d) <= tol;
   };
   int acc = 0;
   for (int i = 0; i < steps; ++i) {
@@ -85,9 +95,8 @@ int relation(const PreparedLine& a, const PreparedLine& b, const QualityOptions&
   return 0;
 }
 
-namespace {
-
-// Intersection of a and b as the parameters along each; false when parallel.
+// Intersection of a and b; false when parallel. Symmetric: meet(a, b) and meet(b, a) give the
+// same bits (the products commute, the signs flip exactly).
 bool meet(const PreparedLine& a, const PreparedLine& b, double* x, double* y) {
   const double det = a.c * b.s - a.s * b.c;
   if (std::abs(det) < 1e-9) return false;
@@ -97,8 +106,6 @@ bool meet(const PreparedLine& a, const PreparedLine& b, double* x, double* y) {
 }
 
 double along(const PreparedLine& l, double x, double y) { return -x * l.s + y * l.c; }
-
-}  // namespace
 
 bool candidate(const PreparedLine& a, const PreparedLine& b, const PreparedLine& c,
                const PreparedLine& d, const cv::Size& roi, const QualityOptions& o,
@@ -128,17 +135,19 @@ bool candidate(const PreparedLine& a, const PreparedLine& b, const PreparedLine&
 }  // namespace detail
 
 Quality qualityOf(const cv::Mat& edges, const std::vector<cv::Vec3f>& lines, double roi_area,
-                  const QualityOptions& o) {
+                  const QualityOptions& o, const cv::Mat& angles) {
   o.check();
   if (edges.empty() || edges.type() != CV_8UC1)
     throw Error(ErrorCode::kBadArgument, "quality: edge map must be a non-empty CV_8UC1 image");
   if (!(roi_area > 0)) throw Error(ErrorCode::kBadArgument, "quality: ROI area must be positive");
+  if (!angles.empty() && (angles.size() != edges.size() || angles.type() != CV_32FC1))
+    throw Error(ErrorCode::kBadArgument, "quality: gradient angles must be CV_32F, the size of the edges");
   Quality q;
   q.lines = static_cast<int>(lines.size());
   if (q.lines > o.n_max) return q;
   std::vector<detail::PreparedLine> P;
   P.reserve(lines.size());
-  for (const auto& l : lines) P.push_back(detail::prepareLine(l, edges));
+  for (const auto& l : lines) P.push_back(detail::prepareLine(l, edges, angles, o.alignment_tol_deg));
   const size_t n = P.size();
   std::vector<uint8_t> rel(n * n, 0);
   std::vector<std::pair<int, int>> parallel;

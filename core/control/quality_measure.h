@@ -25,6 +25,9 @@ struct QualityOptions {
   double parallel_tol_deg = 12.0;      // paper Section III.B
   double perpendicular_tol_deg = 12.0;
   double min_side_px = 20.0;           // a candidate's sides are at least this long
+  // With gradient directions given, an edge pixel is covered by a side only if its gradient
+  // lies across it within this angle (texture crossing a side is not the side's boundary).
+  double alignment_tol_deg = 22.5;
   void check() const;                  // throws rovis::Error(kBadArgument)
 };
 
@@ -37,8 +40,10 @@ struct Quality {
 
 // y for one edge map (CV_8U, ROI-sized, non-zero = edge) and its Hough lines (rho, theta, votes)
 // in ROI coordinates; roi_area is A_ROI in pixels (> 0).
+// angles: optional CV_32F map of the edge pixels' gradient directions in [0, pi) (NaN elsewhere,
+// segmentation::LineExplainer::gradientAngles()); without it every edge pixel counts.
 Quality qualityOf(const cv::Mat& edges, const std::vector<cv::Vec3f>& lines, double roi_area,
-                  const QualityOptions& options = {});
+                  const QualityOptions& options = {}, const cv::Mat& angles = cv::Mat());
 
 // y from its parts (shared by every way of computing it).
 double qualityValue(int lines, int64_t covered, double roi_area, int n_max);
@@ -53,7 +58,11 @@ struct PreparedLine {
   std::vector<int32_t> prefix;   // prefix[i] = covered steps among the first i
   int covered(double ta, double tb) const;  // covered steps with parameter in [ta - 0.5, tb + 0.5]
 };
-PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges);
+PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges, const cv::Mat& angles,
+                         double alignment_tol_deg);
+
+bool meet(const PreparedLine& a, const PreparedLine& b, double* x, double* y);
+double along(const PreparedLine& l, double x, double y);  // parameter of point (x, y) on l
 
 // Angle relation of two lines: 1 parallel, 2 perpendicular, 0 neither.
 int relation(const PreparedLine& a, const PreparedLine& b, const QualityOptions& o);

@@ -40,14 +40,14 @@ SurfaceInput surfaceInput(const cv::Mat& image, const ImageRoi& roi,
   const cv::Mat smoothed = segmentation::smoothRoi(work, roi, o.blur_sigma_px);
   segmentation::gradients(smoothed, &in.dx, &in.dy);
   in.mask = roi.mask;
-  in.low_ratio = o.low_ratio;
   in.area = roi.area();
+  in.boundary = o;
   return in;
 }
 
 cv::Mat surfaceEdges(const SurfaceInput& in, int canny_high) {
   cv::Mat edges;
-  cv::Canny(in.dx, in.dy, edges, in.low_ratio * canny_high, canny_high, true);
+  cv::Canny(in.dx, in.dy, edges, in.boundary.low_ratio * canny_high, canny_high, true);
   if (!in.mask.empty()) edges.setTo(0, in.mask == 0);
   return edges;
 }
@@ -71,6 +71,18 @@ void checkInput(const SurfaceInput& in) {
 
 }  // namespace
 
+std::vector<cv::Vec3f> chainLines(const SurfaceInput& in, const cv::Mat& edges, int hough,
+                                  cv::Mat* angles) {
+  std::vector<cv::Vec3f> raw, out;
+  cv::HoughLines(edges, raw, 1, CV_PI / 180, hough);
+  if (static_cast<int>(raw.size()) > in.boundary.max_maxima) raw.resize(static_cast<size_t>(in.boundary.max_maxima));
+  segmentation::LineExplainer explainer(edges, in.dx, in.dy, in.boundary);
+  for (const auto& m : raw)
+    if (explainer.explain(m) > hough) out.push_back(m);
+  if (angles) *angles = explainer.gradientAngles().clone();
+  return out;
+}
+
 QualitySurface naiveSurface(const SurfaceInput& in, const SurfaceGrid& grid, const QualityOptions& o) {
   checkInput(in);
   o.check();
@@ -78,75 +90,131 @@ QualitySurface naiveSurface(const SurfaceInput& in, const SurfaceGrid& grid, con
   for (int i = 0; i < grid.thCount(); ++i)
     for (int j = 0; j < grid.thgCount(); ++j) {
       const cv::Mat edges = surfaceEdges(in, grid.th(i));
-      std::vector<cv::Vec3f> lines;
-      cv::HoughLines(edges, lines, 1, CV_PI / 180, grid.thg(j));
-      const Quality q = qualityOf(edges, lines, in.area, o);
+      cv::Mat angles;
+      const std::vector<cv::Vec3f> lines = chainLines(in, edges, grid.thg(j), &angles);
+      const Quality q = qualityOf(edges, lines, in.area, o, angles);
       s.y.at<double>(j, i) = q.y;
-      s.lines.at<int>(j, i) = q.lines;
+      s.lines.at<int>(j, i) = std::min(q.lines, o.n_max + 1);
     }
   return s;
 }
 
-ColumnEvaluator::ColumnEvaluator(cv::Size roi, double area, const QualityOptions& o)
-    : roi_(roi), area_(area), o_(o) {
+ColumnEvaluator::ColumnEvaluator(const SurfaceInput& in, const QualityOptions& o)
+    : in_(in), o_(o) {
   o_.check();
 }
 
 void ColumnEvaluator::column(const cv::Mat& edges, const HoughAccumulator& acc, int thg_max,
-                             std::vector<double>* y, std::vector<int>* n_lines) const {
-  const std::vector<cv::Vec3f> maxima = acc.maxima(0);  // every line of T_HG = 0, strongest first
-  y->assign(thg_max + 1, 0.0);
-  n_lines->assign(thg_max + 1, 0);
+                             std::vector<double>* y, std::vector<int>* n_lines) {
+  // Every maximum that can be a line (more votes than min_line_px), strongest first.
+  std::vector<cv::Vec3f> maxima = acc.maxima(in_.boundary.min_line_px);
+  if (static_cast<int>(maxima.size()) > in_.boundary.max_maxima) maxima.resize(static_cast<size_t>(in_.boundary.max_maxima));
   const int cap = o_.n_max;
+  y->assign(thg_max + 1, 0.0);
+  n_lines->assign(thg_max + 1, cap + 1);
+  if (explainer_)
+    explainer_->reset(edges, in_.dx, in_.dy);
+  else
+    explainer_.emplace(edges, in_.dx, in_.dy, in_.boundary);
+  segmentation::LineExplainer& explainer = *explainer_;
+  // Walked maxima that are lines for T_HG below `until` (the smaller of votes and own evidence),
+  // not yet in the line set.
+  struct Pending {
+    int until;
+    size_t index;
+  };
+  std::vector<Pending> pending;
   std::vector<detail::PreparedLine> P;
-  P.reserve(cap + 1);
   std::vector<std::vector<uint8_t>> rel;
-  std::vector<int> Q;
+  struct Corner {
+    bool inside = false;
+    double t_low = 0, t_high = 0;  // along the line of lower and of higher index
+  };
+  std::vector<std::vector<Corner>> corner;
+  struct Side {
+    int line;
+    double ta, tk;  // its corners' parameters on lines a and k
+    int cov;        // edge steps covered between them on this line
+  };
+  std::vector<Side> Q;
+  const double W = in_.dx.cols, H = in_.dx.rows;
   int64_t covered = 0;
-  size_t next = 0;
+  size_t walked = 0;
+  // Walked lines that are lines at the current t (their `until` is above it): once more than
+  // N_max, every T_HG from t down has y = 0, whatever the maxima not walked yet would add.
+  int above = 0;
   for (int t = thg_max; t >= 0; --t) {
-    // N(t): maxima with more than t votes (a prefix of the sorted list).
-    size_t count = next;
-    while (count < maxima.size() && maxima[count][2] > t) ++count;
-    (*n_lines)[t] = static_cast<int>(count);
-    if (static_cast<int>(count) > cap) {
-      // Every lower T_HG has more lines still: y = 0 there; only N is left to fill in.
-      for (int u = t - 1; u >= 0; --u) {
-        while (count < maxima.size() && maxima[count][2] > u) ++count;
-        (*n_lines)[u] = static_cast<int>(count);
-      }
-      return;
+    for (const auto& p : pending)
+      if (p.until == t + 1) ++above;  // lines at t that were not at t + 1
+    if (above > cap) return;
+    // The lines of T_HG = t need every maximum with more than t votes walked.
+    for (; walked < maxima.size() && maxima[walked][2] > t; ++walked) {
+      const int own = explainer.explain(maxima[walked]);
+      if (own <= 0) continue;
+      const int until = std::min(own, static_cast<int>(maxima[walked][2]));
+      pending.push_back({until, walked});
+      if (until > t && ++above > cap) return;
     }
-    // Add the new lines; the candidates that use line k and earlier lines only are new.
-    for (; next < count; ++next) {
-      const size_t k = next;
-      P.push_back(detail::prepareLine(maxima[k], edges));
+    // Into the line set: the pending ones that are lines at t; the candidates using them are new.
+    for (size_t p = 0; p < pending.size();) {
+      if (pending[p].until <= t) {
+        ++p;
+        continue;
+      }
+      const size_t k = P.size();
+      P.push_back(detail::prepareLine(maxima[pending[p].index], edges, explainer.gradientAngles(), o_.alignment_tol_deg));
+      pending[p] = pending.back();
+      pending.pop_back();
       rel.emplace_back(k + 1, 0);
-      for (size_t a = 0; a < k; ++a) rel[k][a] = static_cast<uint8_t>(detail::relation(P[a], P[k], o_));
+      corner.emplace_back(k + 1);
+      for (size_t a = 0; a < k; ++a) {
+        rel[k][a] = static_cast<uint8_t>(detail::relation(P[a], P[k], o_));
+        if (rel[k][a] != 2) continue;
+        // Corner of a perpendicular pair, as detail::candidate() computes it.
+        double X, Y;
+        Corner& cr = corner[k][a];
+        cr.inside = detail::meet(P[a], P[k], &X, &Y) && X >= 0 && Y >= 0 && X <= W - 1 && Y <= H - 1;
+        cr.t_low = detail::along(P[a], X, Y);
+        cr.t_high = detail::along(P[k], X, Y);
+      }
+      if (static_cast<int>(P.size()) > cap) break;
+      // t on line u of its corner with line v.
+      auto tOn = [&](size_t u, size_t v) { return u < v ? corner[v][u].t_low : corner[u][v].t_high; };
+      auto cornerOk = [&](size_t u, size_t v) { return u < v ? corner[v][u].inside : corner[u][v].inside; };
       for (size_t a = 0; a < k; ++a) {
         if (rel[k][a] != 1) continue;
+        // Lines perpendicular to both with both corners in the ROI and a long enough side
+        // between them; any two of them that are parallel close a candidate.
         Q.clear();
         for (size_t x = 0; x < k; ++x) {
           const uint8_t rxa = x < a ? rel[a][x] : (x > a ? rel[x][a] : 0);
-          if (rxa == 2 && rel[k][x] == 2) Q.push_back(static_cast<int>(x));
+          if (rxa != 2 || rel[k][x] != 2 || !cornerOk(x, a) || !cornerOk(k, x)) continue;
+          const double txa = tOn(x, a), txk = tOn(x, k);
+          if (std::abs(txk - txa) < o_.min_side_px) continue;
+          Q.push_back({static_cast<int>(x), tOn(a, x), corner[k][x].t_high, P[x].covered(txa, txk)});
         }
         for (size_t qc = 0; qc < Q.size(); ++qc)
           for (size_t qd = qc + 1; qd < Q.size(); ++qd) {
-            const int c = Q[qc], d = Q[qd];  // c < d
-            if (rel[d][c] != 1) continue;
-            int64_t cov = 0;
-            if (detail::candidate(P[a], P[k], P[c], P[d], roi_, o_, &cov)) covered += cov;
+            const Side& c = Q[qc];
+            const Side& d = Q[qd];  // c.line < d.line
+            if (rel[d.line][c.line] != 1) continue;
+            if (std::abs(c.ta - d.ta) < o_.min_side_px || std::abs(c.tk - d.tk) < o_.min_side_px) continue;
+            covered += c.cov + d.cov + P[a].covered(c.ta, d.ta) + P[k].covered(c.tk, d.tk);
           }
       }
     }
-    (*y)[t] = qualityValue(static_cast<int>(count), covered, area_, cap);
+    const int n = static_cast<int>(P.size());
+    // More than N_max lines here, and so at every lower T_HG (the sets are nested): y = 0.
+    if (n > cap) return;
+    (*n_lines)[t] = n;
+    (*y)[t] = qualityValue(n, covered, in_.area, cap);
   }
 }
 
 QualitySurface fastSurface(const SurfaceInput& in, const SurfaceGrid& grid, const QualityOptions& o) {
   checkInput(in);
   QualitySurface s = emptySurface(grid);
-  const ColumnEvaluator eval(in.dx.size(), in.area, o);
+  ColumnEvaluator eval(in, o);
   HoughAccumulator acc(in.dx.size());
   cv::Mat previous = cv::Mat::zeros(in.dx.size(), CV_8U);
   std::vector<double> y;

@@ -1,15 +1,19 @@
 #pragma once
 // The quality surface y(T_H, T_HG) of paper Fig. 10, computed two ways:
 //
-// - naiveSurface(): for every grid point cv::Canny and cv::HoughLines, then qualityOf(); the
-//   reference, and what a straightforward implementation costs;
+// - naiveSurface(): for every grid point cv::Canny and cv::HoughLines, the chain's explain-away
+//   of the maxima (segmentation::LineExplainer: the lines the chain would use, uncapped), then
+//   qualityOf(); the reference, and what a straightforward implementation costs;
 // - fastSurface(): the same numbers using the structure of the problem: the gradients do not
 //   depend on the thresholds (computed once), one Canny per T_H column, the Hough votes are kept
 //   and only the pixels that differ from the previous column's edge map vote again, the votes
-//   do not depend on T_HG (one accumulator scan per column gives the lines of every T_HG as a
-//   prefix of the strongest maxima), and the candidates of a longer prefix are those of the
-//   shorter one plus the ones that use the new lines.
+//   do not depend on T_HG (one accumulator scan per column gives the maxima of every T_HG as a
+//   prefix of the sorted list), the explain-away claims pixels independently of T_HG (one walk
+//   per column, stopped once more than N_max lines are reached: a line is a line for every T_HG
+//   below the smaller of its votes and its own evidence, so the line sets are nested), and the
+//   candidates of a larger line set are those of the smaller plus the ones that use new lines.
 // Both give identical values (integer sums; tested point for point).
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -24,9 +28,15 @@ namespace rovis::control {
 struct SurfaceInput {
   cv::Mat dx, dy;     // CV_16S, ROI-sized
   cv::Mat mask;       // empty or CV_8U ROI-sized, non-zero = inside
-  double low_ratio = 0.4;  // T_L = low_ratio * T_H (paper Eq. 3)
   double area = 0;    // A_ROI, pixels
+  segmentation::BoundaryOptions boundary;  // low ratio (T_L = low_ratio T_H) and explain-away
 };
+
+// The lines the chain would use at T_HG on these edges (cv::HoughLines, then the explain-away;
+// not capped at max_lines), as (rho, theta, votes) in ROI coordinates.
+// angles (optional) receives the edge pixels' gradient directions (for qualityOf()).
+std::vector<cv::Vec3f> chainLines(const SurfaceInput& in, const cv::Mat& edges, int hough,
+                                  cv::Mat* angles = nullptr);
 SurfaceInput surfaceInput(const cv::Mat& image, const ImageRoi& roi,
                           const segmentation::BoundaryOptions& boundary);
 
@@ -46,7 +56,7 @@ struct SurfaceGrid {
 struct QualitySurface {
   SurfaceGrid grid;
   cv::Mat y;      // CV_64F, rows = T_HG values, cols = T_H values
-  cv::Mat lines;  // CV_32S, N at each grid point
+  cv::Mat lines;  // CV_32S, N at each grid point, saturated at N_max + 1
   double maximum(cv::Point* at_index = nullptr) const;  // the largest y and its (col, row)
 };
 
@@ -59,15 +69,16 @@ QualitySurface fastSurface(const SurfaceInput& in, const SurfaceGrid& grid,
 // accumulator. Used by the surface and by the controller (which probes single points).
 class ColumnEvaluator {
  public:
-  ColumnEvaluator(cv::Size roi, double area, const QualityOptions& options);
-  // y[t] for t = 0..thg_max (lines with more than t votes), N in lines[t].
+  ColumnEvaluator(const SurfaceInput& in, const QualityOptions& options);
+  // y[t] for t = 0..thg_max, N in lines[t] (up to N_max + 1: where it is more, the walk stops
+  // and lines[t] says N_max + 1).
   void column(const cv::Mat& edges, const class HoughAccumulator& acc, int thg_max,
-              std::vector<double>* y, std::vector<int>* lines) const;
+              std::vector<double>* y, std::vector<int>* lines);
 
  private:
-  cv::Size roi_;
-  double area_;
+  const SurfaceInput& in_;
   QualityOptions o_;
+  std::optional<segmentation::LineExplainer> explainer_;  // buffers reused between columns
 };
 
 // CSV: "canny_high,hough_threshold,y,lines" one row per grid point.

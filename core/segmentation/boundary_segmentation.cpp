@@ -40,6 +40,8 @@ void BoundaryOptions::check() const {
   if (max_lines < 1) bad("max_lines must be at least 1");
   if (!(alignment_tol_deg > 0 && alignment_tol_deg <= 90)) bad("alignment tolerance must be in (0, 90] degrees");
   if (max_gap_px < 1) bad("max gap must be at least 1 px");
+  if (min_line_px < 1) bad("minimum line evidence must be at least 1 px");
+  if (max_maxima < 1) bad("max_maxima must be at least 1");
 }
 
 bool intersect(const Line& a, const Line& b, cv::Point2d* p) {
@@ -138,6 +140,195 @@ cv::Mat cannyEdges(const cv::Mat& dx, const cv::Mat& dy, const ImageRoi& roi, do
   return edges;
 }
 
+LineExplainer::LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
+                             const BoundaryOptions& o)
+    : o_(o) {
+  reset(edges, dx, dy);
+}
+
+void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy) {
+  edges_ = edges;
+  claimers_.clear();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Buffers are reused from one reset to the next (allocating large images is slow).
+  // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
+  claimed_.create(edges.size(), CV_32F);
+  claimed_.setTo(cv::Scalar(nan));
+  // Edge pixel within one row above or below (for walks along columns) or one column left or
+  // right (walks along rows): one look-up skips a step without edges, as most steps are.
+  cv::dilate(edges, near_v_, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
+  cv::dilate(edges, near_h_, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
+  // Gradient direction of every edge pixel, in [0, pi): the alignment and ownership tests below
+  // are then angle comparisons.
+  gang_.create(edges.size(), CV_32F);
+  gang_.setTo(cv::Scalar(nan));
+  for (int y = 0; y < edges.rows; ++y) {
+    const uchar* e = edges.ptr<uchar>(y);
+    const short* gx = dx.ptr<short>(y);
+    const short* gy = dy.ptr<short>(y);
+    float* a = gang_.ptr<float>(y);
+    for (int x = 0; x < edges.cols; ++x) {
+      if (!e[x] || (gx[x] == 0 && gy[x] == 0)) continue;
+      float t = std::atan2(static_cast<float>(gy[x]), static_cast<float>(gx[x]));
+      if (t < 0) t += static_cast<float>(CV_PI);
+      if (t >= static_cast<float>(CV_PI)) t -= static_cast<float>(CV_PI);
+      a[x] = t;
+    }
+  }
+  // Upper bound of a maximum's own evidence: its aligned pixels within 1 px, counted by an
+  // accumulator that lets each edge pixel vote only for the angles its gradient is aligned
+  // with (1 px, 1 degree cells, cv::HoughLines' arithmetic). Most maxima at low T_H run
+  // through texture and are dismissed without a walk; the result is the same as walking.
+  bound_ready_ = o_.rho_step_px == 1.0 && o_.theta_step_deg == 1.0;
+  if (!bound_ready_) return;
+  const float step = static_cast<float>(CV_PI / 180.0);
+  num_angle_ = cvRound(CV_PI / step);
+  num_rho_ = cvRound(((edges.cols + edges.rows) * 2 + 1) / 1.0f);
+  if (tab_cos_.empty()) {
+    float ang = 0.0f;
+    for (int n = 0; n < num_angle_; ang += step, ++n) {
+      tab_sin_.push_back(static_cast<float>(std::sin(static_cast<double>(ang))));
+      tab_cos_.push_back(static_cast<float>(std::cos(static_cast<double>(ang))));
+      tab_theta_.push_back(ang);
+    }
+  }
+  aligned_.assign(static_cast<size_t>(num_angle_) * (num_rho_ + 2), 0);
+  const double tol = o_.alignment_tol_deg * CV_PI / 180.0;
+  const int offset = (num_rho_ - 1) / 2;
+  for (int y = 0; y < edges.rows; ++y) {
+    const float* a = gang_.ptr<float>(y);
+    for (int x = 0; x < edges.cols; ++x) {
+      const float ga = a[x];
+      if (!(ga == ga)) continue;
+      // Angle cells within tol of the gradient direction (either side, wrapping at pi).
+      const int centre = static_cast<int>(std::lround(ga / step));
+      const int span = static_cast<int>(std::ceil(tol / step)) + 1;
+      for (int dn = -span; dn <= span; ++dn) {
+        const int n = ((centre + dn) % num_angle_ + num_angle_) % num_angle_;
+        const double d = std::abs(static_cast<double>(ga) - tab_theta_[n]);
+        if (std::min(d, CV_PI - d) > tol) continue;
+        const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
+        ++aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
+      }
+    }
+  }
+}
+
+void LineExplainer::unvote(const cv::Point& p, double owner, double max_dt) {
+  const float step = static_cast<float>(CV_PI / 180.0);
+  const int centre = static_cast<int>(std::lround(owner / step));
+  const int span = static_cast<int>(std::ceil(max_dt / step)) + 1;
+  const double ga = gang_.at<float>(p);
+  const double tol = o_.alignment_tol_deg * CV_PI / 180.0;
+  const int offset = (num_rho_ - 1) / 2;
+  for (int dn = -span; dn <= span; ++dn) {
+    const int n = ((centre + dn) % num_angle_ + num_angle_) % num_angle_;
+    double d = std::abs(owner - tab_theta_[n]);
+    if (std::min(d, CV_PI - d) > max_dt) continue;
+    // Only where the pixel voted (its gradient aligned with cell n).
+    d = std::abs(ga - tab_theta_[n]);
+    if (std::min(d, CV_PI - d) > tol) continue;
+    const int r = cvRound(static_cast<float>(p.x) * tab_cos_[n] + static_cast<float>(p.y) * tab_sin_[n]) + offset;
+    --aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
+  }
+}
+
+int LineExplainer::explain(const cv::Vec3f& maximum) {
+  const BoundaryOptions& o = o_;
+  const cv::Mat& edges = edges_;
+  const double tol = o.alignment_tol_deg * CV_PI / 180.0;
+  auto apart = [](double a, double b) {  // undirected angle between two directions in [0, pi)
+    const double d = std::abs(a - b);
+    return std::min(d, CV_PI - d);
+  };
+  const double max_dt = o.merge_angle_deg * CV_PI / 180.0;
+  const int need = o.min_line_px;
+  // Too few votes to be a line at all: no walk, no claim (so any walk may stop here).
+  if (maximum[2] <= need) return 0;
+  if (bound_ready_) {
+    const int n = cvRound(maximum[1] / static_cast<float>(CV_PI / 180.0));
+    const int r = cvRound(maximum[0]) + (num_rho_ - 1) / 2;
+    if (n >= 0 && n < num_angle_ && r >= 0 && r < num_rho_) {
+      const int* a = &aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
+      if (a[-1] + a[0] + a[1] <= need) return 0;
+    }
+  }
+  const double rho = maximum[0], theta = maximum[1];
+  // A near-duplicate of a stronger line is not walked (it would be dropped after the walk).
+  Line l;
+  l.theta = theta;
+  l.rho = rho;
+  for (const auto& k : claimers_) {
+    double dt, dr;
+    lineDistance(l, k, &dt, &dr);
+    if (dt <= max_dt && dr <= o.merge_distance_px) return 0;
+  }
+  const double c = std::cos(theta), s = std::sin(theta);
+  own_.clear();
+  // Fresh evidence counts in runs: pixels more than max_gap_px apart (along the walk) start a
+  // new run, and the line's evidence is its longest run. A long line through texture or wood
+  // grain collects scattered votes across the whole ROI; a border's are contiguous.
+  int fresh = 0, run = 0, last = -1000000;
+  const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
+  const int n = steep ? edges.rows : edges.cols, m = steep ? edges.cols : edges.rows;
+  // Minor coordinate along the walk: minor(i) = m0 + i * dm. Each step visits its own row (or
+  // column), so no pixel is seen twice by one line.
+  const double m0 = steep ? rho / c : rho / s, dm = steep ? -s / c : -c / s;
+  // Steps where the line is within the image (minor in [-1.5, m + 0.5)).
+  int i_lo = 0, i_hi = n;
+  if (std::abs(dm) > 1e-12) {
+    double a = (-1.5 - m0) / dm, b = (m + 0.5 - m0) / dm;
+    if (a > b) std::swap(a, b);
+    i_lo = static_cast<int>(std::clamp(std::floor(a), 0.0, static_cast<double>(n)));
+    i_hi = static_cast<int>(std::clamp(std::ceil(b) + 1, 0.0, static_cast<double>(n)));
+  } else if (m0 < -1.5 || m0 >= m + 0.5) {
+    i_hi = 0;
+  }
+  for (int i = i_lo; i < i_hi; ++i) {
+    if (std::max(fresh, run + (i_hi - i)) <= need) break;  // cannot become a line any more
+    const int mc = cvRound(m0 + i * dm);
+    if (mc >= 0 && mc < m) {
+      const uchar any = steep ? near_h_.ptr<uchar>(i)[mc] : near_v_.ptr<uchar>(mc)[i];
+      if (!any) continue;
+    }
+    bool hit = false;
+    for (int k = -1; k <= 1; ++k) {
+      const int x = steep ? mc + k : i;
+      const int y = steep ? i : mc + k;
+      if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
+      const float ga = gang_.ptr<float>(y)[x];
+      if (!(ga == ga)) continue;  // not an edge pixel (NaN)
+      if (std::abs(x * c + y * s - rho) > 1.0) continue;
+      const double a_this = apart(ga, theta);
+      if (a_this > tol) continue;  // gradient not across the line
+      own_.emplace_back(x, y);
+      // Claimed by a stronger line that explains this pixel's gradient at least as well: not
+      // evidence for this one (an accumulator side lobe). A border crossing a strong line
+      // keeps the shared pixels whose gradient is its own.
+      // "At least as well" with a margin of merge_angle_deg against gradient noise.
+      const float owner = claimed_.ptr<float>(y)[x];
+      if (owner == owner && a_this + max_dt >= apart(ga, owner)) continue;
+      hit = true;
+    }
+    // One vote per row or column, so that a blob of edge pixels does not count thrice.
+    if (!hit) continue;
+    if (i - last > o.max_gap_px) run = 0;
+    last = i;
+    fresh = std::max(fresh, ++run);
+  }
+  if (fresh <= need) return 0;
+  for (const auto& p : own_) {
+    float& owner = claimed_.at<float>(p);
+    if (std::isfinite(owner)) continue;
+    owner = static_cast<float>(theta);
+    // A claimed pixel is no evidence for lines within merge_angle_deg of its owner (they cannot
+    // explain its gradient better by that margin): it leaves their bound.
+    if (bound_ready_) unvote(p, theta, max_dt);
+  }
+  claimers_.push_back(l);
+  return fresh;
+}
+
 std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
                              const cv::Point& offset, const BoundaryOptions& o, int* raw_count) {
   std::vector<cv::Vec3f> raw;
@@ -147,114 +338,19 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
   // OpenCV returns the maxima strongest first; keep that order stable for equal votes.
   std::stable_sort(raw.begin(), raw.end(),
                    [](const cv::Vec3f& a, const cv::Vec3f& b) { return a[2] > b[2]; });
-  // Explain the edge pixels away, strongest line first: a maximum is a line of its own only if
-  // more than T_HG of its edge pixels are aligned with it (gradient along its normal) and not
-  // already on a stronger line. This removes the side lobes of the accumulator (lines 1-2
-  // degrees off a strong edge, crossing it, which collect tens of votes from its pixel
-  // staircase) and lines strung through text and wood grain, without merging nearby parallel
-  // borders.
-  // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
-  cv::Mat claimed(edges.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
-  // Edge pixel within one row above or below (for walks along columns) or one column left or
-  // right (walks along rows): one look-up skips a step without edges, as most steps are.
-  cv::Mat near_v, near_h;
-  cv::dilate(edges, near_v, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
-  cv::dilate(edges, near_h, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
-  // Gradient direction of every edge pixel, in [0, pi): the alignment and ownership tests below
-  // are then angle comparisons.
-  cv::Mat gang(edges.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
-  for (int y = 0; y < edges.rows; ++y) {
-    const uchar* e = edges.ptr<uchar>(y);
-    const short* gx = dx.ptr<short>(y);
-    const short* gy = dy.ptr<short>(y);
-    float* a = gang.ptr<float>(y);
-    for (int x = 0; x < edges.cols; ++x) {
-      if (!e[x] || (gx[x] == 0 && gy[x] == 0)) continue;
-      float t = std::atan2(static_cast<float>(gy[x]), static_cast<float>(gx[x]));
-      if (t < 0) t += static_cast<float>(CV_PI);
-      if (t >= static_cast<float>(CV_PI)) t -= static_cast<float>(CV_PI);
-      a[x] = t;
-    }
-  }
-  const double tol = o.alignment_tol_deg * CV_PI / 180.0;
-  auto apart = [](double a, double b) {  // undirected angle between two directions in [0, pi)
-    const double d = std::abs(a - b);
-    return std::min(d, CV_PI - d);
-  };
-  std::vector<cv::Point> own;
+  // Explain the edge pixels away, strongest line first (LineExplainer); a maximum is a line at
+  // T_HG when more than T_HG of its edge pixels are its own.
+  LineExplainer explainer(edges, dx, dy, o);
   std::vector<Line> lines;
-  const double max_dt = o.merge_angle_deg * CV_PI / 180.0;
-  const int need = std::max(o.hough_threshold, 1);
-  for (size_t r = 0; r < raw.size(); ++r) {
-    const double rho = raw[r][0], theta = raw[r][1];
-    const double c = std::cos(theta), s = std::sin(theta);
-    own.clear();
-    // Fresh evidence counts in runs: pixels more than max_gap_px apart (along the walk) start a
-    // new run, and the line needs one run of more than T_HG. A long line through texture or
-    // wood grain collects scattered votes across the whole ROI; a border's are contiguous.
-    int fresh = 0, run = 0, last = -1000000;
-    const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
-    const int n = steep ? edges.rows : edges.cols, m = steep ? edges.cols : edges.rows;
-    // Minor coordinate along the walk: minor(i) = m0 + i * dm. Each step visits its own row (or
-    // column), so no pixel is seen twice by one line.
-    const double m0 = steep ? rho / c : rho / s, dm = steep ? -s / c : -c / s;
-    // Steps where the line is within the image (minor in [-1.5, m + 0.5)).
-    int i_lo = 0, i_hi = n;
-    if (std::abs(dm) > 1e-12) {
-      double a = (-1.5 - m0) / dm, b = (m + 0.5 - m0) / dm;
-      if (a > b) std::swap(a, b);
-      i_lo = static_cast<int>(std::clamp(std::floor(a), 0.0, static_cast<double>(n)));
-      i_hi = static_cast<int>(std::clamp(std::ceil(b) + 1, 0.0, static_cast<double>(n)));
-    } else if (m0 < -1.5 || m0 >= m + 0.5) {
-      i_hi = 0;
-    }
-    for (int i = i_lo; i < i_hi; ++i) {
-      if (std::max(fresh, run + (i_hi - i)) <= need) break;  // cannot reach T_HG any more
-      const int mc = cvRound(m0 + i * dm);
-      if (mc >= 0 && mc < m) {
-        const uchar any = steep ? near_h.ptr<uchar>(i)[mc] : near_v.ptr<uchar>(mc)[i];
-        if (!any) continue;
-      }
-      bool hit = false;
-      for (int k = -1; k <= 1; ++k) {
-        const int x = steep ? mc + k : i;
-        const int y = steep ? i : mc + k;
-        if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
-        const float ga = gang.ptr<float>(y)[x];
-        if (!(ga == ga)) continue;  // not an edge pixel (NaN)
-        if (std::abs(x * c + y * s - rho) > 1.0) continue;
-        const double a_this = apart(ga, theta);
-        if (a_this > tol) continue;  // gradient not across the line
-        own.emplace_back(x, y);
-        // Claimed by a stronger line that explains this pixel's gradient at least as well: not
-        // evidence for this one (an accumulator side lobe). A border crossing a strong line
-        // keeps the shared pixels whose gradient is its own.
-        // "At least as well" with a margin of merge_angle_deg against gradient noise.
-        const float owner = claimed.ptr<float>(y)[x];
-        if (owner == owner && a_this + max_dt >= apart(ga, owner)) continue;
-        hit = true;
-      }
-      // One vote per row or column, so that a blob of edge pixels does not count thrice.
-      if (!hit) continue;
-      if (i - last > o.max_gap_px) run = 0;
-      last = i;
-      fresh = std::max(fresh, ++run);
-    }
-    if (fresh <= need) continue;  // like the accumulator test: more than T_HG
+  if (static_cast<int>(raw.size()) > o.max_maxima) raw.resize(static_cast<size_t>(o.max_maxima));
+  for (const auto& m : raw) {
+    const int own = explainer.explain(m);
+    if (own <= o.hough_threshold) continue;
     Line l;
-    l.theta = theta;
-    l.votes = static_cast<int>(raw[r][2]);
+    l.theta = m[1];
+    l.votes = static_cast<int>(m[2]);
     // Shift from ROI to full-image coordinates: rho' = rho + offset . n
-    l.rho = rho + offset.x * c + offset.y * s;
-    bool duplicate = false;
-    for (const auto& k : lines) {
-      double dt, dr;
-      lineDistance(l, k, &dt, &dr);
-      if (dt <= max_dt && dr <= o.merge_distance_px) duplicate = true;
-    }
-    if (duplicate) continue;
-    for (const auto& p : own)
-      if (!std::isfinite(claimed.at<float>(p))) claimed.at<float>(p) = static_cast<float>(theta);
+    l.rho = m[0] + offset.x * std::cos(l.theta) + offset.y * std::sin(l.theta);
     lines.push_back(l);
     if (static_cast<int>(lines.size()) >= o.max_lines) break;
   }

@@ -29,6 +29,15 @@ struct BoundaryOptions {
   // A line's evidence must be contiguous: gaps longer than this (rows or columns along the line)
   // split it, and one piece must have more than T_HG pixels.
   int max_gap_px = 8;
+  // A maximum with at most this many votes, or whose own evidence (longest run of unclaimed
+  // aligned pixels) is at most this, is no line at any T_HG and claims no pixels; one with more claims its pixels whatever T_HG is,
+  // so the lines of a higher T_HG are those of a lower one that have more than T_HG own pixels
+  // (what makes the quality surface computable column by column, control/quality_surface.h).
+  int min_line_px = 30;
+  // At most this many Hough maxima (strongest first) are explained; the rest are no lines. Bounds
+  // the time per frame where everything is an edge (T_H near 0); at the defaults a ROI has about
+  // 2,000 maxima above T_HG.
+  int max_maxima = 4000;
   bool refine_lines = true;     // sub-pixel line fit (line_refinement.h); off = raw Hough lines
 
   void check() const;  // throws rovis::Error(kBadArgument)
@@ -76,8 +85,43 @@ inline bool aligned(int gx, int gy, double c, double s, double cos_tol) {
   return dot * dot >= cos_tol * cos_tol * (static_cast<double>(gx) * gx + static_cast<double>(gy) * gy) &&
          (gx != 0 || gy != 0);
 }
+// Explains edge pixels away, strongest Hough maximum first: a maximum's own evidence is its
+// longest contiguous run (gaps up to max_gap_px) of edge pixels within 1 px whose gradient lies
+// across it (alignment_tol_deg) and that no stronger line claimed with a gradient it explains as
+// well; maxima with at most min_line_px votes, runs of at most min_line_px, and near-duplicates of a stronger line (merge_angle_deg,
+// merge_distance_px), give 0; otherwise the maximum claims its pixels. This removes the side
+// lobes of the accumulator (lines 1-2 degrees off a strong edge, crossing it, which collect tens
+// of votes from its pixel staircase) and lines strung through text and wood grain, without
+// merging nearby parallel borders. Nothing here depends on T_HG.
+class LineExplainer {
+ public:
+  // edges, dx, dy: the ROI's Canny edges and derivatives (ROI coordinates).
+  LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
+                const BoundaryOptions& options);
+  // Starts over on other edges of the same ROI (keeps the buffers).
+  void reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy);
+  // Own evidence of the next maximum (rho, theta, votes) in ROI coordinates; maxima must come
+  // strongest first, in cv::HoughLines' order.
+  int explain(const cv::Vec3f& maximum);
+  // CV_32F, the edge pixels' gradient directions in [0, pi), NaN elsewhere.
+  const cv::Mat& gradientAngles() const { return gang_; }
+
+ private:
+  cv::Mat edges_, claimed_, near_v_, near_h_, gang_;
+  BoundaryOptions o_;
+  std::vector<Line> claimers_;  // ROI coordinates
+  std::vector<cv::Point> own_;
+  // Aligned-vote accumulator bounding the own evidence (see reset()).
+  bool bound_ready_ = false;
+  int num_angle_ = 0, num_rho_ = 0;
+  std::vector<float> tab_sin_, tab_cos_, tab_theta_;
+  std::vector<int> aligned_;
+  void unvote(const cv::Point& p, double owner, double max_dt);
+};
+
 // Standard Hough transform (cv::HoughLines, threshold T_HG) on the ROI's edges, then the maxima
-// explained away strongest first (see the .cpp). Lines come back in full-image coordinates.
+// explained away strongest first (LineExplainer); a maximum is a line when more than T_HG of
+// its pixels are its own. Lines come back in full-image coordinates, at most max_lines.
 std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
                              const cv::Point& offset, const BoundaryOptions& options,
                              int* raw_count = nullptr);

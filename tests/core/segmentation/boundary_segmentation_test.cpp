@@ -48,7 +48,7 @@ TEST(BoundarySegmentation, LowThresholdIsFourTenthsOfHigh) {
 
 TEST(BoundarySegmentation, HoughThresholdRemovesShortLines) {
   const Quad big = test::rotatedRect({200, 200}, 200, 150, 10);
-  const Quad small = test::rotatedRect({500, 300}, 40, 30, 50);
+  const Quad small = test::rotatedRect({500, 300}, 60, 45, 50);
   const cv::Mat img = test::renderQuads({640, 480}, 50, {{big, 200}, {small, 200}});
   BoundaryOptions o;
   o.hough_threshold = 20;
@@ -57,6 +57,17 @@ TEST(BoundarySegmentation, HoughThresholdRemovesShortLines) {
   const size_t high = segment(img, whole(img), o).lines.size();
   EXPECT_EQ(low, 8u);
   EXPECT_EQ(high, 4u);
+}
+
+// Sides of at most min_line_px own pixels are no lines at any T_HG (and claim nothing).
+TEST(BoundarySegmentation, MinimumLineEvidence) {
+  const Quad tiny = test::rotatedRect({300, 240}, 26, 22, 20);
+  const cv::Mat img = test::renderQuads({640, 480}, 50, {{tiny, 200}});
+  BoundaryOptions o;
+  o.hough_threshold = 0;
+  EXPECT_EQ(segment(img, whole(img), o).lines.size(), 0u);
+  o.min_line_px = 15;
+  EXPECT_EQ(segment(img, whole(img), o).lines.size(), 4u);
 }
 
 TEST(BoundarySegmentation, MaskAndRoiOffset) {
