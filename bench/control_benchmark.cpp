@@ -38,32 +38,44 @@ const Input& sceneInput(int seed) {
   return cache[seed] = in;
 }
 
+rovis::control::SurfaceGrid gridWithStep(int step) {
+  rovis::control::SurfaceGrid g;
+  g.th_step = g.thg_step = step;
+  return g;
+}
+
+// Args: scene, grid step (1 = the full 256 x 101 grid).
 void BM_SurfaceFast(benchmark::State& state) {
   cv::setNumThreads(1);
   const Input& in = sceneInput(static_cast<int>(state.range(0)));
+  const auto grid = gridWithStep(static_cast<int>(state.range(1)));
   double ymax = 0;
   for (auto _ : state) {
-    const auto s = rovis::control::fastSurface(in.surface, {});
+    const auto s = rovis::control::fastSurface(in.surface, grid);
     ymax = s.maximum();
     benchmark::DoNotOptimize(ymax);
   }
   state.counters["y_max"] = ymax;
   state.counters["roi_px"] = in.surface.area;
 }
-BENCHMARK(BM_SurfaceFast)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurfaceFast)->Args({1, 1})->Args({2, 1})->Args({3, 1})->Args({1, 4})->Unit(benchmark::kMillisecond);
 
+// The obvious loop (cv::Canny, cv::HoughLines and the explain-away at every grid point). On the
+// full grid it takes about half an hour; step 4 (64 x 26 points) is timed, next to the fast
+// surface on the same grid, and the full grid's time scales with its 15.5 times more points.
 void BM_SurfaceNaive(benchmark::State& state) {
   cv::setNumThreads(1);
   const Input& in = sceneInput(static_cast<int>(state.range(0)));
+  const auto grid = gridWithStep(static_cast<int>(state.range(1)));
   double ymax = 0;
   for (auto _ : state) {
-    const auto s = rovis::control::naiveSurface(in.surface, {});
+    const auto s = rovis::control::naiveSurface(in.surface, grid);
     ymax = s.maximum();
     benchmark::DoNotOptimize(ymax);
   }
   state.counters["y_max"] = ymax;
 }
-BENCHMARK(BM_SurfaceNaive)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurfaceNaive)->Args({1, 4})->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // The closed loop per stereo pair: the controller on the left image (cold start, and warm from
 // the open-loop thresholds), then the chain with the thresholds it chose.
