@@ -146,90 +146,144 @@ LineExplainer::LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::
   reset(edges, dx, dy);
 }
 
-void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy) {
-  edges_ = edges;
-  claimers_.clear();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  // Buffers are reused from one reset to the next (allocating large images is slow).
-  // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
-  claimed_.create(edges.size(), CV_32F);
-  claimed_.setTo(cv::Scalar(nan));
-  // Edge pixel within one row above or below (for walks along columns) or one column left or
-  // right (walks along rows): one look-up skips a step without edges, as most steps are.
-  cv::dilate(edges, near_v_, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
-  cv::dilate(edges, near_h_, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
-  // Gradient direction of every edge pixel, in [0, pi): the alignment and ownership tests below
-  // are then angle comparisons.
-  gang_.create(edges.size(), CV_32F);
-  gang_.setTo(cv::Scalar(nan));
-  for (int y = 0; y < edges.rows; ++y) {
-    const uchar* e = edges.ptr<uchar>(y);
-    const short* gx = dx.ptr<short>(y);
-    const short* gy = dy.ptr<short>(y);
-    float* a = gang_.ptr<float>(y);
-    for (int x = 0; x < edges.cols; ++x) {
-      if (!e[x] || (gx[x] == 0 && gy[x] == 0)) continue;
-      float t = std::atan2(static_cast<float>(gy[x]), static_cast<float>(gx[x]));
-      if (t < 0) t += static_cast<float>(CV_PI);
-      if (t >= static_cast<float>(CV_PI)) t -= static_cast<float>(CV_PI);
-      a[x] = t;
-    }
+void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
+  const float step = static_cast<float>(CV_PI / 180.0);
+  // A little wider than the walk's test: the cells' angles are accumulated in float like
+  // OpenCV's table, the maxima's are products; the bound must never be below the walk.
+  const double tol = o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5;
+  const int offset = (num_rho_ - 1) / 2;
+  // Angle cells within tol of the gradient direction (either side, wrapping at pi).
+  const int centre = static_cast<int>(std::lround(ga / step));
+  const int span = static_cast<int>(std::ceil(tol / step)) + 1;
+  for (int dn = -span; dn <= span; ++dn) {
+    const int n = ((centre + dn) % num_angle_ + num_angle_) % num_angle_;
+    const double d = std::abs(static_cast<double>(ga) - tab_theta_[n]);
+    if (std::min(d, CV_PI - d) > tol) continue;
+    const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
+    aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1] += sign;
   }
+}
+
+namespace {
+
+float gradientAngle(short gx, short gy) {
+  float t = std::atan2(static_cast<float>(gy), static_cast<float>(gx));
+  if (t < 0) t += static_cast<float>(CV_PI);
+  if (t >= static_cast<float>(CV_PI)) t -= static_cast<float>(CV_PI);
+  return t;
+}
+
+}  // namespace
+
+void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   // Upper bound of a maximum's own evidence: its aligned pixels within 1 px, counted by an
   // accumulator that lets each edge pixel vote only for the angles its gradient is aligned
   // with (1 px, 1 degree cells, cv::HoughLines' arithmetic). Most maxima at low T_H run
   // through texture and are dismissed without a walk; the result is the same as walking.
   bound_ready_ = o_.rho_step_px == 1.0 && o_.theta_step_deg == 1.0;
-  if (!bound_ready_) return;
-  const float step = static_cast<float>(CV_PI / 180.0);
-  num_angle_ = cvRound(CV_PI / step);
-  num_rho_ = cvRound(((edges.cols + edges.rows) * 2 + 1) / 1.0f);
-  if (tab_cos_.empty()) {
-    float ang = 0.0f;
-    for (int n = 0; n < num_angle_; ang += step, ++n) {
-      tab_sin_.push_back(static_cast<float>(std::sin(static_cast<double>(ang))));
-      tab_cos_.push_back(static_cast<float>(std::cos(static_cast<double>(ang))));
-      tab_theta_.push_back(ang);
+  const bool incremental = !edges_.empty() && edges_.size() == edges.size() && dx.data == dx_.data &&
+                           dy.data == dy_.data;
+  claimers_.clear();
+  if (incremental) {
+    // Same derivatives, other edges (the next T_H of a surface): undo the last claims, then
+    // update only the pixels whose edge state changed.
+    for (size_t k : unvoted_) ++aligned_[k];
+    unvoted_.clear();
+    for (const auto& p : claimed_list_) claimed_.at<float>(p) = nan;
+    claimed_list_.clear();
+    for (int y = 0; y < edges.rows; ++y) {
+      const uchar* o = edges_.ptr<uchar>(y);
+      const uchar* e = edges.ptr<uchar>(y);
+      float* a = gang_.ptr<float>(y);
+      for (int x = 0; x < edges.cols; ++x) {
+        if ((o[x] != 0) == (e[x] != 0)) continue;
+        if (e[x]) {
+          const short gx = dx.ptr<short>(y)[x], gy = dy.ptr<short>(y)[x];
+          if (gx == 0 && gy == 0) continue;
+          a[x] = gradientAngle(gx, gy);
+          if (bound_ready_) voteAligned(x, y, a[x], 1);
+        } else if (a[x] == a[x]) {
+          if (bound_ready_) voteAligned(x, y, a[x], -1);
+          a[x] = nan;
+        }
+      }
     }
-  }
-  aligned_.assign(static_cast<size_t>(num_angle_) * (num_rho_ + 2), 0);
-  const double tol = o_.alignment_tol_deg * CV_PI / 180.0;
-  const int offset = (num_rho_ - 1) / 2;
-  for (int y = 0; y < edges.rows; ++y) {
-    const float* a = gang_.ptr<float>(y);
-    for (int x = 0; x < edges.cols; ++x) {
-      const float ga = a[x];
-      if (!(ga == ga)) continue;
-      // Angle cells within tol of the gradient direction (either side, wrapping at pi).
-      const int centre = static_cast<int>(std::lround(ga / step));
-      const int span = static_cast<int>(std::ceil(tol / step)) + 1;
-      for (int dn = -span; dn <= span; ++dn) {
-        const int n = ((centre + dn) % num_angle_ + num_angle_) % num_angle_;
-        const double d = std::abs(static_cast<double>(ga) - tab_theta_[n]);
-        if (std::min(d, CV_PI - d) > tol) continue;
-        const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
-        ++aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
+    edges_ = edges;
+  } else {
+    edges_ = edges;
+    dx_ = dx;
+    dy_ = dy;
+    unvoted_.clear();
+    claimed_list_.clear();
+    // Buffers are reused from one reset to the next (allocating large images is slow).
+    // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
+    claimed_.create(edges.size(), CV_32F);
+    claimed_.setTo(cv::Scalar(nan));
+    // Gradient direction of every edge pixel, in [0, pi): the alignment and ownership tests
+    // below are then angle comparisons.
+    gang_.create(edges.size(), CV_32F);
+    gang_.setTo(cv::Scalar(nan));
+    for (int y = 0; y < edges.rows; ++y) {
+      const uchar* e = edges.ptr<uchar>(y);
+      const short* gx = dx.ptr<short>(y);
+      const short* gy = dy.ptr<short>(y);
+      float* a = gang_.ptr<float>(y);
+      for (int x = 0; x < edges.cols; ++x)
+        if (e[x] && (gx[x] != 0 || gy[x] != 0)) a[x] = gradientAngle(gx[x], gy[x]);
+    }
+    if (bound_ready_) {
+      const float step = static_cast<float>(CV_PI / 180.0);
+      num_angle_ = cvRound(CV_PI / step);
+      num_rho_ = cvRound(((edges.cols + edges.rows) * 2 + 1) / 1.0f);
+      tab_sin_.clear();
+      tab_cos_.clear();
+      tab_theta_.clear();
+      float ang = 0.0f;
+      for (int n = 0; n < num_angle_; ang += step, ++n) {
+        tab_sin_.push_back(static_cast<float>(std::sin(static_cast<double>(ang))));
+        tab_cos_.push_back(static_cast<float>(std::cos(static_cast<double>(ang))));
+        tab_theta_.push_back(ang);
+      }
+      aligned_.assign(static_cast<size_t>(num_angle_) * (num_rho_ + 2), 0);
+      for (int y = 0; y < edges.rows; ++y) {
+        const float* a = gang_.ptr<float>(y);
+        for (int x = 0; x < edges.cols; ++x)
+          if (a[x] == a[x]) voteAligned(x, y, a[x], 1);
       }
     }
   }
+  // Edge pixel within one row above or below (for walks along columns) or one column left or
+  // right (walks along rows): one look-up skips a step without edges, as most steps are.
+  cv::dilate(edges, near_v_, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
+  cv::dilate(edges, near_h_, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
 }
 
-void LineExplainer::unvote(const cv::Point& p, double owner, double max_dt) {
+void LineExplainer::unvote(const cv::Point& p, float owner) {
+  // The walk counts a claimed pixel for a line only if the line explains its gradient better
+  // than the owner by merge_angle_deg: apart(ga, theta) + max_dt < apart(ga, owner). Every cell
+  // the pixel voted for that cannot pass this (with a margin for float angles) loses its vote.
   const float step = static_cast<float>(CV_PI / 180.0);
-  const int centre = static_cast<int>(std::lround(owner / step));
-  const int span = static_cast<int>(std::ceil(max_dt / step)) + 1;
+  const double tol = o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5;
+  const double max_dt = o_.merge_angle_deg * CV_PI / 180.0;
   const double ga = gang_.at<float>(p);
-  const double tol = o_.alignment_tol_deg * CV_PI / 180.0;
+  auto apart = [](double a, double b) {
+    const double d = std::abs(a - b);
+    return std::min(d, CV_PI - d);
+  };
+  const double limit = apart(ga, owner) - max_dt + 1e-5;
   const int offset = (num_rho_ - 1) / 2;
+  const int centre = static_cast<int>(std::lround(ga / step));
+  const int span = static_cast<int>(std::ceil(tol / step)) + 1;
   for (int dn = -span; dn <= span; ++dn) {
     const int n = ((centre + dn) % num_angle_ + num_angle_) % num_angle_;
-    double d = std::abs(owner - tab_theta_[n]);
-    if (std::min(d, CV_PI - d) > max_dt) continue;
-    // Only where the pixel voted (its gradient aligned with cell n).
-    d = std::abs(ga - tab_theta_[n]);
-    if (std::min(d, CV_PI - d) > tol) continue;
+    const double a = apart(ga, tab_theta_[n]);
+    if (a > tol) continue;    // it did not vote there
+    if (a < limit) continue;  // it may still count there
     const int r = cvRound(static_cast<float>(p.x) * tab_cos_[n] + static_cast<float>(p.y) * tab_sin_[n]) + offset;
-    --aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
+    const size_t k = static_cast<size_t>(n) * (num_rho_ + 2) + r + 1;
+    --aligned_[k];
+    unvoted_.push_back(k);
   }
 }
 
@@ -321,9 +375,9 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     float& owner = claimed_.at<float>(p);
     if (std::isfinite(owner)) continue;
     owner = static_cast<float>(theta);
-    // A claimed pixel is no evidence for lines within merge_angle_deg of its owner (they cannot
-    // explain its gradient better by that margin): it leaves their bound.
-    if (bound_ready_) unvote(p, theta, max_dt);
+    claimed_list_.push_back(p);
+    // A claimed pixel leaves the bound of the lines it can no longer count for.
+    if (bound_ready_) unvote(p, owner);
   }
   claimers_.push_back(l);
   return fresh;

@@ -98,7 +98,8 @@ class LineExplainer {
   // edges, dx, dy: the ROI's Canny edges and derivatives (ROI coordinates).
   LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
                 const BoundaryOptions& options);
-  // Starts over on other edges of the same ROI (keeps the buffers).
+  // Starts over on other edges of the same ROI (keeps the buffers; with the same derivatives,
+  // only the pixels whose edge state changed are updated).
   void reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy);
   // Own evidence of the next maximum (rho, theta, votes) in ROI coordinates; maxima must come
   // strongest first, in cv::HoughLines' order.
@@ -116,7 +117,11 @@ class LineExplainer {
   int num_angle_ = 0, num_rho_ = 0;
   std::vector<float> tab_sin_, tab_cos_, tab_theta_;
   std::vector<int> aligned_;
-  void unvote(const cv::Point& p, double owner, double max_dt);
+  cv::Mat dx_, dy_;                       // what the angles were computed from
+  std::vector<size_t> unvoted_;           // aligned_ cells decremented by claims
+  std::vector<cv::Point> claimed_list_;   // pixels claimed since the last reset
+  void unvote(const cv::Point& p, float owner);
+  void voteAligned(int x, int y, float ga, int sign);
 };
 
 // Standard Hough transform (cv::HoughLines, threshold T_HG) on the ROI's edges, then the maxima
