@@ -60,9 +60,8 @@ void BM_SurfaceFast(benchmark::State& state) {
 }
 BENCHMARK(BM_SurfaceFast)->Args({1, 1})->Args({2, 1})->Args({3, 1})->Args({1, 4})->Unit(benchmark::kMillisecond);
 
-// The obvious loop (cv::Canny, cv::HoughLines and the explain-away at every grid point). On the
-// full grid it takes about half an hour; step 4 (64 x 26 points) is timed, next to the fast
-// surface on the same grid, and the full grid's time scales with its 15.5 times more points.
+// The obvious loop (cv::Canny, cv::HoughLines and the explain-away at every grid point), on the
+// step-4 grid (64 x 26 points, next to BM_SurfaceFast/1/4) and on the full grid (minutes).
 void BM_SurfaceNaive(benchmark::State& state) {
   cv::setNumThreads(1);
   const Input& in = sceneInput(static_cast<int>(state.range(0)));
@@ -75,7 +74,7 @@ void BM_SurfaceNaive(benchmark::State& state) {
   }
   state.counters["y_max"] = ymax;
 }
-BENCHMARK(BM_SurfaceNaive)->Args({1, 4})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurfaceNaive)->Args({1, 4})->Args({1, 1})->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // The closed loop per stereo pair: the controller on the left image (cold start, and warm from
 // the open-loop thresholds), then the chain with the thresholds it chose.

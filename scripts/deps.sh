@@ -31,6 +31,7 @@ rovis_install_missing() {
 rovis_build() {
   local top
   top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-  cmake -S "$top" -B "$top/build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  # The GUI is required here (the option would otherwise turn itself off without Qt6/VTK).
+  cmake -S "$top" -B "$top/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DROVIS_BUILD_GUI=ON >/dev/null
   cmake --build "$top/build" -j"$(nproc)" "$@"
 }
