@@ -88,8 +88,9 @@ int runDetect(const std::vector<std::string>& argv) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     o.boundary.canny_high = c.canny_high;
     o.boundary.hough_threshold = c.hough;
-    std::printf("closed loop: T_H %d, T_HG %d, y %.5g after %d evaluations (%s, %.0f ms)\n", c.canny_high,
-                c.hough, c.y, c.evaluations, c.converged ? "converged" : "evaluation budget spent", ms);
+    std::printf("closed loop: T_H %d, T_HG %d, y %.5g after %d evaluations (%s, T_H searched from %d, %.0f ms)\n",
+                c.canny_high, c.hough, c.y, c.evaluations,
+                c.converged ? "converged" : "evaluation budget spent", c.th_floor, ms);
   }
   if (a.has("right") != a.has("calib"))
     throw Error(ErrorCode::kBadArgument,

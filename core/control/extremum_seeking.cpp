@@ -1,6 +1,7 @@
 #include "control/extremum_seeking.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "common/error.h"
@@ -48,12 +49,36 @@ void ControllerOptions::check() const {
   if (coarse_th_step < 1 || warm_sweep_step < 1 || initial_step < 1)
     throw Error(ErrorCode::kBadArgument, "controller: steps must be at least 1");
   if (max_evaluations < 1) throw Error(ErrorCode::kBadArgument, "controller: max_evaluations must be at least 1");
+  if (!(floor_gradient_factor >= 0 && floor_gradient_factor <= 100))
+    throw Error(ErrorCode::kBadArgument, "controller: floor_gradient_factor must be in [0, 100]");
+}
+
+int gradientFloor(const SurfaceInput& in, const ControllerOptions& o) {
+  if (!(o.floor_gradient_factor > 0)) return o.th_min;
+  std::vector<float> mags;
+  mags.reserve(static_cast<size_t>(in.dx.total()));
+  for (int y = 0; y < in.dx.rows; ++y) {
+    const short* gx = in.dx.ptr<short>(y);
+    const short* gy = in.dy.ptr<short>(y);
+    const uchar* m = in.mask.empty() ? nullptr : in.mask.ptr<uchar>(y);
+    for (int x = 0; x < in.dx.cols; ++x)
+      if (!m || m[x]) mags.push_back(std::sqrt(static_cast<float>(gx[x]) * gx[x] + static_cast<float>(gy[x]) * gy[x]));
+  }
+  double median = 0;
+  if (!mags.empty()) {
+    std::nth_element(mags.begin(), mags.begin() + static_cast<long>(mags.size() / 2), mags.end());
+    median = mags[mags.size() / 2];
+  }
+  return std::clamp(static_cast<int>(std::lround(o.floor_gradient_factor * median)), o.th_min, o.th_max);
 }
 
 ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Point>& warm,
-                                const ControllerOptions& o) {
-  o.check();
+                                const ControllerOptions& options) {
+  options.check();
+  ControllerOptions o = options;
+  o.th_min = gradientFloor(probe.input(), options);
   ControllerResult r;
+  r.th_floor = o.th_min;
   // One evaluation is one segmentation at a T_H (Canny and the Hough votes): every T_HG is read
   // from the same accumulator, so the best T_HG for that T_H comes with it.
   struct Best {

@@ -36,6 +36,7 @@ class QualityProbe {
   int lines(int canny_high, int hough);  // N there (part of the same measurement)
   int evaluations() const { return evaluations_; }
   int nMax() const { return n_max_; }
+  const SurfaceInput& input() const { return in_; }
   int columns() const { return static_cast<int>(columns_.size()); }
 
  private:
@@ -54,7 +55,13 @@ class QualityProbe {
 };
 
 struct ControllerOptions {
-  int th_min = 15, th_max = 255;   // T_H range searched (below 15 the edges are sensor noise)
+  // T_H range searched. At low T_H the edge map is mostly sensor noise and wood grain, and y
+  // still rises there, so the search starts above them (floor_gradient_factor).
+  int th_min = 10, th_max = 255;
+  // The searched T_H range starts at this times the median gradient magnitude of the ROI (at
+  // least th_min): what the wood grain and the sensor noise give, which scale with the light.
+  // 0 = start at th_min. 3 was chosen on sweeps with seeds 7 and 11 (docs/paper-notes.md).
+  double floor_gradient_factor = 3.0;
   int thg_min = 0, thg_max = 100;  // T_HG range searched
   int coarse_th_step = 8;          // cold start: T_H sampled at this step first
   int warm_sweep_step = 16;        // warm start: ... and at this one, besides the start
@@ -65,6 +72,7 @@ struct ControllerOptions {
 
 struct ControllerResult {
   int canny_high = 0, hough = 0;
+  int th_floor = 0;               // where the T_H search started (ControllerOptions)
   double y = 0;
   int evaluations = 0;
   bool converged = false;         // stopped because no unit step improves y
@@ -73,6 +81,10 @@ struct ControllerResult {
 
 ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Point>& warm_start,
                                 const ControllerOptions& options = {});
+
+// The T_H floor of the search for this input (floor_gradient_factor times the median gradient
+// magnitude, within [th_min, th_max]).
+int gradientFloor(const SurfaceInput& in, const ControllerOptions& options);
 
 }  // namespace rovis::control
 
