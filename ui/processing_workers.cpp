@@ -36,12 +36,14 @@ void ChainWorker::setThresholds(int canny_high, int hough) {
   options_.boundary.canny_high = canny_high;
   options_.boundary.hough_threshold = hough;
   warm_start_ = cv::Point(canny_high, hough);
+  last_y_ = -1;  // not the controller's: the next frame samples the range again
 }
 
 void ChainWorker::setClosedLoop(bool on) {
   closed_loop_ = on;
   warm_start_ = cv::Point(static_cast<int>(options_.boundary.canny_high),
                           options_.boundary.hough_threshold);
+  last_y_ = -1;
 }
 
 void ChainWorker::processNewest() {
@@ -56,8 +58,11 @@ void ChainWorker::processNewest() {
       std::optional<roi::MarkerDetection> marker;
       const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(out.frame.left), std::nullopt,
                                              o, &marker);
+      control::ControllerOptions co = controller_;
+      co.warm_reference_y = warm_start_ ? last_y_ : -1.0;  // steady scene: local search only
       const control::ControllerResult c = control::tuneThresholds(
-          out.frame.left, roi, o.boundary, warm_start_, quality_, controller_);
+          out.frame.left, roi, o.boundary, warm_start_, quality_, co);
+      last_y_ = c.y;
       o.boundary.canny_high = c.canny_high;
       o.boundary.hough_threshold = c.hough;
       options_.boundary = o.boundary;  // the manual values follow the controller

@@ -34,6 +34,7 @@ class ChainWorker : public QObject {
   control::ControllerOptions controller_;
   bool closed_loop_ = false;
   std::optional<cv::Point> warm_start_;
+  double last_y_ = -1;  // the controller's y on the previous frame
   unsigned long long processed_ = 0;
 };
 

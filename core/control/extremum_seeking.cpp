@@ -49,6 +49,8 @@ void ControllerOptions::check() const {
   if (coarse_th_step < 1 || warm_sweep_step < 1 || initial_step < 1)
     throw Error(ErrorCode::kBadArgument, "controller: steps must be at least 1");
   if (max_evaluations < 1) throw Error(ErrorCode::kBadArgument, "controller: max_evaluations must be at least 1");
+  if (!(warm_keep_fraction >= 0 && warm_keep_fraction <= 1))
+    throw Error(ErrorCode::kBadArgument, "controller: warm_keep_fraction must be in [0, 1]");
   if (!(floor_gradient_factor >= 0 && floor_gradient_factor <= 100))
     throw Error(ErrorCode::kBadArgument, "controller: floor_gradient_factor must be in [0, 100]");
 }
@@ -116,7 +118,8 @@ ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Poi
     cur = std::clamp(warm->x, o.th_min, o.th_max);
     bcur = profile(cur);
     r.path.push_back({cur, bcur.thg});
-    sweep(o.warm_sweep_step);
+    const bool steady = o.warm_reference_y > 0 && bcur.y >= o.warm_keep_fraction * o.warm_reference_y;
+    if (!steady) sweep(o.warm_sweep_step);
   } else {
     sweep(o.coarse_th_step);
     step = std::max(1, o.coarse_th_step / 2);

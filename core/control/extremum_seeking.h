@@ -65,6 +65,11 @@ struct ControllerOptions {
   int thg_min = 0, thg_max = 100;  // T_HG range searched
   int coarse_th_step = 8;          // cold start: T_H sampled at this step first
   int warm_sweep_step = 16;        // warm start: ... and at this one, besides the start
+  // Live video: the previous frame's y (negative = unknown). When y at the warm start is still
+  // at least warm_keep_fraction of it, the light and the scene have not changed much and the
+  // sparse sampling is skipped (only the local search runs).
+  double warm_reference_y = -1;
+  double warm_keep_fraction = 0.8;
   int initial_step = 8;            // then a pattern search in T_H, step halved down to 1
   int max_evaluations = 100;       // segmentations (T_H columns) per frame
   void check() const;              // throws rovis::Error(kBadArgument)

@@ -142,3 +142,27 @@ TEST(ExtremumSeeking, TheSearchFloorScalesWithTheLight) {
   o.floor_gradient_factor = -1;
   EXPECT_THROW(seekThresholds(probe, std::nullopt, o), Error);
 }
+
+// Live video with steady light: warm from the previous frame's result and its y, the controller
+// skips the sparse sampling, needs fewer segmentations and ends on the same point; after a
+// large light change (y far below the reference) it samples the range again.
+TEST(ExtremumSeeking, SteadyWarmStartSkipsTheSampling) {
+  const SurfaceInput in = sceneInput(6, 500);
+  QualityProbe first(in);
+  const ControllerResult a = seekThresholds(first, std::nullopt);
+  ControllerOptions o;
+  QualityProbe plain(in);
+  const ControllerResult b = seekThresholds(plain, cv::Point(a.canny_high, a.hough), o);
+  o.warm_reference_y = a.y;
+  QualityProbe steady(in);
+  const ControllerResult c = seekThresholds(steady, cv::Point(a.canny_high, a.hough), o);
+  EXPECT_LT(c.evaluations, b.evaluations);
+  EXPECT_EQ(c.canny_high, a.canny_high);
+  EXPECT_DOUBLE_EQ(c.y, a.y);
+  EXPECT_TRUE(c.converged);
+  o.warm_reference_y = 10 * a.y + 1;  // the frame got much worse: sample again
+  QualityProbe changed(in);
+  EXPECT_EQ(seekThresholds(changed, cv::Point(a.canny_high, a.hough), o).evaluations, b.evaluations);
+  o.warm_keep_fraction = 2;
+  EXPECT_THROW(seekThresholds(changed, std::nullopt, o), Error);
+}
