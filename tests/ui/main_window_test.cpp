@@ -130,7 +130,9 @@ TEST(MainWindow, ScanningModeStepsAndOneKeyConfirms) {
   auto c = QObject::connect(sel, &BookSelection::currentChanged, [&](int id) { seen.push_back(id); });
   key(Qt::Key_Space);  // the single switch: start scanning
   EXPECT_TRUE(sel->scanning());
-  QTest::qWait(1100);
+  // Three steps take 0.9 s on the 300 ms timer; a loaded machine may delay the GUI thread's
+  // timer events, so wait for them up to 4 s.
+  waitFor([&] { return seen.size() >= 3; }, 4000);
   QObject::disconnect(c);
   EXPECT_GE(seen.size(), 3u) << "the highlight steps on the timer";
   const int highlighted = sel->current();
