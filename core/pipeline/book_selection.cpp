@@ -100,7 +100,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
 }
 
 std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult& lv,
-                             const camera::StereoCalibration& calib,
+                             const ViewResult& rv, const camera::StereoCalibration& calib,
                              const std::optional<stereo::Plane>& desk, const ChainOptions& o) {
   const auto& PL = lv.positives;
   const size_t n = m.size();
@@ -121,13 +121,15 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
     }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  // Most edge evidence first (Candidate::evidence): a cover wins over its inner frames and over
-  // the parts a spine band cuts it into (same support, longer sides), a book over the outline
-  // that runs on along its sides to the desk edge (the gaps count against it). Side-face
-  // evidence is not part of the rank: a dark spine against a shadowed desk has none, while a
-  // cover frame inset by a side face's height finds it by coincidence (82 against 77 % of the
-  // books found on scenes 101-140 without it).
-  auto rank = [&](int i) { return lv.positives[m[i].left].candidate.evidence(); };
+  // Most edge evidence first (Candidate::evidence), counted in both views: a cover wins over its
+  // inner frames and over the parts a spine band cuts it into (same support, longer sides), a
+  // book over the outline that runs on along its sides to the desk edge (the gaps count against
+  // it). The right view's outline is independent evidence: inner frames won over their cover
+  // by a pixel or two of left evidence (78.1 -> 78.8 % found, 21.3 -> 20.3 % false on
+  // demo --scenes 100 with both views). Side-face evidence is not part of the rank: a dark
+  // spine against a shadowed desk has none, while a cover frame inset by a side face's height finds
+  // it by coincidence (82 against 77 % of the books found on scenes 101-140 without it).
+  auto rank = [&](int i) { return m[i].evidence(lv, rv); };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
   std::vector<int> kept;
   for (int i : order) {

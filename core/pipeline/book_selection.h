@@ -21,6 +21,11 @@ struct StereoMatch {
   const Quad& leftCorners(const ViewResult& left) const {
     return outline_left ? *outline_left : left.positives[this->left].corners;
   }
+  // Edge evidence of the outline in both views (Candidate::evidence of the matched outlines).
+  double evidence(const ViewResult& left, const ViewResult& right) const {
+    return left.positives[this->left].candidate.evidence() +
+           right.positives[this->right].candidate.evidence();
+  }
 };
 
 // For every left outline the best right outline (appearance, epipolar distance, 3D shape); the
@@ -37,7 +42,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& left, const ViewResult&
 // when it mostly overlaps a kept one in the same plane (inner cover frames) or reuses its right
 // outline.
 std::vector<int> selectBooks(const std::vector<StereoMatch>& matches, const ViewResult& left,
-                             const camera::StereoCalibration& calib,
+                             const ViewResult& right, const camera::StereoCalibration& calib,
                              const std::optional<stereo::Plane>& desk, const ChainOptions& o);
 
 

@@ -125,7 +125,8 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
   const std::vector<StereoMatch> matches =
       matchOutlines(res.left, res.right, grey_L, grey_R, calib, res.desk_plane, o);
   std::vector<StereoMatch> kept_matches;
-  for (int k : selectBooks(matches, res.left, calib, res.desk_plane, o)) kept_matches.push_back(matches[k]);
+  for (int k : selectBooks(matches, res.left, res.right, calib, res.desk_plane, o))
+    kept_matches.push_back(matches[k]);
   kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
   const auto& PL = res.left.positives;
   int id = 0;
