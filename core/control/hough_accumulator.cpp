@@ -49,20 +49,28 @@ void HoughAccumulator::update(const cv::Mat& old_edges, const cv::Mat& new_edges
   }
 }
 
-std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes) const {
+std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes, size_t max_count) const {
   const int stride = num_rho_ + 2;
   const int* a = accum_.data();
   std::vector<int> idx;
-  // Same scan order and rule as cv::HoughLines (stage 2 of HoughLinesStandard).
-  for (int r = 0; r < num_rho_; ++r)
-    for (int n = 0; n < num_angle_; ++n) {
-      const int base = (n + 1) * stride + r + 1;
+  // cv::HoughLines' local-maximum rule (stage 2 of HoughLinesStandard). Its order is by votes,
+  // then by cell index, so the scan may run along memory (angle by angle) instead of its own.
+  for (int n = 0; n < num_angle_; ++n) {
+    const int row = (n + 1) * stride + 1;
+    for (int r = 0; r < num_rho_; ++r) {
+      const int base = row + r;
       const int v = a[base];
       if (v > min_votes && v > a[base - 1] && v >= a[base + 1] && v > a[base - stride] &&
           v >= a[base + stride])
         idx.push_back(base);
     }
-  std::sort(idx.begin(), idx.end(), [a](int l1, int l2) { return a[l1] > a[l2] || (a[l1] == a[l2] && l1 < l2); });
+  }
+  const auto stronger = [a](int l1, int l2) { return a[l1] > a[l2] || (a[l1] == a[l2] && l1 < l2); };
+  if (idx.size() > max_count) {
+    std::nth_element(idx.begin(), idx.begin() + static_cast<long>(max_count), idx.end(), stronger);
+    idx.resize(max_count);
+  }
+  std::sort(idx.begin(), idx.end(), stronger);
   std::vector<cv::Vec3f> out;
   out.reserve(idx.size());
   const double scale = 1.0 / stride;

@@ -4,6 +4,7 @@
 // edge set do not depend on T_HG, and the Canny edge sets of neighbouring T_H differ by few
 // pixels. maxima() returns exactly the lines cv::HoughLines(edges, lines, 1, CV_PI / 180, t)
 // returns for every t at once (same quantisation, same local-maximum rule; tested).
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -21,8 +22,8 @@ class HoughAccumulator {
   void clear();
 
   // All local maxima with more than min_votes votes as (rho, theta, votes), strongest first
-  // (ties in cv::HoughLines' order).
-  std::vector<cv::Vec3f> maxima(int min_votes) const;
+  // (ties in cv::HoughLines' order); only the first max_count of them.
+  std::vector<cv::Vec3f> maxima(int min_votes, size_t max_count = SIZE_MAX) const;
 
   int numAngle() const { return num_angle_; }
   int numRho() const { return num_rho_; }

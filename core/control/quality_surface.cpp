@@ -107,8 +107,8 @@ ColumnEvaluator::ColumnEvaluator(const SurfaceInput& in, const QualityOptions& o
 void ColumnEvaluator::column(const cv::Mat& edges, const HoughAccumulator& acc, int thg_max,
                              std::vector<double>* y, std::vector<int>* n_lines) {
   // Every maximum that can be a line (more votes than min_line_px), strongest first.
-  std::vector<cv::Vec3f> maxima = acc.maxima(in_.boundary.min_line_px);
-  if (static_cast<int>(maxima.size()) > in_.boundary.max_maxima) maxima.resize(static_cast<size_t>(in_.boundary.max_maxima));
+  const std::vector<cv::Vec3f> maxima =
+      acc.maxima(in_.boundary.min_line_px, static_cast<size_t>(in_.boundary.max_maxima));
   const int cap = o_.n_max;
   y->assign(thg_max + 1, 0.0);
   n_lines->assign(thg_max + 1, cap + 1);

@@ -156,11 +156,13 @@ void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
   const int centre = static_cast<int>(std::lround(ga / step));
   const int span = static_cast<int>(std::ceil(tol / step)) + 1;
   for (int dn = -span; dn <= span; ++dn) {
-    const int n = ((centre + dn) % num_angle_ + num_angle_) % num_angle_;
+    int n = centre + dn;  // |dn| < num_angle_: one wrap at most
+    if (n < 0) n += num_angle_;
+    if (n >= num_angle_) n -= num_angle_;
     const double d = std::abs(static_cast<double>(ga) - tab_theta_[n]);
     if (std::min(d, CV_PI - d) > tol) continue;
     const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
-    aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1] += sign;
+    aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1] += static_cast<int16_t>(sign);
   }
 }
 
@@ -188,8 +190,6 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
   if (incremental) {
     // Same derivatives, other edges (the next T_H of a surface): undo the last claims, then
     // update only the pixels whose edge state changed.
-    for (size_t k : unvoted_) ++aligned_[k];
-    unvoted_.clear();
     for (const auto& p : claimed_list_) claimed_.at<float>(p) = nan;
     claimed_list_.clear();
     for (int y = 0; y < edges.rows; ++y) {
@@ -214,7 +214,6 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
     edges_ = edges;
     dx_ = dx;
     dy_ = dy;
-    unvoted_.clear();
     claimed_list_.clear();
     // Buffers are reused from one reset to the next (allocating large images is slow).
     // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
@@ -253,6 +252,8 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
       }
     }
   }
+  // Claims only lower the working copy; the edges' own votes stay for the next reset.
+  if (bound_ready_) bound_ = aligned_;
   // Edge pixel within one row above or below (for walks along columns) or one column left or
   // right (walks along rows): one look-up skips a step without edges, as most steps are.
   cv::dilate(edges, near_v_, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
@@ -275,15 +276,16 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
   const int offset = (num_rho_ - 1) / 2;
   const int centre = static_cast<int>(std::lround(ga / step));
   const int span = static_cast<int>(std::ceil(tol / step)) + 1;
+  const float fx = static_cast<float>(p.x), fy = static_cast<float>(p.y);
   for (int dn = -span; dn <= span; ++dn) {
-    const int n = ((centre + dn) % num_angle_ + num_angle_) % num_angle_;
+    int n = centre + dn;  // |dn| < num_angle_: one wrap at most
+    if (n < 0) n += num_angle_;
+    if (n >= num_angle_) n -= num_angle_;
     const double a = apart(ga, tab_theta_[n]);
     if (a > tol) continue;    // it did not vote there
     if (a < limit) continue;  // it may still count there
-    const int r = cvRound(static_cast<float>(p.x) * tab_cos_[n] + static_cast<float>(p.y) * tab_sin_[n]) + offset;
-    const size_t k = static_cast<size_t>(n) * (num_rho_ + 2) + r + 1;
-    --aligned_[k];
-    unvoted_.push_back(k);
+    const int r = cvRound(fx * tab_cos_[n] + fy * tab_sin_[n]) + offset;
+    --bound_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
   }
 }
 
@@ -299,12 +301,16 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   const int need = o.min_line_px;
   // Too few votes to be a line at all: no walk, no claim (so any walk may stop here).
   if (maximum[2] <= need) return 0;
+  // Upper bound of the pixels the walk can count (every one of them voted in these cells and
+  // kept its vote); the walk stops once the rest of it cannot lift the run above `need`.
+  int bound = std::numeric_limits<int>::max();
   if (bound_ready_) {
     const int n = cvRound(maximum[1] / static_cast<float>(CV_PI / 180.0));
     const int r = cvRound(maximum[0]) + (num_rho_ - 1) / 2;
     if (n >= 0 && n < num_angle_ && r >= 0 && r < num_rho_) {
-      const int* a = &aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
-      if (a[-1] + a[0] + a[1] <= need) return 0;
+      const int16_t* a = &bound_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
+      bound = a[-1] + a[0] + a[1];
+      if (bound <= need) return 0;
     }
   }
   const double rho = maximum[0], theta = maximum[1];
@@ -339,7 +345,9 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     i_hi = 0;
   }
   for (int i = i_lo; i < i_hi; ++i) {
-    if (std::max(fresh, run + (i_hi - i)) <= need) break;  // cannot become a line any more
+    // Cannot become a line any more: neither the steps left nor the countable pixels left
+    // (bound minus those counted) can lift the current run above `need`.
+    if (std::max(fresh, run + std::min(i_hi - i, bound)) <= need) break;
     const int mc = cvRound(m0 + i * dm);
     if (mc >= 0 && mc < m) {
       const uchar any = steep ? near_h_.ptr<uchar>(i)[mc] : near_v_.ptr<uchar>(mc)[i];
@@ -363,6 +371,7 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       const float owner = claimed_.ptr<float>(y)[x];
       if (owner == owner && a_this + max_dt >= apart(ga, owner)) continue;
       hit = true;
+      --bound;
     }
     // One vote per row or column, so that a blob of edge pixels does not count thrice.
     if (!hit) continue;

@@ -1,6 +1,7 @@
 #pragma once
 // Boundary segmentation (paper Section III.A): Canny edges with T_L = 0.4 T_H, then the standard
 // Hough transform with accumulator threshold T_HG.
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -116,9 +117,12 @@ class LineExplainer {
   bool bound_ready_ = false;
   int num_angle_ = 0, num_rho_ = 0;
   std::vector<float> tab_sin_, tab_cos_, tab_theta_;
-  std::vector<int> aligned_;
+  // int16: a cell counts pixels of one line through the ROI (< 32768), and half the memory
+  // keeps the random access of claims in cache.
+  std::vector<int16_t> aligned_;          // votes of the current edges
+  std::vector<int16_t> bound_;            // aligned_ minus the votes claims took away
+
   cv::Mat dx_, dy_;                       // what the angles were computed from
-  std::vector<size_t> unvoted_;           // aligned_ cells decremented by claims
   std::vector<cv::Point> claimed_list_;   // pixels claimed since the last reset
   void unvote(const cv::Point& p, float owner);
   void voteAligned(int x, int y, float ga, int sign);
