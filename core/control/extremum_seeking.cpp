@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common/error.h"
 
@@ -45,7 +46,7 @@ int QualityProbe::lines(int canny_high, int hough) {
 void ControllerOptions::check() const {
   if (th_min < 0 || th_max > 255 || th_min > th_max || thg_min < 0 || thg_max > 100 || thg_min > thg_max)
     throw Error(ErrorCode::kBadArgument, "controller: threshold ranges must lie in [0, 255] x [0, 100]");
-  if (coarse_th_step < 1 || warm_sweep_step < 1 || initial_step < 1)
+  if (coarse_th_step < 1 || warm_sweep_step < 1 || initial_step < 1 || refine_starts < 1)
     throw Error(ErrorCode::kBadArgument, "controller: steps must be at least 1");
   if (max_evaluations < 1) throw Error(ErrorCode::kBadArgument, "controller: max_evaluations must be at least 1");
   if (!(warm_keep_fraction >= 0 && warm_keep_fraction <= 1))
@@ -125,33 +126,60 @@ ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Poi
   }
   if (r.path.empty() || r.path.back().x != cur) r.path.push_back({cur, bcur.thg});
   const int widest = o.th_max - o.th_min;
-  while (step >= 1 && budget()) {
-    int best = cur;
-    Best bb = bcur;
-    for (int d : {step, -step}) {
-      const int th = std::clamp(cur + d, o.th_min, o.th_max);
-      if (th == cur || !budget()) continue;
-      const Best b = profile(th);
-      if (b.y > bb.y) bb = b, best = th;  // strict: no wandering along ridges
+  // Pattern search in T_H from `cur`: a step is taken only for a strict improvement (no
+  // wandering along ridges), halved when neither neighbour is better, doubled on a plateau of
+  // zeros; it ends when no unit step improves y.
+  struct Climb {
+    int th = 0;
+    Best b;
+    bool converged = false;
+    std::vector<cv::Point> path;
+  };
+  auto climb = [&](int th, Best b, int s) {
+    Climb c{th, b, false, {}};
+    while (s >= 1 && budget()) {
+      int best = c.th;
+      Best bb = c.b;
+      for (int d : {s, -s}) {
+        const int t = std::clamp(c.th + d, o.th_min, o.th_max);
+        if (t == c.th || !budget()) continue;
+        const Best v = profile(t);
+        if (v.y > bb.y) bb = v, best = t;
+      }
+      if (best != c.th) {
+        c.th = best;
+        c.b = bb;
+        c.path.push_back({c.th, c.b.thg});
+        continue;
+      }
+      if (c.b.y <= 0) {
+        // Nothing measurable here (too many lines even at the highest T_HG, or none): further out.
+        if (s >= widest) break;
+        s *= 2;
+        continue;
+      }
+      s /= 2;
     }
-    if (best != cur) {
-      cur = best;
-      bcur = bb;
-      r.path.push_back({cur, bcur.thg});
-      continue;
-    }
-    if (bcur.y <= 0) {
-      // Nothing measurable here (too many lines even at the highest T_HG, or none): further out.
-      if (step >= widest) break;
-      step *= 2;
-      continue;
-    }
-    step /= 2;
+    c.converged = s < 1;
+    return c;
+  };
+  // Starts: the best samples so far (highest y first, then lowest T_H).
+  std::vector<std::pair<int, Best>> starts(profiles.begin(), profiles.end());
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const auto& a, const auto& b) { return a.second.y > b.second.y; });
+  if (starts.size() > static_cast<size_t>(o.refine_starts)) starts.resize(static_cast<size_t>(o.refine_starts));
+  std::optional<Climb> winner;
+  for (const auto& [th, b] : starts) {
+    Climb c = climb(th, b, step);
+    c.path.insert(c.path.begin(), cv::Point(th, b.thg));
+    if (!winner || c.b.y > winner->b.y) winner = std::move(c);
   }
-  r.canny_high = cur;
-  r.hough = bcur.thg;
-  r.y = std::max(0.0, bcur.y);
-  r.converged = step < 1;
+  for (const auto& p : winner->path)
+    if (r.path.back() != p) r.path.push_back(p);
+  r.canny_high = winner->th;
+  r.hough = winner->b.thg;
+  r.y = std::max(0.0, winner->b.y);
+  r.converged = winner->converged;
   return r;
 }
 

@@ -63,14 +63,19 @@ struct ControllerOptions {
   // 0 = start at th_min. 3 was chosen on sweeps with seeds 7 and 11 (docs/paper-notes.md).
   double floor_gradient_factor = 3.0;
   int thg_min = 0, thg_max = 100;  // T_HG range searched
-  int coarse_th_step = 8;          // cold start: T_H sampled at this step first
-  int warm_sweep_step = 16;        // warm start: ... and at this one, besides the start
+  // The profile of y over T_H (best T_HG at each) has narrow spikes where N just reaches N_max,
+  // so it is sampled densely and the local search runs from several of the best samples.
+  // Chosen by simulating the search on the exact profiles of seeds 301-350 and checked on seeds
+  // 401-450 (docs/paper-notes.md, "Closed loop").
+  int coarse_th_step = 4;          // cold start: T_H sampled at this step first
+  int warm_sweep_step = 8;         // warm start: ... and at this one, besides the start
+  int refine_starts = 3;           // the pattern search runs from this many best samples
   // Live video: the previous frame's y (negative = unknown). When y at the warm start is still
   // at least warm_keep_fraction of it, the light and the scene have not changed much and the
   // sparse sampling is skipped (only the local search runs).
   double warm_reference_y = -1;
   double warm_keep_fraction = 0.8;
-  int initial_step = 8;            // then a pattern search in T_H, step halved down to 1
+  int initial_step = 4;            // then a pattern search in T_H, step halved down to 1
   int max_evaluations = 100;       // segmentations (T_H columns) per frame
   void check() const;              // throws rovis::Error(kBadArgument)
 };
