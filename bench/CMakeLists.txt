@@ -5,3 +5,7 @@ target_link_libraries(rovis_bench PRIVATE rovis_eval benchmark::benchmark)
 
 add_executable(rovis_control_bench control_benchmark.cpp)
 target_link_libraries(rovis_control_bench PRIVATE rovis_eval rovis_control benchmark::benchmark)
+
+# Not a benchmark: the study behind the controller's sampling options (docs/paper-notes.md).
+add_executable(rovis_controller_study controller_study.cpp)
+target_link_libraries(rovis_controller_study PRIVATE rovis_eval rovis_control)

@@ -40,15 +40,20 @@ SurfaceInput surfaceInput(const cv::Mat& image, const ImageRoi& roi,
   const cv::Mat smoothed = segmentation::smoothRoi(work, roi, o.blur_sigma_px);
   segmentation::gradients(smoothed, &in.dx, &in.dy);
   in.mask = roi.mask;
+  if (!in.mask.empty()) in.outside = in.mask == 0;
   in.area = roi.area();
   in.boundary = o;
   return in;
 }
 
+void surfaceEdges(const SurfaceInput& in, int canny_high, cv::Mat* out) {
+  cv::Canny(in.dx, in.dy, *out, in.boundary.low_ratio * canny_high, canny_high, true);
+  if (!in.mask.empty()) out->setTo(0, in.outside.empty() ? cv::Mat(in.mask == 0) : in.outside);
+}
+
 cv::Mat surfaceEdges(const SurfaceInput& in, int canny_high) {
   cv::Mat edges;
-  cv::Canny(in.dx, in.dy, edges, in.boundary.low_ratio * canny_high, canny_high, true);
-  if (!in.mask.empty()) edges.setTo(0, in.mask == 0);
+  surfaceEdges(in, canny_high, &edges);
   return edges;
 }
 
@@ -217,13 +222,24 @@ QualitySurface fastSurface(const SurfaceInput& in, const SurfaceGrid& grid, cons
   ColumnEvaluator eval(in, o);
   HoughAccumulator acc(in.dx.size());
   cv::Mat previous = cv::Mat::zeros(in.dx.size(), CV_8U);
+  // Two edge buffers in turn: the previous column's edges must survive the next Canny (the
+  // accumulator and the explainer update from them).
+  cv::Mat buffers[2];
   std::vector<double> y;
   std::vector<int> n;
+  int slot = 0;
   for (int i = 0; i < grid.thCount(); ++i) {
-    const cv::Mat edges = surfaceEdges(in, grid.th(i));
-    acc.update(previous, edges);
-    previous = edges;
-    eval.column(edges, acc, grid.thg_max, &y, &n);
+    cv::Mat& edges = buffers[slot];
+    surfaceEdges(in, grid.th(i), &edges);
+    // Neighbouring T_H often give the very same edges (low T_H, where every gradient counts;
+    // plateaus of the magnitude histogram): then the column is the previous one.
+    const bool same = i > 0 && cv::norm(edges, previous, cv::NORM_INF) == 0;
+    if (!same) {
+      acc.update(previous, edges);
+      previous = edges;
+      eval.column(edges, acc, grid.thg_max, &y, &n);
+      slot ^= 1;
+    }
     for (int j = 0; j < grid.thgCount(); ++j) {
       s.y.at<double>(j, i) = y[grid.thg(j)];
       s.lines.at<int>(j, i) = n[grid.thg(j)];

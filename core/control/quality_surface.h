@@ -28,6 +28,7 @@ namespace rovis::control {
 struct SurfaceInput {
   cv::Mat dx, dy;     // CV_16S, ROI-sized
   cv::Mat mask;       // empty or CV_8U ROI-sized, non-zero = inside
+  cv::Mat outside;    // mask == 0 (surfaceInput() fills it; computed when empty)
   double area = 0;    // A_ROI, pixels
   segmentation::BoundaryOptions boundary;  // low ratio (T_L = low_ratio T_H) and explain-away
 };
@@ -42,6 +43,8 @@ SurfaceInput surfaceInput(const cv::Mat& image, const ImageRoi& roi,
 
 // The ROI's Canny edges at T_H (cv::Canny on the derivatives, L2 magnitude, then the mask).
 cv::Mat surfaceEdges(const SurfaceInput& in, int canny_high);
+// The same into *out, reusing its buffer (no page faults per T_H column).
+void surfaceEdges(const SurfaceInput& in, int canny_high, cv::Mat* out);
 
 struct SurfaceGrid {
   int th_min = 0, th_max = 255, th_step = 1;    // T_H

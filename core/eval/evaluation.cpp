@@ -125,6 +125,8 @@ EvaluationRun runEvaluation(const SweepOptions& sweep, const std::vector<Method>
       }
       row.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       const SceneScore sc = scoreScene(r.truth, res.books, match);
+      std::vector<BookDiagnosis> diagnosis;
+      if (row.error.empty()) diagnosis = diagnoseScene(r.truth, res, match);
       row.required = sc.required;
       row.found = sc.found;
       row.detections = sc.detections;
@@ -143,6 +145,9 @@ EvaluationRun runEvaluation(const SweepOptions& sweep, const std::vector<Method>
         b.required = b.occluded < match.max_occlusion &&
                      std::min(t.in_image_left, t.in_image_right) >= match.min_in_image;
         b.info = row.info;
+        if (b.required && !row.error.empty()) b.loss = "method failed";
+        for (const BookDiagnosis& d : diagnosis)
+          if (d.truth_id == t.id) b.loss = lossName(d.loss);
         for (const BookError& e : sc.errors) {
           if (e.truth_id != t.id) continue;
           b.matched = true;

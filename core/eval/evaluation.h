@@ -113,6 +113,9 @@ struct BookRow {
   bool matched = false;   // a reported book lies within 8 px of it (required or not)
   cv::Vec3d position_error{0, 0, 0};  // detection - truth, metres (X_e, Y_e, Z_e); 0 unmatched
   double position_error_m = 0, psi_error_deg = 0, corner_px = 0;
+  // Where a book that had to be found was lost (lossName(), diagnoseScene); "method failed"
+  // when the method threw; empty for books that need not be found.
+  std::string loss;
   MethodInfo info;
 };
 

@@ -199,6 +199,83 @@ std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summarie
   return out;
 }
 
+namespace {
+
+// Why the closed loop misses: where its missed books were lost, per band, and what the books
+// with large errors have in common (their outline's corner offset).
+void whySection(std::ostringstream& md, const EvaluationRun& run) {
+  const auto& bands = illuminationBands();
+  const std::vector<std::string> stages = {lossName(Loss::kNoCandidate), lossName(Loss::kNotClassified),
+                                           lossName(Loss::kNoRightOutline), lossName(Loss::kNotSelected),
+                                           "method failed"};
+  std::vector<std::array<int, kBandCount + 1>> count(stages.size());
+  for (auto& c : count) c.fill(0);
+  std::array<int, kBandCount + 1> missed{};
+  std::vector<double> corner_all, corner_far, psi_far;
+  int far = 0, matched = 0, psi_big = 0;
+  for (const BookRow& b : run.books) {
+    if (b.method != kClosedLoopName) continue;
+    if (b.matched) {
+      ++matched;
+      corner_all.push_back(b.corner_px);
+      if (b.position_error_m > 0.015) ++far, corner_far.push_back(b.corner_px);
+      if (b.psi_error_deg > 4.0) ++psi_big, psi_far.push_back(b.corner_px);
+    }
+    if (!b.required || b.matched) continue;
+    const int band = bandOf(b.lux);
+    ++missed[band];
+    ++missed[kBandCount];
+    for (size_t k = 0; k < stages.size(); ++k)
+      if (b.loss == stages[k]) ++count[k][band], ++count[k][kBandCount];
+  }
+  md << "\n## Why the closed loop misses its targets\n\n";
+  if (missed[kBandCount] == 0 && far == 0) {
+    md << "Nothing missed and no large errors in this run.\n";
+    return;
+  }
+  md << "Where the books the closed loop did not find were lost (the stages of `rovis-cli demo "
+        "--diagnose`: no candidate outline within 3 px of the truth, the right outline rejected by "
+        "the classifier, no such outline in the right view, or the right outline present in both "
+        "views but another one reported):\n\n| stage |";
+  for (const auto& b : bands) md << ' ' << b.name << " |";
+  md << " all |\n|---|";
+  for (int i = 0; i <= kBandCount; ++i) md << "---|";
+  md << '\n';
+  for (size_t k = 0; k < stages.size(); ++k) {
+    md << "| " << stages[k] << " |";
+    for (int i = 0; i <= kBandCount; ++i) md << ' ' << count[k][i] << " |";
+    md << '\n';
+  }
+  md << "| missed books |";
+  for (int i = 0; i <= kBandCount; ++i) md << ' ' << missed[i] << " |";
+  md << "\n\n";
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  if (missed[kBandCount] > 0) {
+    const int none = count[0][kBandCount];
+    md << "A book without any candidate outline (" << none << " of " << missed[kBandCount]
+       << " misses) has a border that gives no Hough line at the thresholds the controller chose: "
+          "little contrast against the desk, its pages or a printed band; choosing thresholds "
+          "cannot bring those back. \"Another outline chosen\" is mostly an inner rectangle of "
+          "the cover (a printed frame or the part a band cuts off) reported instead of the book.\n\n";
+  }
+  md << "Large errors: " << far << " of the " << matched
+     << " matched books are more than 15 mm off; their worst left corner lies "
+     << fmt(median(corner_far), 1) << " px from the truth (median), against "
+     << fmt(median(corner_all), 1)
+     << " px for all matched books: their outline is a few pixels off (within the 8 px that count "
+        "as found), and the disparity with it, so the error lies along the viewing ray. "
+     << psi_big << " matched books have a Psi error above 4 degrees"
+     << (psi_big > 0 ? " (worst corner " + fmt(median(psi_far), 1) + " px, median)" : "")
+     << ".\n\nWhat was tried and what is open: `docs/paper-notes.md` (\"Open problems\", "
+        "\"Closed loop\").\n";
+}
+
+}  // namespace
+
 std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSummary>& summaries,
                            const std::string& command_line) {
   const SweepOptions& sw = run.sweep;
@@ -281,6 +358,7 @@ std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSum
               (t.measured.empty() ? "" : " (" + t.measured + ")");
     md << "- " << s.method << ": " << line << ".\n";
   }
+  whySection(md, run);
   md << "\n## Plots\n\n"
      << "3D position error against illumination (every matched book; lines: mean per bin):\n\n"
      << "![position error](position_error.png)\n\n"
@@ -293,7 +371,7 @@ std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSum
 void writeBooksCsv(const EvaluationRun& run, std::ostream& out) {
   out << "pair,lux,daylight,band,method,truth_id,catalog_index,title,occluded,stacked,required,"
          "matched,found,x_e_m,y_e_m,z_e_m,position_error_m,psi_error_deg,corner_px,canny_high,"
-         "low_ratio,hough,evaluations\n";
+         "low_ratio,hough,evaluations,loss\n";
   for (const BookRow& b : run.books) {
     out << b.pair << ',' << num(b.lux) << ',' << num(b.daylight) << ','
         << illuminationBands()[bandOf(b.lux)].name << ',' << csvField(b.method) << ',' << b.truth_id
@@ -307,7 +385,7 @@ void writeBooksCsv(const EvaluationRun& run, std::ostream& out) {
     else
       out << ",,,,,,";
     out << ',' << num(b.info.canny_high) << ',' << num(b.info.low_ratio) << ',' << b.info.hough
-        << ',' << b.info.evaluations << '\n';
+        << ',' << b.info.evaluations << ',' << csvField(b.loss) << '\n';
   }
 }
 

@@ -150,7 +150,8 @@ void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
   const float step = static_cast<float>(CV_PI / 180.0);
   // A little wider than the walk's test: the cells' angles are accumulated in float like
   // OpenCV's table, the maxima's are products; the bound must never be below the walk.
-  const double tol = o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5;
+  const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
+  const float pi = static_cast<float>(CV_PI);
   const int offset = (num_rho_ - 1) / 2;
   // Angle cells within tol of the gradient direction (either side, wrapping at pi).
   const int centre = static_cast<int>(std::lround(ga / step));
@@ -159,8 +160,8 @@ void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
     int n = centre + dn;  // |dn| < num_angle_: one wrap at most
     if (n < 0) n += num_angle_;
     if (n >= num_angle_) n -= num_angle_;
-    const double d = std::abs(static_cast<double>(ga) - tab_theta_[n]);
-    if (std::min(d, CV_PI - d) > tol) continue;
+    const float d = std::abs(ga - tab_theta_[n]);
+    if (std::min(d, pi - d) > tol) continue;
     const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
     aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1] += static_cast<int16_t>(sign);
   }
@@ -187,6 +188,10 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
   const bool incremental = !edges_.empty() && edges_.size() == edges.size() && dx.data == dx_.data &&
                            dy.data == dy_.data;
   claimers_.clear();
+  bucket_width_ = std::max(o_.merge_angle_deg, 1.0) * CV_PI / 180.0;
+  const size_t buckets = static_cast<size_t>(std::ceil(CV_PI / bucket_width_));
+  claimer_buckets_.resize(buckets);
+  for (auto& b : claimer_buckets_) b.clear();
   if (incremental) {
     // Same derivatives, other edges (the next T_H of a surface): undo the last claims, then
     // update only the pixels whose edge state changed.
@@ -264,15 +269,18 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
   // The walk counts a claimed pixel for a line only if the line explains its gradient better
   // than the owner by merge_angle_deg: apart(ga, theta) + max_dt < apart(ga, owner). Every cell
   // the pixel voted for that cannot pass this (with a margin for float angles) loses its vote.
+  // Float angles, as in voteAligned() (the same cells), with margins of 1e-5 rad against the
+  // walk's double arithmetic.
   const float step = static_cast<float>(CV_PI / 180.0);
-  const double tol = o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5;
+  const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
   const double max_dt = o_.merge_angle_deg * CV_PI / 180.0;
-  const double ga = gang_.at<float>(p);
-  auto apart = [](double a, double b) {
-    const double d = std::abs(a - b);
-    return std::min(d, CV_PI - d);
+  const float ga = gang_.at<float>(p);
+  const float pi = static_cast<float>(CV_PI);
+  auto apart = [pi](float a, float b) {
+    const float d = std::abs(a - b);
+    return std::min(d, pi - d);
   };
-  const double limit = apart(ga, owner) - max_dt + 1e-5;
+  const float limit = static_cast<float>(apart(ga, owner) - max_dt + 1e-5);
   const int offset = (num_rho_ - 1) / 2;
   const int centre = static_cast<int>(std::lround(ga / step));
   const int span = static_cast<int>(std::ceil(tol / step)) + 1;
@@ -281,12 +289,17 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
     int n = centre + dn;  // |dn| < num_angle_: one wrap at most
     if (n < 0) n += num_angle_;
     if (n >= num_angle_) n -= num_angle_;
-    const double a = apart(ga, tab_theta_[n]);
+    const float a = apart(ga, tab_theta_[n]);
     if (a > tol) continue;    // it did not vote there
     if (a < limit) continue;  // it may still count there
     const int r = cvRound(fx * tab_cos_[n] + fy * tab_sin_[n]) + offset;
     --bound_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1];
   }
+}
+
+int LineExplainer::bucketOf(double theta) const {
+  const int nb = static_cast<int>(claimer_buckets_.size());
+  return std::clamp(static_cast<int>(std::floor(theta / bucket_width_)), 0, nb - 1);
 }
 
 int LineExplainer::explain(const cv::Vec3f& maximum) {
@@ -318,11 +331,14 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   Line l;
   l.theta = theta;
   l.rho = rho;
-  for (const auto& k : claimers_) {
-    double dt, dr;
-    lineDistance(l, k, &dt, &dr);
-    if (dt <= max_dt && dr <= o.merge_distance_px) return 0;
-  }
+  const int nb = static_cast<int>(claimer_buckets_.size());
+  const int b0 = bucketOf(theta);
+  for (int db = -1; db <= 1; ++db)
+    for (int k : claimer_buckets_[static_cast<size_t>(((b0 + db) % nb + nb) % nb)]) {
+      double dt, dr;
+      lineDistance(l, claimers_[static_cast<size_t>(k)], &dt, &dr);
+      if (dt <= max_dt && dr <= o.merge_distance_px) return 0;
+    }
   const double c = std::cos(theta), s = std::sin(theta);
   own_.clear();
   // Fresh evidence counts in runs: pixels more than max_gap_px apart (along the walk) start a
@@ -388,6 +404,7 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     // A claimed pixel leaves the bound of the lines it can no longer count for.
     if (bound_ready_) unvote(p, owner);
   }
+  claimer_buckets_[static_cast<size_t>(bucketOf(l.theta))].push_back(static_cast<int>(claimers_.size()));
   claimers_.push_back(l);
   return fresh;
 }

@@ -112,6 +112,11 @@ class LineExplainer {
   cv::Mat edges_, claimed_, near_v_, near_h_, gang_;
   BoundaryOptions o_;
   std::vector<Line> claimers_;  // ROI coordinates
+  // claimers_ by angle, in buckets merge_angle_deg wide (at least 1 degree): a near-duplicate
+  // lies in its own bucket or a neighbour (cyclically).
+  std::vector<std::vector<int>> claimer_buckets_;
+  double bucket_width_ = 1.0;
+  int bucketOf(double theta) const;
   std::vector<cv::Point> own_;
   // Aligned-vote accumulator bounding the own evidence (see reset()).
   bool bound_ready_ = false;

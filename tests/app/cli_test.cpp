@@ -200,7 +200,7 @@ TEST_F(Cli, EvaluateWritesTheReport) {
   const auto books = csvLines(fs::path(out) / "books.csv");
   ASSERT_GE(books.size(), 4u);  // at least one book per pair
   for (const auto& l : books) EXPECT_EQ(csvColumns(l), csvColumns(books[0])) << l;
-  EXPECT_EQ(csvColumns(books[0]), 23u);
+  EXPECT_EQ(csvColumns(books[0]), 24u);  // ... the last one says where a missed book was lost
   EXPECT_EQ(csvColumns(pairs[0]), 18u);
 }
 

@@ -294,6 +294,14 @@ TEST(EvaluationRunner, TinySweepEndToEnd) {
     if (b.matched) {
       EXPECT_LE(b.corner_px, 8.0);
     }
+    // Every book that had to be found says where it went; the others say nothing.
+    if (b.required) {
+      EXPECT_FALSE(b.loss.empty());
+      if (b.matched) EXPECT_EQ(b.loss, "found");
+      if (!b.matched) EXPECT_NE(b.loss, "found");
+    } else {
+      EXPECT_TRUE(b.loss.empty()) << b.loss;
+    }
   }
   EXPECT_EQ(matched_required, found);
   EXPECT_THROW(runEvaluation(o, {}), Error);
@@ -315,11 +323,24 @@ TEST(EvaluationRunner, TinySweepEndToEnd) {
   EXPECT_NE(md.str().find("0.6294"), std::string::npos) << "the paper's open-loop max X_e";
   EXPECT_EQ(md.str().find("old report"), std::string::npos);
 
+  // The closed loop's misses are explained by stage (here the open loop's rows stand in for it).
+  EvaluationRun as_closed = run;
+  for (auto& b : as_closed.books) b.method = kClosedLoopName;
+  for (auto& p : as_closed.pairs) p.method = kClosedLoopName;
+  as_closed.methods = {kClosedLoopName};
+  const std::string why = reportMarkdown(as_closed, summarize(as_closed), "x");
+  EXPECT_NE(why.find("## Why the closed loop misses its targets"), std::string::npos);
+  int missed = 0;
+  for (const BookRow& b : run.books) missed += b.required && !b.matched;
+  if (missed > 0)
+    EXPECT_NE(why.find("| missed books | "), std::string::npos) << why;
+
   const auto book_rows = readCsv(dir / "books.csv");
   ASSERT_EQ(book_rows.size(), run.books.size() + 1);
   for (const auto& r : book_rows) EXPECT_EQ(r.size(), book_rows[0].size());
   EXPECT_EQ(book_rows[0][0], "pair");
   EXPECT_EQ(book_rows[1][4], "open");
+  EXPECT_EQ(book_rows[0].back(), "loss");
   const auto pair_rows = readCsv(dir / "pairs.csv");
   ASSERT_EQ(pair_rows.size(), 4u);
   for (const auto& r : pair_rows) EXPECT_EQ(r.size(), pair_rows[0].size());
