@@ -23,7 +23,8 @@ std::string helpText() {
          "  --scenes K     number of scenes, [1, 10000] (default 3)\n"
          "  --lux L        illuminance (default 500)\n"
          "  --daylight F   share of daylight, [0, 1] (default 0)\n"
-         "  --diagnose     say for every book that was not found at which stage it was lost\n" +
+         "  --diagnose     say for every book that was not found at which stage it was lost,\n"
+         "                 and what every false detection is\n" +
          chainUsage();
 }
 }  // namespace
@@ -36,7 +37,7 @@ int runDemo(const std::vector<std::string>& argv) {
   std::set<std::string> keys = chainKeys();
   keys.insert({"seed", "scenes", "lux", "daylight"});
   const Args a(argv, keys, {"diagnose"});
-  std::map<std::string, int> losses;
+  std::map<std::string, int> losses, false_kinds;
   const pipeline::ChainOptions o = chainOptions(a);
   const int first = a.integer("seed", 1, 0, 2000000000);
   const int n = a.integer("scenes", 3, 1, 10000);
@@ -69,12 +70,21 @@ int runDemo(const std::vector<std::string>& argv) {
       sum_psi += e.psi_error_deg;
       ++matched;
     }
-    if (a.has("diagnose"))
+    if (a.has("diagnose")) {
       for (const auto& d : eval::diagnoseScene(r.truth, res)) {
         ++losses[eval::lossName(d.loss)];
         if (d.loss != eval::Loss::kFound)
           std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
       }
+      for (const auto& f : eval::diagnoseFalseDetections(r.truth, res.books)) {
+        ++false_kinds[eval::falseKindName(f.kind)];
+        std::printf("  detection %d is no book: %s", f.detection, eval::falseKindName(f.kind));
+        if (f.truth_id >= 0)
+          std::printf(" (book %d: %.0f %% of it on the book, covering %.0f %% of the book)",
+                      f.truth_id, 100 * f.on_book, 100 * f.of_book);
+        std::printf("\n");
+      }
+    }
     required += sc.required;
     found += sc.found;
     detections += sc.detections;
@@ -89,6 +99,8 @@ int runDemo(const std::vector<std::string>& argv) {
   if (a.has("diagnose")) {
     std::printf("where the books that had to be found went:\n");
     for (const auto& [name, count] : losses) std::printf("  %-30s %d\n", name.c_str(), count);
+    std::printf("what the false detections are:\n");
+    for (const auto& [name, count] : false_kinds) std::printf("  %-44s %d\n", name.c_str(), count);
   }
   return 0;
 }

@@ -127,6 +127,8 @@ EvaluationRun runEvaluation(const SweepOptions& sweep, const std::vector<Method>
       const SceneScore sc = scoreScene(r.truth, res.books, match);
       std::vector<BookDiagnosis> diagnosis;
       if (row.error.empty()) diagnosis = diagnoseScene(r.truth, res, match);
+      for (const FalseDiagnosis& f : diagnoseFalseDetections(r.truth, res.books, match))
+        row.false_kinds.push_back(f.kind);
       row.required = sc.required;
       row.found = sc.found;
       row.detections = sc.detections;

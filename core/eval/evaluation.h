@@ -128,6 +128,7 @@ struct PairRow {
   int books_on_desk = 0, clutter = 0;
   int required = 0, found = 0, detections = 0, false_detections = 0;
   double time_ms = 0;  // the method's run (thresholds and chain)
+  std::vector<FalseKind> false_kinds;  // what each false detection is (diagnoseFalseDetections)
   std::string error;   // non-empty when the method threw; then nothing was detected
   MethodInfo info;
 };

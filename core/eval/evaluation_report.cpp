@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -254,13 +255,23 @@ void whySection(std::ostringstream& md, const EvaluationRun& run) {
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
     return v[v.size() / 2];
   };
-  if (missed[kBandCount] > 0) {
-    const int none = count[0][kBandCount];
-    md << "A book without any candidate outline (" << none << " of " << missed[kBandCount]
-       << " misses) has a border that gives no Hough line at the thresholds the controller chose: "
-          "little contrast against the desk, its pages or a printed band; choosing thresholds "
-          "cannot bring those back. \"Another outline chosen\" is mostly an inner rectangle of "
-          "the cover (a printed frame or the part a band cuts off) reported instead of the book.\n\n";
+  if (missed[kBandCount] > 0)
+    md << "A book without any candidate outline (" << count[0][kBandCount] << " of "
+       << missed[kBandCount]
+       << " misses) has a border that gave no Hough line at the thresholds the controller chose "
+          "(little contrast against the desk, its pages or a printed band).\n\n";
+  // What the false detections are: mostly the other side of "another outline chosen".
+  std::map<std::string, int> kinds;
+  int falses = 0;
+  for (const PairRow& p : run.pairs) {
+    if (p.method != kClosedLoopName) continue;
+    for (FalseKind k : p.false_kinds) ++kinds[falseKindName(k)], ++falses;
+  }
+  if (falses > 0) {
+    md << "What its " << falses << " false detections are (against the books' top faces in the "
+          "left image):\n\n| false detection | count |\n|---|---|\n";
+    for (const auto& [name, n] : kinds) md << "| " << name << " | " << n << " |\n";
+    md << "\n";
   }
   md << "Large errors: " << far << " of the " << matched
      << " matched books are more than 15 mm off; their worst left corner lies "
@@ -268,7 +279,7 @@ void whySection(std::ostringstream& md, const EvaluationRun& run) {
      << fmt(median(corner_all), 1)
      << " px for all matched books: their outline is a few pixels off (within the 8 px that count "
         "as found), and the disparity with it, so the error lies along the viewing ray. "
-     << psi_big << " matched books have a Psi error above 4 degrees"
+     << psi_big << " matched book(s) have a Psi error above 4 degrees"
      << (psi_big > 0 ? " (worst corner " + fmt(median(psi_far), 1) + " px, median)" : "")
      << ".\n\nWhat was tried and what is open: `docs/paper-notes.md` (\"Open problems\", "
         "\"Closed loop\").\n";

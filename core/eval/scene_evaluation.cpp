@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 namespace rovis::eval {
 
 SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::Book3D>& books,
@@ -44,6 +46,70 @@ SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::
     s.errors.push_back(e);
   }
   return s;
+}
+
+const char* falseKindName(FalseKind k) {
+  switch (k) {
+    case FalseKind::kDuplicate: return "second detection of a found book";
+    case FalseKind::kOffBorder: return "a book's outline with a side off";
+    case FalseKind::kInsideBook: return "inside a book (cover part, printed frame)";
+    case FalseKind::kAroundBook: return "around a book (side face, neighbour)";
+    case FalseKind::kPartlyBook: return "partly on a book";
+    case FalseKind::kNoBook: return "on no book (clutter, desk)";
+  }
+  return "?";
+}
+
+std::vector<FalseDiagnosis> diagnoseFalseDetections(const sim::SceneTruth& truth,
+                                                    const std::vector<pipeline::Book3D>& books,
+                                                    const MatchOptions& o) {
+  // scoreScene()'s greedy matching, to know which detections it counts as false.
+  std::vector<bool> truth_used(truth.books.size(), false);
+  std::vector<FalseDiagnosis> out;
+  const auto poly = [](const Quad& q) { return std::vector<cv::Point2f>(q.begin(), q.end()); };
+  for (size_t d = 0; d < books.size(); ++d) {
+    int best = -1;
+    double best_px = o.max_corner_px, nearest_px = 1e300;
+    for (size_t i = 0; i < truth.books.size(); ++i) {
+      const double px = maxCornerDistance(books[d].corners_left, truth.books[i].corners_left);
+      nearest_px = std::min(nearest_px, px);
+      if (truth_used[i]) continue;
+      if (px <= best_px) best_px = px, best = static_cast<int>(i);
+    }
+    if (best >= 0) {
+      truth_used[best] = true;
+      continue;
+    }
+    FalseDiagnosis f;
+    f.detection = static_cast<int>(d);
+    const auto det = poly(books[d].corners_left);
+    const double det_area = std::abs(cv::contourArea(det));
+    double best_inter = 0;
+    for (const auto& t : truth.books) {
+      const auto tq = poly(t.corners_left);
+      std::vector<cv::Point2f> inter;
+      const double a = det_area > 0 ? cv::intersectConvexConvex(det, tq, inter) : 0.0;
+      if (a <= best_inter) continue;
+      best_inter = a;
+      f.truth_id = t.id;
+      f.on_book = a / det_area;
+      f.of_book = a / std::max(1e-9, std::abs(cv::contourArea(tq)));
+    }
+    if (nearest_px <= o.max_corner_px)
+      f.kind = FalseKind::kDuplicate;
+    else if (f.on_book >= 0.85 && f.of_book >= 0.85)
+      f.kind = FalseKind::kOffBorder;
+    else if (f.on_book >= 0.85)
+      f.kind = FalseKind::kInsideBook;
+    else if (f.of_book >= 0.85)
+      f.kind = FalseKind::kAroundBook;
+    else if (f.on_book >= 0.3)
+      f.kind = FalseKind::kPartlyBook;
+    else
+      f.kind = FalseKind::kNoBook;
+    out.push_back(f);
+  }
+  return out;
 }
 
 const char* lossName(Loss l) {

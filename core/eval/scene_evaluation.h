@@ -54,6 +54,31 @@ struct BookDiagnosis {
   Loss loss = Loss::kFound;
 };
 
+// What a detection that matches no book is, from its left-image outline against the books' top
+// faces (fractions of the detection's and of the book's area that overlap).
+enum class FalseKind {
+  kDuplicate,    // within max_corner_px of a book another detection already matched
+  kOffBorder,    // the book's outline with a side off: both fractions >= 85 %
+  kInsideBook,   // within a book's top (a cover part, a printed frame): >= 85 % of it on the book
+  kAroundBook,   // covers a book and more (top + side face, two books): >= 85 % of the book
+  kPartlyBook,   // overlaps a book by 30-85 % of its own area
+  kNoBook,       // clutter, the desk, shadows: less than 30 % on any book
+};
+const char* falseKindName(FalseKind k);
+
+struct FalseDiagnosis {
+  int detection = -1;
+  FalseKind kind = FalseKind::kNoBook;
+  int truth_id = -1;          // the book it overlaps most (-1: none)
+  double on_book = 0;         // fraction of the detection's area on that book
+  double of_book = 0;         // fraction of that book's area it covers
+};
+
+// The same matching as scoreScene(): one entry for every detection it counts as false.
+std::vector<FalseDiagnosis> diagnoseFalseDetections(const sim::SceneTruth& truth,
+                                                    const std::vector<pipeline::Book3D>& books,
+                                                    const MatchOptions& options = {});
+
 std::vector<BookDiagnosis> diagnoseScene(const sim::SceneTruth& truth,
                                          const pipeline::StereoResult& result,
                                          const MatchOptions& options = {},

@@ -68,5 +68,50 @@ TEST(SceneEvaluation, DiagnosisNamesTheStage) {
   EXPECT_EQ(diagnoseScene(truth, res)[1].loss, Loss::kNotSelected);
 }
 
+pipeline::Book3D outline(const Quad& q) {
+  pipeline::Book3D b;
+  b.corners_left = q;
+  return b;
+}
+
+Quad rect(double x, double y, double w, double h) { return {{{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}}}; }
+
+TEST(SceneEvaluation, FalseDetectionsAreNamed) {
+  sim::SceneTruth truth;
+  truth.books = {truthBook(0, {100, 100}), truthBook(1, {400, 100})};  // 100 x 80 px each
+  const std::vector<pipeline::Book3D> det = {
+      outline(truth.books[0].corners_left),  // found
+      outline(rect(101, 100, 100, 80)),      // a second detection of book 0 (1 px off)
+      outline(rect(420, 100, 80, 80)),       // book 1 with its left side 20 px in: 80 % of it
+      outline(rect(130, 120, 40, 30)),       // a printed frame inside book 0
+      outline(rect(390, 95, 130, 100)),      // book 1 and its surroundings
+      outline(rect(460, 140, 60, 60)),       // 44 % of it on book 1
+      outline(rect(700, 400, 50, 50)),       // on no book
+      outline(rect(405, 100, 95, 80))};      // 5 px off: still book 1's match, not false
+  const SceneScore s = scoreScene(truth, det);
+  const auto f = diagnoseFalseDetections(truth, det);
+  ASSERT_EQ(static_cast<int>(f.size()), s.false_detections);
+  ASSERT_EQ(f.size(), 6u);
+  EXPECT_EQ(f[0].detection, 1);
+  EXPECT_EQ(f[0].kind, FalseKind::kDuplicate);
+  EXPECT_EQ(f[1].kind, FalseKind::kInsideBook);  // 80 % of book 1: below the 85 % of an outline
+  EXPECT_EQ(f[1].truth_id, 1);
+  EXPECT_NEAR(f[1].of_book, 0.8, 1e-6);
+  EXPECT_NEAR(f[1].on_book, 1.0, 1e-6);
+  EXPECT_EQ(f[2].kind, FalseKind::kInsideBook);
+  EXPECT_EQ(f[2].truth_id, 0);
+  EXPECT_EQ(f[3].kind, FalseKind::kAroundBook);
+  EXPECT_EQ(f[4].kind, FalseKind::kPartlyBook);
+  EXPECT_EQ(f[5].kind, FalseKind::kNoBook);
+  EXPECT_EQ(f[5].truth_id, -1);
+  // One side 10 px off on a larger book: the outline with a side off.
+  const auto g = diagnoseFalseDetections(truth, {outline(rect(100, 100, 90, 80))});
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_EQ(g[0].kind, FalseKind::kOffBorder);
+  for (FalseKind k : {FalseKind::kDuplicate, FalseKind::kOffBorder, FalseKind::kInsideBook,
+                      FalseKind::kAroundBook, FalseKind::kPartlyBook, FalseKind::kNoBook})
+    EXPECT_STRNE(falseKindName(k), "?");
+}
+
 }  // namespace
 }  // namespace rovis::eval
