@@ -379,12 +379,12 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       if (std::abs(x * c + y * s - rho) > 1.0) continue;
       const double a_this = apart(ga, theta);
       if (a_this > tol) continue;  // gradient not across the line
-      own_.emplace_back(x, y);
       // Claimed by a stronger line that explains this pixel's gradient at least as well: not
       // evidence for this one (an accumulator side lobe). A border crossing a strong line
       // keeps the shared pixels whose gradient is its own.
       // "At least as well" with a margin of merge_angle_deg against gradient noise.
       const float owner = claimed_.ptr<float>(y)[x];
+      if (!(owner == owner)) own_.emplace_back(x, y);  // a claimed pixel keeps its owner
       if (owner == owner && a_this + max_dt >= apart(ga, owner)) continue;
       hit = true;
       --bound;
