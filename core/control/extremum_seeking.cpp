@@ -47,7 +47,7 @@ void ControllerOptions::check() const {
   if (th_min < 0 || th_max > 255 || th_min > th_max || thg_min < 0 || thg_max > 100 || thg_min > thg_max)
     throw Error(ErrorCode::kBadArgument, "controller: threshold ranges must lie in [0, 255] x [0, 100]");
   if (coarse_th_step < 1 || warm_sweep_step < 1 || initial_step < 1 || refine_starts < 1)
-    throw Error(ErrorCode::kBadArgument, "controller: steps must be at least 1");
+    throw Error(ErrorCode::kBadArgument, "controller: steps and refine_starts must be at least 1");
   if (max_evaluations < 1) throw Error(ErrorCode::kBadArgument, "controller: max_evaluations must be at least 1");
   if (!(warm_keep_fraction >= 0 && warm_keep_fraction <= 1))
     throw Error(ErrorCode::kBadArgument, "controller: warm_keep_fraction must be in [0, 1]");
@@ -126,7 +126,7 @@ ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Poi
   }
   if (r.path.empty() || r.path.back().x != cur) r.path.push_back({cur, bcur.thg});
   const int widest = o.th_max - o.th_min;
-  // Pattern search in T_H from `cur`: a step is taken only for a strict improvement (no
+  // Pattern search in T_H from a start: a step is taken only for a strict improvement (no
   // wandering along ridges), halved when neither neighbour is better, doubled on a plateau of
   // zeros; it ends when no unit step improves y.
   struct Climb {

@@ -86,7 +86,9 @@ struct ControllerResult {
   double y = 0;
   int evaluations = 0;
   bool converged = false;         // stopped because no unit step improves y
-  std::vector<cv::Point> path;    // (T_H, T_HG) of every accepted move, start to end
+  // (T_H, T_HG) from the start (warm start or best sample) to the end: the winning local
+  // search's start, then its accepted moves.
+  std::vector<cv::Point> path;
 };
 
 ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Point>& warm_start,

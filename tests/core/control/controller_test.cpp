@@ -109,6 +109,9 @@ TEST(ExtremumSeeking, BadOptionsAreRejected) {
   o = {};
   o.th_max = 300;
   EXPECT_THROW(seekThresholds(probe, std::nullopt, o), Error);
+  o = {};
+  o.refine_starts = 0;
+  EXPECT_THROW(seekThresholds(probe, std::nullopt, o), Error);
   EXPECT_THROW(probe.y(-1, 10), Error);
   EXPECT_THROW(QualityProbe(SurfaceInput{}), Error);
 }
