@@ -75,6 +75,22 @@ TEST_F(Cli, SimulateWritesTheScene) {
   EXPECT_GE(truth["books"].size(), 1u);
 }
 
+TEST_F(Cli, DemoPrintsPosesAndDiagnosis) {
+  // Scene 31 at 500 lx: one book without a candidate outline and one false detection inside it
+  // (docs/paper-notes.md, "Open problems"); both must be named.
+  const CliRun r = run("demo --seed 31 --scenes 1 --diagnose");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("scene 31 (500 lx)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("summary over 1 scene(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("where the books that had to be found went:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("what the false detections are:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not found: no candidate outline"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("is no book: inside a book"), std::string::npos) << r.out;
+  const CliRun bad = run("demo --scenes 0");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
 TEST_F(Cli, DetectStereoWritesTheDocumentedJson) {
   const CliRun r = run("detect " + stereoArgs() + " --json " + tmp("out.json"));
   ASSERT_EQ(r.code, 0) << r.err;
