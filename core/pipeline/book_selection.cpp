@@ -126,11 +126,24 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // book over the outline that runs on along its sides to the desk edge (the gaps count against
   // it). The right view's outline is independent evidence: inner frames won over their cover
   // by a pixel or two of left evidence (78.1 -> 78.8 % found, 21.3 -> 20.3 % false on
-  // demo --scenes 100 with both views). Side-face evidence is not part of the rank: a dark
-  // spine against a shadowed desk has none, while a cover frame inset by a side face's height finds
-  // it by coincidence (82 against 77 % of the books found on scenes 101-140 without it).
+  // demo --scenes 100 with both views). Side-face evidence is not part of the rank itself: a
+  // dark spine against a shadowed desk has none, while a cover frame inset by a side face's height
+  // finds it by coincidence (82 against 77 % of the books found on scenes 101-140 without it); it
+  // only decides near-ties (next).
   auto rank = [&](int i) { return m[i].evidence(lv, rv); };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
+  // Near-ties: two overlapping outlines whose edge evidence is within rank_tie_fraction (an inner
+  // frame and its cover, a band edge and the border) are ordered by the box model instead, when
+  // the lower one's side faces are seen clearly better (rank_tie_side_margin). One pass over
+  // neighbours in the rank. On demo --scenes 100: 232 / 58 found / false against 230 / 59;
+  // seeds 101-200: 227 / 59 against 223 / 64; 60 scenes at 60 lx: 93 / 63 against 94 / 62.
+  for (size_t k = 0; k + 1 < order.size(); ++k) {
+    const int a = order[k], b = order[k + 1];
+    if (rank(a) - rank(b) <= o.rank_tie_fraction * std::abs(rank(a)) &&
+        m[b].side_evidence > m[a].side_evidence + o.rank_tie_side_margin &&
+        smallerOverlap(m[a].leftCorners(lv), m[b].leftCorners(lv)) > o.max_overlap)
+      std::swap(order[k], order[k + 1]);
+  }
   std::vector<int> kept;
   for (int i : order) {
     if (dropped[i]) continue;

@@ -41,6 +41,11 @@ struct ChainOptions {
   // larger outline's own box (by this much of sideFaceEvidence): a cover frame inset by about a
   // side face's height would otherwise replace its cover.
   double side_face_margin = 0.2;
+  // Outlines of one book whose edge evidence (both views) is within this fraction are ordered by
+  // their side-face evidence when it differs by more than rank_tie_side_margin
+  // (book_selection.cpp).
+  double rank_tie_fraction = 0.03;
+  double rank_tie_side_margin = 0.2;
   // Two overlapping books on different planes are a stack only if the upper one's side faces are
   // seen ending on the lower one's top over at least this fraction (see book_selection.cpp).
   double min_stack_evidence = 0.5;
