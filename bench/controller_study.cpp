@@ -4,7 +4,6 @@
 // columns (its evaluation count is its own, so the cache does not change what it reports).
 //
 //   build/bench/rovis_controller_study [first_seed [last_seed]]   (default 301 350, ~5 min)
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
@@ -12,26 +11,12 @@
 #include <vector>
 
 #include "control/extremum_seeking.h"
-#include "control/quality_surface.h"
-#include "pipeline/recognition_chain.h"
-#include "sim/desk_scene.h"
+#include "eval/controller_scenes.h"
 
 using namespace rovis;
 using namespace rovis::control;
 
 namespace {
-
-// The acceptance test's scene at a given light.
-SurfaceInput sceneInput(uint64_t seed, double lux) {
-  sim::Illumination light;
-  light.lux = lux;
-  light.daylight_fraction = (seed % 3) * 0.4;
-  const auto r = sim::renderStereo(sim::generateScene(seed), sim::RigOptions{}, light, {}, seed);
-  const pipeline::ChainOptions o;
-  std::optional<roi::MarkerDetection> marker;
-  const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(r.left), std::nullopt, o, &marker);
-  return surfaceInput(r.left, roi, o.boundary);
-}
 
 struct Variant {
   std::string name;
@@ -63,9 +48,9 @@ int main(int argc, char** argv) {
                              variant(5, 8, 4, 5), variant(4, 8, 3, 4)};
   int n = 0;
   for (int seed = first; seed <= last; ++seed, ++n) {
-    const double lux = 15.0 * std::pow(80.0, ((seed * 37) % 50) / 49.0);
-    QualityProbe probe(sceneInput(static_cast<uint64_t>(seed), lux));
-    QualityProbe previous(sceneInput(static_cast<uint64_t>(seed), 0.6 * lux));
+    const double lux = eval::controllerSceneLux(static_cast<uint64_t>(seed));
+    QualityProbe probe(eval::controllerSceneInput(static_cast<uint64_t>(seed), lux));
+    QualityProbe previous(eval::controllerSceneInput(static_cast<uint64_t>(seed), 0.6 * lux));
     const int floor = gradientFloor(probe.input(), {});
     double ymax = 0;
     for (int th = floor; th <= 255; ++th)

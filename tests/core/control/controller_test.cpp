@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "pipeline/recognition_chain.h"
 #include "control/extremum_seeking.h"
+#include "eval/controller_scenes.h"
 #include "sim/desk_scene.h"
 
 using namespace rovis;
@@ -13,17 +14,7 @@ using namespace rovis::control;
 
 namespace {
 
-SurfaceInput sceneInput(uint64_t seed, double lux) {
-  sim::RigOptions rig;
-  sim::Illumination light;
-  light.lux = lux;
-  light.daylight_fraction = (seed % 3) * 0.4;
-  const auto r = sim::renderStereo(sim::generateScene(seed), rig, light, {}, seed);
-  const pipeline::ChainOptions o;
-  std::optional<roi::MarkerDetection> marker;
-  const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(r.left), std::nullopt, o, &marker);
-  return surfaceInput(r.left, roi, o.boundary);
-}
+SurfaceInput sceneInput(uint64_t seed, double lux) { return eval::controllerSceneInput(seed, lux); }
 
 // The grid maximum of y over the whole surface and over the T_H the controller may choose
 // (from its floor up: below it the edge map is noise and grain, see extremum_seeking.h).
@@ -53,7 +44,7 @@ std::pair<double, double> gridMaxima(const SurfaceInput& in) {
 TEST(ExtremumSeeking, ReachesTheGridMaximumColdAndWarm) {
   int cold_ok = 0, warm_ok = 0, cold_all = 0, warm_all = 0, n = 0, cold_evals = 0, warm_evals = 0;
   for (uint64_t seed = 301; seed < 351; ++seed) {
-    const double lux = 15.0 * std::pow(80.0, ((seed * 37) % 50) / 49.0);  // 15..1200 lx
+    const double lux = eval::controllerSceneLux(seed);  // 15..1200 lx
     const SurfaceInput in = sceneInput(seed, lux);
     const auto [ymax_all, ymax] = gridMaxima(in);
     QualityProbe cold_probe(in);
