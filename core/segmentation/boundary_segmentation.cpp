@@ -396,9 +396,9 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     fresh = std::max(fresh, ++run);
   }
   if (fresh <= need) return 0;
+  // own_ holds only pixels that were unclaimed (each once: one row or column per step).
   for (const auto& p : own_) {
     float& owner = claimed_.at<float>(p);
-    if (std::isfinite(owner)) continue;
     owner = static_cast<float>(theta);
     claimed_list_.push_back(p);
     // A claimed pixel leaves the bound of the lines it can no longer count for.
