@@ -59,8 +59,14 @@ bool meet(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p) {
 bool sideVisible(const Corners3& P, int k, const cv::Vec3d& camera, const stereo::Plane& desk) {
   const cv::Vec3d centre = (P[0] + P[1] + P[2] + P[3]) * 0.25;
   const cv::Vec3d mid = (P[k] + P[(k + 1) % 4]) * 0.5;
+  // The face's outward normal: across the side within the desk plane (mid - centre alone turns
+  // with corners that are not a rectangle's, such as "top + side" phantom corners).
+  cv::Vec3d along = P[(k + 1) % 4] - P[k];
+  along -= desk.n * along.dot(desk.n);
   cv::Vec3d out = mid - centre;
   out -= desk.n * out.dot(desk.n);
+  const double len2 = along.dot(along);
+  if (len2 > 0) out -= along * (out.dot(along) / len2);
   return out.dot(camera - mid) > 0;
 }
 

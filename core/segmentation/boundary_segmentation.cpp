@@ -188,6 +188,7 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
   const bool incremental = !edges_.empty() && edges_.size() == edges.size() && dx.data == dx_.data &&
                            dy.data == dy_.data;
   claimers_.clear();
+  claimer_spans_.clear();
   bucket_width_ = std::max(o_.merge_angle_deg, 1.0) * CV_PI / 180.0;
   const size_t buckets = static_cast<size_t>(std::ceil(CV_PI / bucket_width_));
   claimer_buckets_.resize(buckets);
@@ -327,7 +328,10 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     }
   }
   const double rho = maximum[0], theta = maximum[1];
-  // A near-duplicate of a stronger line is not walked (it would be dropped after the walk).
+  // A near-duplicate of a stronger line is not walked (it would be dropped after the walk): within
+  // merge_angle_deg of it and within merge_distance_px of both ends of its evidence. Judged where
+  // the stronger line has its pixels, not by (rho, theta): 500 px from the ROI's origin two
+  // lines 1 degree and 1 px apart in (rho, theta) are 8 px apart, a border and its side face.
   Line l;
   l.theta = theta;
   l.rho = rho;
@@ -337,14 +341,19 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     for (int k : claimer_buckets_[static_cast<size_t>(((b0 + db) % nb + nb) % nb)]) {
       double dt, dr;
       lineDistance(l, claimers_[static_cast<size_t>(k)], &dt, &dr);
-      if (dt <= max_dt && dr <= o.merge_distance_px) return 0;
+      if (dt > max_dt) continue;
+      const auto& span = claimer_spans_[static_cast<size_t>(k)];
+      if (std::abs(l.distance(span[0])) <= o.merge_distance_px &&
+          std::abs(l.distance(span[1])) <= o.merge_distance_px)
+        return 0;
     }
   const double c = std::cos(theta), s = std::sin(theta);
   own_.clear();
   // Fresh evidence counts in runs: pixels more than max_gap_px apart (along the walk) start a
   // new run, and the line's evidence is its longest run. A long line through texture or wood
   // grain collects scattered votes across the whole ROI; a border's are contiguous.
-  int fresh = 0, run = 0, last = -1000000;
+  // Steps where the longest run starts and ends (its span, for the near-duplicate test).
+  int fresh = 0, run = 0, last = -1000000, run_start = 0, best_a = 0, best_b = 0;
   const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
   const int n = steep ? edges.rows : edges.cols, m = steep ? edges.cols : edges.rows;
   // Minor coordinate along the walk: minor(i) = m0 + i * dm. Each step visits its own row (or
@@ -392,8 +401,13 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     // One vote per row or column, so that a blob of edge pixels does not count thrice.
     if (!hit) continue;
     if (i - last > o.max_gap_px) run = 0;
+    if (run == 0) run_start = i;
     last = i;
-    fresh = std::max(fresh, ++run);
+    if (++run > fresh) {
+      fresh = run;
+      best_a = run_start;
+      best_b = i;
+    }
   }
   if (fresh <= need) return 0;
   // own_ holds only pixels that were unclaimed (each once: one row or column per step).
@@ -406,6 +420,11 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   }
   claimer_buckets_[static_cast<size_t>(bucketOf(l.theta))].push_back(static_cast<int>(claimers_.size()));
   claimers_.push_back(l);
+  auto at = [&](int i) {
+    const double mc = m0 + i * dm;
+    return steep ? cv::Point2d(mc, i) : cv::Point2d(i, mc);
+  };
+  claimer_spans_.push_back({at(best_a), at(best_b)});
   return fresh;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Boundary segmentation (paper Section III.A): Canny edges with T_L = 0.4 T_H, then the standard
 // Hough transform with accumulator threshold T_HG.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -20,7 +21,8 @@ struct BoundaryOptions {
   double blur_sigma_px = 1.2;   // Gaussian smoothing before the derivative (Canny's scale sigma)
   double rho_step_px = 1.0;     // Hough accumulator resolution
   double theta_step_deg = 1.0;
-  // Hough maxima closer than this in angle and offset are one line (the strongest is kept).
+  // A Hough maximum within merge_angle_deg of a stronger line and within merge_distance_px of
+  // both ends of that line's evidence is the same line (the strongest is kept).
   double merge_angle_deg = 2.5;
   double merge_distance_px = 1.5;
   int max_lines = 120;          // hard cap on lines passed on, strongest first
@@ -112,6 +114,7 @@ class LineExplainer {
   cv::Mat edges_, claimed_, near_v_, near_h_, gang_;
   BoundaryOptions o_;
   std::vector<Line> claimers_;  // ROI coordinates
+  std::vector<std::array<cv::Point2d, 2>> claimer_spans_;  // ends of each one's longest run
   // claimers_ by angle, in buckets merge_angle_deg wide (at least 1 degree): a near-duplicate
   // lies in its own bucket or a neighbour (cyclically).
   std::vector<std::vector<int>> claimer_buckets_;

@@ -32,6 +32,30 @@ TEST(BoundarySegmentation, FindsTheFourSidesOfARotatedRectangle) {
   EXPECT_EQ(s.lines.size(), 4u);
 }
 
+// Two borders 1 degree and 1 px apart in (rho, theta) but 600 px from the origin, so 3.4-8.5 px
+// apart where their edges are (a top's border and its side face's bottom edge): two lines, not
+// one near-duplicate.
+TEST(BoundarySegmentation, NearParallelBordersFarFromTheOriginStayTwoLines) {
+  auto onLine = [](double rho, double theta_deg, double y) {
+    const double t = theta_deg * CV_PI / 180;
+    return cv::Point2d((rho - y * std::sin(t)) / std::cos(t), y);
+  };
+  const Quad wedge = {onLine(600, 5, 300), onLine(601, 6, 300), onLine(601, 6, 600),
+                      onLine(600, 5, 600)};
+  const cv::Mat img = test::renderQuads({800, 700}, 50, {{wedge, 200}});
+  BoundaryOptions o;
+  const Segmentation s = segment(img, whole(img), o);
+  int at5 = 0, at6 = 0;
+  for (const auto& l : s.lines) {
+    const double deg = l.theta * 180 / CV_PI;
+    if (std::abs(deg - 5) < 0.5 && std::abs(l.distance(onLine(600, 5, 450))) < 1.0) ++at5;
+    if (std::abs(deg - 6) < 0.5 && std::abs(l.distance(onLine(601, 6, 450))) < 1.0) ++at6;
+  }
+  EXPECT_EQ(at5, 1);
+  EXPECT_EQ(at6, 1);
+  EXPECT_EQ(s.lines.size(), 2u);
+}
+
 TEST(BoundarySegmentation, LowThresholdIsFourTenthsOfHigh) {
   // A faint edge joined to a strong one survives hysteresis only if it is above 0.4 T_H.
   BoundaryOptions o;
