@@ -1,5 +1,7 @@
 #include "camera/triangulation.h"
 
+#include <cstdint>
+
 #include <cmath>
 
 #include <Eigen/SVD>
@@ -56,6 +58,20 @@ Triangulated triangulate(const cv::Matx34d& P_L, const cv::Matx34d& P_R, const c
   t.reprojection_px = std::sqrt(ss / 2.0);
   t.in_front = depth(P_L, t.X) > 0 && depth(P_R, t.X) > 0;
   return t;
+}
+
+size_t TriangulationCache::Hash::operator()(const Key& k) const {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a over the key's bytes
+  const auto* b = reinterpret_cast<const unsigned char*>(k.v);
+  for (size_t i = 0; i < sizeof k.v; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  return static_cast<size_t>(h);
+}
+
+const Triangulated& TriangulationCache::operator()(const cv::Point2d& x_L, const cv::Point2d& x_R) {
+  const Key k{{x_L.x, x_L.y, x_R.x, x_R.y}};
+  auto it = done_.find(k);
+  if (it == done_.end()) it = done_.emplace(k, triangulate(P_L_, P_R_, x_L, x_R)).first;
+  return it->second;
 }
 
 }  // namespace rovis::camera

@@ -30,11 +30,16 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     area_R[j] = area(ER[j].corners);
   }
 
+  // Cover samples for the appearance check, taken once per outline (and per corner order on the
+  // right) instead of once per pair: reconstructBook's quadNcc, in halves.
+  std::vector<std::array<std::vector<double>, 4>> samples_R(PR.size());
+  camera::TriangulationCache corners(calib.P_L, calib.P_R);
   std::vector<StereoMatch> out;
   for (size_t i = 0; i < PL.size(); ++i) {
     const stereo::EpipolarQuad EL = stereo::EpipolarQuad::left(F, toQuad(calib.undistortLeft(toVec(PL[i].corners))));
     const Quad& il = EL.corners;
     const double area_L = area(il);
+    std::vector<double> samples_L;
     StereoMatch best;
     for (size_t j = 0; j < PR.size(); ++j) {
       // The same outline seen from two points a baseline apart keeps roughly its image area.
@@ -43,12 +48,18 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       if (stereo::bestShift(EL, ER[j], &s) > o.stereo.max_epipolar_px) continue;
       Quad ir, dr;
       for (int k = 0; k < 4; ++k) ir[k] = ER[j].corners[(k + s) % 4], dr[k] = PR[j].corners[(k + s) % 4];
-      auto book = stereo::reconstructBook(calib, F, il, ir, grey_L, grey_R, PL[i].corners, dr, o.stereo);
+      auto book = stereo::triangulateBook(calib, F, il, ir, o.stereo, &corners);
       if (!book) continue;
+      if (samples_L.empty()) samples_L = stereo::sampleQuad(grey_L, PL[i].corners, stereo::kCoverGrid);
+      auto& sr = samples_R[j][static_cast<size_t>(s)];
+      if (sr.empty()) sr = stereo::sampleQuad(grey_R, dr, stereo::kCoverGrid);
+      book->ncc = stereo::sampledNcc(samples_L, sr);
+      if (book->ncc < o.stereo.min_ncc) continue;
       const double score = book->ncc - 0.05 * book->epipolar_px;
       if (best.left >= 0 && score <= best.score) continue;
       best.left = static_cast<int>(i);
       best.right = static_cast<int>(j);
+      book->frame = objectFrame(book->corners_world);
       best.book = *book;
       best.image_right = dr;
       best.score = score;
@@ -94,7 +105,6 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
           m.outline_left = dl;
         }
       }
-    m.side_evidence = sideFaceEvidence(m.book.corners_world, lv, calib, *desk);
   }
   return out;
 }
@@ -105,6 +115,13 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   const auto& PL = lv.positives;
   const size_t n = m.size();
   std::vector<bool> dropped(n, false);
+  // sideFaceEvidence() of each match's top (1 without a desk plane), computed when first asked:
+  // most matches are never compared by it.
+  std::vector<double> side(n, -1.0);
+  auto sideEvidence = [&](size_t i) {
+    if (side[i] < 0) side[i] = desk ? sideFaceEvidence(m[i].book.corners_world, lv, calib, *desk) : 1.0;
+    return side[i];
+  };
   // An outline that the box of another outline's top face explains as "top + side face(s)" is
   // replaced by that top face when that box's side faces are clearly better seen than those
   // the outline's own box predicts (see side_faces.h).
@@ -115,7 +132,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         if (a == b || dropped[b]) continue;
         for (const Quad& q : outlines)
           if (maxCornerDistance(PL[m[b].left].corners, q) < o.side_face_match_px &&
-              m[a].side_evidence >= m[b].side_evidence + o.side_face_margin)
+              sideEvidence(a) >= sideEvidence(b) + o.side_face_margin)
             dropped[b] = true;
       }
     }
@@ -140,8 +157,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   for (size_t k = 0; k + 1 < order.size(); ++k) {
     const int a = order[k], b = order[k + 1];
     if (rank(a) - rank(b) <= o.rank_tie_fraction * std::abs(rank(a)) &&
-        m[b].side_evidence > m[a].side_evidence + o.rank_tie_side_margin &&
-        smallerOverlap(m[a].leftCorners(lv), m[b].leftCorners(lv)) > o.max_overlap)
+        smallerOverlap(m[a].leftCorners(lv), m[b].leftCorners(lv)) > o.max_overlap &&
+        sideEvidence(static_cast<size_t>(b)) > sideEvidence(static_cast<size_t>(a)) + o.rank_tie_side_margin)
       std::swap(order[k], order[k + 1]);
   }
   std::vector<int> kept;

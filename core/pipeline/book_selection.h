@@ -14,7 +14,6 @@ struct StereoMatch {
   Quad image_right;           // delivered right pixels, corresponding to the left corners
   double score = 0;
   std::optional<double> height;  // mean corner height above the desk
-  double side_evidence = 1.0;    // sideFaceEvidence() of its top, 1 without a desk plane
   // Set when the reported corners differ from the left outline's: liftSideFaces() moved it from
   // "top + side face" to the top face, or mergeCoverParts() joined it with its neighbour.
   std::optional<Quad> outline_left;

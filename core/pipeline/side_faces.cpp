@@ -10,7 +10,7 @@ namespace rovis::pipeline {
 namespace {
 
 // Samples along a-b (inner 80 %, 1 px apart) with a gradient across the segment of at least
-// min_gradient within +-search px; `total` receives the number of samples.
+// min_gradient within +-search px of it; `total` receives the number of samples.
 int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::Point2d b,
                   const SideFaceOptions& so, int* total) {
   a -= cv::Point2d(off);
@@ -22,14 +22,20 @@ int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::P
   int backed = 0;
   for (double t = 0.1 * len; t <= 0.9 * len; t += 1.0) {
     const cv::Point2d p = a + d * t;
-    double best = 0;
-    for (double o = -so.search_px; o <= so.search_px + 1e-9; o += 0.5) {
+    ++*total;
+    // Backed when the central difference over 2 px reaches 2 min_gradient at any offset within
+    // +-search_px (0.5 px apart, and +-search_px itself); tried from the prediction outwards, the
+    // first that reaches it decides.
+    const int steps = static_cast<int>(std::ceil(so.search_px / 0.5 - 1e-9));
+    for (int k = 0; k <= 2 * steps; ++k) {
+      const double o = (k % 2 ? 1 : -1) * std::min(so.search_px, 0.5 * ((k + 1) / 2));
       const cv::Point2d q = p + n * o;
       const double g = maxChannelDifference(img, q + n, q - n);
-      if (std::isfinite(g)) best = std::max(best, std::abs(g));
+      if (std::isfinite(g) && std::abs(g) >= 2 * so.min_gradient) {
+        ++backed;
+        break;
+      }
     }
-    ++*total;
-    if (best >= 2 * so.min_gradient) ++backed;  // central difference over 2 px
   }
   return backed;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
@@ -89,64 +90,67 @@ double bestShift(const cv::Matx33d& F, const Quad& left, const Quad& right, int*
   return bestShift(EpipolarQuad::left(F, left), EpipolarQuad::right(F, right), shift);
 }
 
-double quadNcc(const cv::Mat& a_img, const Quad& a, const cv::Mat& b_img, const Quad& b, int n) {
-  auto mapper = [](const Quad& q) {
-    std::vector<cv::Point2f> src = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, dst;
-    for (const auto& p : q) dst.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
-    return cv::Matx33d(cv::getPerspectiveTransform(src, dst));
-  };
-  const cv::Matx33d Ha = mapper(a), Hb = mapper(b);
-  std::vector<double> va, vb;
-  va.reserve(n * n), vb.reserve(n * n);
-  auto sample = [](const cv::Mat& img, const cv::Matx33d& H, double u, double v, double* out) {
-    const cv::Vec3d h = H * cv::Vec3d(u, v, 1.0);
-    const double x = h[0] / h[2], y = h[1] / h[2];
-    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-    if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) return false;
-    const double fx = x - x0, fy = y - y0;
-    const uchar* r0 = img.ptr<uchar>(y0);
-    const uchar* r1 = img.ptr<uchar>(y0 + 1);
-    *out = (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
-    return true;
-  };
+std::vector<double> sampleQuad(const cv::Mat& img, const Quad& q, int n) {
+  std::vector<cv::Point2f> src = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, dst;
+  for (const auto& p : q) dst.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  const cv::Matx33d H(cv::getPerspectiveTransform(src, dst));
+  std::vector<double> out(static_cast<size_t>(n) * n, std::numeric_limits<double>::quiet_NaN());
   // The grid reaches 4 % beyond the outline so that the borders themselves are compared: a right
   // outline shifted along the epipolar lines (a neighbouring text column, a similar book) then
   // misaligns them.
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const double u = -0.04 + 1.08 * (j + 0.5) / n, v = -0.04 + 1.08 * (i + 0.5) / n;
-      double x, y;
-      if (sample(a_img, Ha, u, v, &x) && sample(b_img, Hb, u, v, &y)) va.push_back(x), vb.push_back(y);
+      const cv::Vec3d h = H * cv::Vec3d(u, v, 1.0);
+      const double x = h[0] / h[2], y = h[1] / h[2];
+      const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+      if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) continue;
+      const double fx = x - x0, fy = y - y0;
+      const uchar* r0 = img.ptr<uchar>(y0);
+      const uchar* r1 = img.ptr<uchar>(y0 + 1);
+      out[static_cast<size_t>(i) * n + j] =
+          (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
     }
-  if (va.size() < 16) return -1.0;
+  return out;
+}
+
+double sampledNcc(const std::vector<double>& a, const std::vector<double>& b) {
+  const size_t m = std::min(a.size(), b.size());
   double ma = 0, mb = 0;
-  for (size_t i = 0; i < va.size(); ++i) ma += va[i], mb += vb[i];
-  ma /= va.size(), mb /= vb.size();
+  size_t count = 0;
+  for (size_t i = 0; i < m; ++i)
+    if (a[i] == a[i] && b[i] == b[i]) ma += a[i], mb += b[i], ++count;
+  if (count < 16) return -1.0;
+  ma /= count, mb /= count;
   double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < va.size(); ++i) {
-    sab += (va[i] - ma) * (vb[i] - mb);
-    saa += (va[i] - ma) * (va[i] - ma);
-    sbb += (vb[i] - mb) * (vb[i] - mb);
+  for (size_t i = 0; i < m; ++i) {
+    if (!(a[i] == a[i] && b[i] == b[i])) continue;
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
   }
   // A flat cover (no texture) correlates with anything of similar brightness: score it by the
   // brightness agreement instead of a noisy correlation.
-  const double flat = 4.0 * 4.0 * va.size();
+  const double flat = 4.0 * 4.0 * count;
   if (saa < flat || sbb < flat) return 1.0 - std::min(1.0, std::abs(ma - mb) / 32.0);
   return sab / std::sqrt(saa * sbb);
 }
 
-std::optional<StereoBook> reconstructBook(const camera::StereoCalibration& calib,
+double quadNcc(const cv::Mat& a_img, const Quad& a, const cv::Mat& b_img, const Quad& b, int n) {
+  return sampledNcc(sampleQuad(a_img, a, n), sampleQuad(b_img, b, n));
+}
+
+std::optional<StereoBook> triangulateBook(const camera::StereoCalibration& calib,
                                           const cv::Matx33d& F, const Quad& il, const Quad& ir,
-                                          const cv::Mat& grey_L, const cv::Mat& grey_R,
-                                          const Quad& image_left, const Quad& image_right,
-                                          const StereoOptions& o) {
+                                          const StereoOptions& o, camera::TriangulationCache* cache) {
   StereoBook b;
   b.left = il;
   b.right = ir;
   double ep = 0, rep = 0;
   for (int i = 0; i < 4; ++i) {
     ep += epipolarDistance(F, il[i], ir[i]);
-    const camera::Triangulated t = camera::triangulate(calib.P_L, calib.P_R, il[i], ir[i]);
+    const camera::Triangulated t =
+        cache ? (*cache)(il[i], ir[i]) : camera::triangulate(calib.P_L, calib.P_R, il[i], ir[i]);
     if (!t.in_front || !std::isfinite(t.X[0])) return std::nullopt;
     b.corners_world[i] = t.X;
     rep += t.reprojection_px * t.reprojection_px;
@@ -175,9 +179,19 @@ std::optional<StereoBook> reconstructBook(const camera::StereoCalibration& calib
     b.nonplanarity = gap / (0.5 * (cv::norm(u) + cv::norm(v)));
   }
   if (b.nonplanarity > o.max_nonplanarity) return std::nullopt;
-  b.ncc = quadNcc(grey_L, image_left, grey_R, image_right, 24);
-  if (b.ncc < o.min_ncc) return std::nullopt;
-  b.frame = objectFrame(P);
+  return b;
+}
+
+std::optional<StereoBook> reconstructBook(const camera::StereoCalibration& calib,
+                                          const cv::Matx33d& F, const Quad& il, const Quad& ir,
+                                          const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                          const Quad& image_left, const Quad& image_right,
+                                          const StereoOptions& o) {
+  auto b = triangulateBook(calib, F, il, ir, o);
+  if (!b) return std::nullopt;
+  b->ncc = quadNcc(grey_L, image_left, grey_R, image_right, kCoverGrid);
+  if (b->ncc < o.min_ncc) return std::nullopt;
+  b->frame = objectFrame(b->corners_world);
   return b;
 }
 

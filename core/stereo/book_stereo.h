@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "camera/stereo_calibration.h"
+#include "camera/triangulation.h"
 #include "common/object_frame.h"
 #include "common/quad.h"
 
@@ -46,6 +47,16 @@ struct StereoBook {
 // Mean symmetric epipolar distance of corresponding ideal pixels under F (x_R^T F x_L = 0).
 double epipolarDistance(const cv::Matx33d& F, const cv::Point2d& xl, const cv::Point2d& xr);
 
+// Triangulates corresponding corners (ideal pixels) and checks the 3D shape against the options
+// (epipolar and reprojection error, side lengths, corner angles, planarity); nullopt if it fails
+// a check. No appearance check and no frame (ncc = 0): the first half of reconstructBook.
+// With `cache`, corner pairs met before are not triangulated again (same results).
+std::optional<StereoBook> triangulateBook(const camera::StereoCalibration& calib,
+                                          const cv::Matx33d& F, const Quad& ideal_left,
+                                          const Quad& ideal_right, const StereoOptions& options,
+                                          camera::TriangulationCache* cache = nullptr);
+
+// triangulateBook, then the appearance check and the object frame: the finished book.
 // Triangulates corresponding corners (ideal pixels) and checks the result against the options;
 // nullopt if it fails a check. `grey_L`/`grey_R` and the delivered (distorted) quads are used
 // for the appearance check (NCC of the cover sampled on a grid in both views).
@@ -72,5 +83,11 @@ double bestShift(const EpipolarQuad& left, const EpipolarQuad& right, int* shift
 // between them, over the quad and a 4 % margin around it.
 double quadNcc(const cv::Mat& grey_a, const Quad& a, const cv::Mat& grey_b, const Quad& b,
                int n = 20);
+// quadNcc in two halves, for one quad compared with many: the grey values on quadNcc's grid
+// (NaN where the grid leaves the image), and the correlation of two such sample sets.
+std::vector<double> sampleQuad(const cv::Mat& grey, const Quad& q, int n);
+double sampledNcc(const std::vector<double>& a, const std::vector<double>& b);
+// The grid size reconstructBook compares covers on.
+constexpr int kCoverGrid = 24;
 
 }  // namespace rovis::stereo

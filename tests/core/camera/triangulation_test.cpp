@@ -14,6 +14,25 @@ namespace {
 // observations disagree by 1 px in y, so no point fits exactly: the published answer
 // X = (0, -5, 25/3) reprojects exactly except for that pixel, and a least-squares DLT lands
 // 0.017 from it in y. We also agree with OpenCV's cv::triangulatePoints on the same data.
+// The cache gives triangulate()'s results bit for bit, for new and for repeated corner pairs.
+TEST(Triangulation, CacheGivesTheSameResults) {
+  const cv::Matx34d P1(250, 0, 200, 0, 0, 250, 150, 0, 0, 0, 1, 0);
+  const cv::Matx34d P2(250, 0, 200, -250, 0, 250, 150, 0, 0, 0, 1, 0);
+  TriangulationCache cache(P1, P2);
+  const std::vector<std::pair<cv::Point2d, cv::Point2d>> pairs = {
+      {{200, 0}, {170, 1}}, {{210.5, 40.25}, {180.5, 40.0}}, {{200, 0}, {170, 1}}, {{100, 90}, {60, 90.5}}};
+  for (int round = 0; round < 2; ++round)
+    for (const auto& [l, r] : pairs) {
+      const Triangulated a = triangulate(P1, P2, l, r);
+      const Triangulated& b = cache(l, r);
+      for (int i = 0; i < 3; ++i) EXPECT_EQ(a.X[i], b.X[i]);
+      EXPECT_EQ(a.reprojection_px, b.reprojection_px);
+      EXPECT_EQ(a.in_front, b.in_front);
+    }
+  // The same left pixel with another right pixel is another point.
+  EXPECT_NE(cache({200, 0}, {170, 1}).X[2], cache({200, 0}, {160, 1}).X[2]);
+}
+
 TEST(Triangulation, PublishedOpenCvCase) {
   const cv::Matx34d P1(250, 0, 200, 0, 0, 250, 150, 0, 0, 0, 1, 0);
   const cv::Matx34d P2(250, 0, 200, -250, 0, 250, 150, 0, 0, 0, 1, 0);

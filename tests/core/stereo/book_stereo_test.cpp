@@ -93,6 +93,24 @@ TEST(BookStereo, AppearanceCheck) {
   EXPECT_LT(quadNcc(a, q, b, q), 0.3);
 }
 
+// quadNcc in halves (samples taken once per outline, as matchOutlines does) gives the same value.
+TEST(BookStereo, SampledNccEqualsQuadNcc) {
+  cv::Mat a(200, 300, CV_8U), b(200, 300, CV_8U);
+  cv::randu(a, 0, 255);
+  cv::randu(b, 0, 255);
+  cv::GaussianBlur(a, a, {0, 0}, 2);
+  cv::GaussianBlur(b, b, {0, 0}, 2);
+  const Quad q = {cv::Point2d(40, 30), {250, 42}, {238, 170}, {52, 160}};
+  const Quad edge = {cv::Point2d(-20, -10), {120, 0}, {110, 90}, {-10, 80}};  // partly outside
+  for (const Quad* qa : {&q, &edge})
+    for (const cv::Mat* img : {&a, &b}) {
+      const double whole = quadNcc(a, *qa, *img, q, kCoverGrid);
+      const double halves = sampledNcc(sampleQuad(a, *qa, kCoverGrid), sampleQuad(*img, q, kCoverGrid));
+      EXPECT_EQ(whole, halves);
+    }
+  EXPECT_GT(sampledNcc(sampleQuad(a, q, kCoverGrid), sampleQuad(a, q, kCoverGrid)), 0.999);
+}
+
 TEST(BookStereo, FitPlaneFacesTheViewpoint) {
   const auto p = fitPlane({{0, 0, 0.1}, {1, 0, 0.1}, {0, 1, 0.1}, {1, 1, 0.1}}, {0, 0, 5});
   ASSERT_TRUE(p);
