@@ -103,29 +103,40 @@ void gradients(const cv::Mat& smoothed, cv::Mat* dx, cv::Mat* dy) {
   // on ties). Choosing by the pixel's own magnitude, as cv::Canny does for colour, can switch
   // channels between neighbours across an edge and break non-maximum suppression into double
   // edges; the neighbourhood keeps one channel across the edge profile.
-  // One buffer for all channels' energies (allocating large images is slow on some systems).
-  cv::Mat energy(smoothed.size(), CV_32FC(cn));
-  for (int y = 0; y < smoothed.rows; ++y) {
+  // Energies are exact integers (a 3x3 Sobel of 8-bit data is at most 1020, nine squares sum
+  // below 2^25), summed over 3 rows then 3 columns with the border replicated, one output row at
+  // a time from a ring of three energy rows.
+  const int W = smoothed.cols, H = smoothed.rows, wc = W * cn;
+  std::vector<int32_t> ring(static_cast<size_t>(3) * wc), col(static_cast<size_t>(wc));
+  auto energyRow = [&](int y, int32_t* e) {
     const short* px = dx->ptr<short>(y);
     const short* py = dy->ptr<short>(y);
-    float* e = energy.ptr<float>(y);
-    for (int i = 0; i < smoothed.cols * cn; ++i)
-      e[i] = static_cast<float>(px[i]) * px[i] + static_cast<float>(py[i]) * py[i];
-  }
-  cv::boxFilter(energy, energy, -1, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+    for (int i = 0; i < wc; ++i) e[i] = px[i] * px[i] + py[i] * py[i];
+  };
+  auto rowOf = [&](int y) { return ring.data() + static_cast<size_t>(((y % 3) + 3) % 3) * wc; };
+  energyRow(0, rowOf(0));
+  if (H > 1) energyRow(1, rowOf(1));
   cv::Mat ox(smoothed.size(), CV_16S), oy(smoothed.size(), CV_16S);
-  for (int y = 0; y < smoothed.rows; ++y) {
+  for (int y = 0; y < H; ++y) {
+    if (y + 1 < H && y >= 1) energyRow(y + 1, rowOf(y + 1));
+    const int32_t* up = rowOf(std::max(y - 1, 0));
+    const int32_t* mid = rowOf(y);
+    const int32_t* dn = rowOf(std::min(y + 1, H - 1));
+    for (int i = 0; i < wc; ++i) col[i] = up[i] + mid[i] + dn[i];
     const short* px = dx->ptr<short>(y);
     const short* py = dy->ptr<short>(y);
-    const float* e = energy.ptr<float>(y);
     short* qx = ox.ptr<short>(y);
     short* qy = oy.ptr<short>(y);
-    for (int x = 0; x < smoothed.cols; ++x) {
+    for (int x = 0; x < W; ++x) {
+      const int xl = std::max(x - 1, 0) * cn, xm = x * cn, xr = std::min(x + 1, W - 1) * cn;
       int best = 0;
-      for (int c = 1; c < cn; ++c)
-        if (e[x * cn + c] > e[x * cn + best]) best = c;
-      qx[x] = px[x * cn + best];
-      qy[x] = py[x * cn + best];
+      int32_t be = col[xl] + col[xm] + col[xr];
+      for (int c = 1; c < cn; ++c) {
+        const int32_t e = col[xl + c] + col[xm + c] + col[xr + c];
+        if (e > be) be = e, best = c;
+      }
+      qx[x] = px[xm + best];
+      qy[x] = py[xm + best];
     }
   }
   *dx = ox;
