@@ -11,9 +11,104 @@ namespace rovis::pipeline {
 namespace {
 
 std::vector<cv::Point2d> toVec(const Quad& q) { return {q.begin(), q.end()}; }
+struct FeatureOptionsView {
+  double tolerance_px, alignment_tol_deg;
+};
 Quad toQuad(const std::vector<cv::Point2d>& v) { return {v[0], v[1], v[2], v[3]}; }
 
+// Where the ray of ideal pixel x in camera P meets the plane n . X = d.
+std::optional<cv::Vec3d> onPlane(const cv::Matx34d& P, const cv::Point2d& x, const cv::Vec3d& n, double d) {
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(P);
+  const cv::Vec3d dir = P.get_minor<3, 3>(0, 0).inv() * cv::Vec3d(x.x, x.y, 1.0);
+  const double den = n.dot(dir);
+  if (std::abs(den) < 1e-12) return std::nullopt;
+  return C + dir * ((d - n.dot(C)) / den);
+}
+
+cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b) {
+  return cv::Vec3d(a.x, a.y, 1).cross(cv::Vec3d(b.x, b.y, 1));
+}
+
+bool meet(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p) {
+  const cv::Vec3d h = l1.cross(l2);
+  if (std::abs(h[2]) < 1e-12) return false;
+  *p = {h[0] / h[2], h[1] / h[2]};
+  return true;
+}
+
+// Fraction of the segment a-b (delivered pixels, inner 80 %, 1 px steps) with an edge pixel of
+// the view within 1.5 px whose gradient lies across the segment (the features' side support).
+double edgeSupport(const ViewResult& v, const FeatureOptionsView& f, cv::Point2d a, cv::Point2d b) {
+  const auto& sg = v.segmentation;
+  a -= cv::Point2d(v.roi.rect.tl());
+  b -= cv::Point2d(v.roi.rect.tl());
+  const double len = cv::norm(b - a);
+  if (len < 10) return 0.0;
+  const cv::Point2d d = (b - a) / len, n(-d.y, d.x);
+  const double cos_tol = std::cos(f.alignment_tol_deg * CV_PI / 180.0);
+  int backed = 0, total = 0;
+  for (double t = 0.1 * len; t <= 0.9 * len; t += 1.0) {
+    const cv::Point2d p = a + d * t;
+    ++total;
+    bool hit = false;
+    for (double off = -f.tolerance_px; off <= f.tolerance_px + 1e-9 && !hit; off += 0.5) {
+      const cv::Point q(cvRound(p.x + n.x * off), cvRound(p.y + n.y * off));
+      if (q.x < 0 || q.y < 0 || q.x >= sg.edges.cols || q.y >= sg.edges.rows) continue;
+      hit = sg.edges.at<uchar>(q) && segmentation::aligned(sg.dx.at<short>(q), sg.dy.at<short>(q), n.x, n.y, cos_tol);
+    }
+    backed += hit;
+  }
+  return total > 0 ? static_cast<double>(backed) / total : 0.0;
+}
+
 }  // namespace
+
+std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const ViewResult& lv,
+                                          const ViewResult& rv, const camera::StereoCalibration& calib,
+                                          const cv::Matx33d& F, const stereo::Plane& desk,
+                                          const ChainOptions& o) {
+  const std::array<const cv::Matx34d*, 2> Ps = {&calib.P_L, &calib.P_R};
+  const FeatureOptionsView fv{o.features.support_tolerance_px, o.features.alignment_tol_deg};
+  std::optional<RepairedPair> best;
+  double best_shape = 1e300;
+  for (int v = 0; v < 2; ++v) {  // the view whose side is replaced
+    const int u = 1 - v;           // the view it is taken from
+    for (int k = 0; k < 4; ++k) {
+      const int g1 = (k + 2) % 4, g2 = (k + 3) % 4;
+      const camera::Triangulated t1 = camera::triangulate(calib.P_L, calib.P_R, il[g1], ir[g1]);
+      const camera::Triangulated t2 = camera::triangulate(calib.P_L, calib.P_R, il[g2], ir[g2]);
+      if (!t1.in_front || !t2.in_front) continue;
+      // The top is parallel to the desk (books lie flat) through the two corners of the
+      // opposite side, which both views agree on.
+      const double h = 0.5 * (desk.signedDistance(t1.X) + desk.signedDistance(t2.X));
+      if (h < o.min_height_above_desk_m) continue;
+      std::array<Quad, 2> q = {il, ir};
+      const auto A = onPlane(*Ps[u], q[u][k], desk.n, desk.d + h);
+      const auto B = onPlane(*Ps[u], q[u][(k + 1) % 4], desk.n, desk.d + h);
+      if (!A || !B) continue;
+      const cv::Vec3d side = lineThrough(camera::StereoCalibration::project(*Ps[v], *A),
+                                         camera::StereoCalibration::project(*Ps[v], *B));
+      Quad moved = q[v];
+      if (!meet(side, lineThrough(q[v][(k + 3) % 4], q[v][k]), &moved[k]) ||
+          !meet(side, lineThrough(q[v][(k + 1) % 4], q[v][(k + 2) % 4]), &moved[(k + 1) % 4]))
+        continue;
+      const double shift = std::max(cv::norm(moved[k] - q[v][k]), cv::norm(moved[(k + 1) % 4] - q[v][(k + 1) % 4]));
+      if (shift < 1.0 || shift > o.repair_max_shift_px) continue;
+      q[v] = moved;
+      const auto delivered = v == 0 ? calib.distortLeft(toVec(q[v])) : calib.distortRight(toVec(q[v]));
+      if (edgeSupport(v == 0 ? lv : rv, fv, delivered[k], delivered[(k + 1) % 4]) <
+          o.features.min_mean_support)
+        continue;
+      const auto book = stereo::triangulateBook(calib, F, q[0], q[1], o.stereo);
+      if (!book) continue;
+      const double shape = book->nonplanarity + book->corner_angle_error_deg / 90.0;
+      if (shape >= best_shape) continue;
+      best_shape = shape;
+      best = RepairedPair{q[0], q[1], v};
+    }
+  }
+  return best;
+}
 
 std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& rv,
                                        const cv::Mat& grey_L, const cv::Mat& grey_R,
@@ -34,6 +129,27 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   // right) instead of once per pair: reconstructBook's quadNcc, in halves.
   std::vector<std::array<std::vector<double>, 4>> samples_R(PR.size());
   camera::TriangulationCache corners(calib.P_L, calib.P_R);
+  // The chosen match must be physically plausible on the desk (sets its height), or the outline
+  // is dropped.
+  auto physical = [&](StereoMatch* m) {
+    if (!desk) return true;
+    double lowest = 1e9, highest = -1e9, mean = 0;
+    for (const auto& X : m->book.corners_world) {
+      const double h = desk->signedDistance(X);
+      lowest = std::min(lowest, h);
+      highest = std::max(highest, h);
+      mean += h / 4;
+    }
+    if (lowest < o.min_height_above_desk_m || highest > o.max_height_above_desk_m) return false;
+    // Books lie flat on the desk (paper Section III.D), and so do books lying on books.
+    const cv::Matx33d& R = m->book.frame.R;
+    const double cos_tilt = std::abs(R(0, 2) * desk->n[0] + R(1, 2) * desk->n[1] + R(2, 2) * desk->n[2]);
+    if (cos_tilt < std::cos(o.max_tilt_deg * CV_PI / 180.0)) return false;
+    m->height = mean;
+    return true;
+  };
+  // Left outlines without a partner, with the right outlines that failed only the 3D shape.
+  std::vector<std::pair<size_t, std::vector<std::pair<size_t, int>>>> pending;
   std::vector<StereoMatch> out;
   for (size_t i = 0; i < PL.size(); ++i) {
     const stereo::EpipolarQuad EL = stereo::EpipolarQuad::left(F, toQuad(calib.undistortLeft(toVec(PL[i].corners))));
@@ -41,6 +157,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     const double area_L = area(il);
     std::vector<double> samples_L;
     StereoMatch best;
+    std::vector<std::pair<size_t, int>> shape_failed;  // right outlines (and shifts) to repair
     for (size_t j = 0; j < PR.size(); ++j) {
       // The same outline seen from two points a baseline apart keeps roughly its image area.
       if (area_R[j] < 0.5 * area_L || area_R[j] > 2.0 * area_L) continue;
@@ -49,7 +166,10 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       Quad ir, dr;
       for (int k = 0; k < 4; ++k) ir[k] = ER[j].corners[(k + s) % 4], dr[k] = PR[j].corners[(k + s) % 4];
       auto book = stereo::triangulateBook(calib, F, il, ir, o.stereo, &corners);
-      if (!book) continue;
+      if (!book) {
+        if (desk && o.repair_max_shift_px > 0) shape_failed.push_back({j, s});
+        continue;
+      }
       if (samples_L.empty()) samples_L = stereo::sampleQuad(grey_L, PL[i].corners, stereo::kCoverGrid);
       auto& sr = samples_R[j][static_cast<size_t>(s)];
       if (sr.empty()) sr = stereo::sampleQuad(grey_R, dr, stereo::kCoverGrid);
@@ -64,23 +184,53 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       best.image_right = dr;
       best.score = score;
     }
-    if (best.left < 0) continue;
-    if (desk) {
-      double lowest = 1e9, highest = -1e9, mean = 0;
-      for (const auto& X : best.book.corners_world) {
-        const double h = desk->signedDistance(X);
-        lowest = std::min(lowest, h);
-        highest = std::max(highest, h);
-        mean += h / 4;
-      }
-      if (lowest < o.min_height_above_desk_m || highest > o.max_height_above_desk_m) continue;
-      // Books lie flat on the desk (paper Section III.D), and so do books lying on books.
-      const cv::Matx33d& R = best.book.frame.R;
-      const double cos_tilt = std::abs(R(0, 2) * desk->n[0] + R(1, 2) * desk->n[1] + R(2, 2) * desk->n[2]);
-      if (cos_tilt < std::cos(o.max_tilt_deg * CV_PI / 180.0)) continue;
-      best.height = mean;
+    if (best.left < 0) {
+      if (!shape_failed.empty()) pending.push_back({i, std::move(shape_failed)});
+      continue;
     }
-    out.push_back(best);
+    if (physical(&best)) out.push_back(best);
+  }
+  // No right outline fits as it is: one side may lie on the wrong line in one view (a side
+  // face's edge next to a border without a Hough line of its own); repairOneSide(), closest
+  // epipolar partners first. Not for an outline inside a matched one (a cover part: repairing
+  // it would invent a book).
+  const size_t matched = out.size();
+  for (auto& [i, failed] : pending) {
+    bool inside = false;
+    for (size_t k = 0; k < matched && !inside; ++k)
+      inside = PL[out[k].left].candidate.area_px > 1.02 * PL[i].candidate.area_px &&
+               overlapFraction(PL[i].corners, PL[out[k].left].corners) > 0.95;
+    if (inside) continue;
+    const Quad il = toQuad(calib.undistortLeft(toVec(PL[i].corners)));
+    const stereo::EpipolarQuad EL = stereo::EpipolarQuad::left(F, il);
+    std::vector<std::pair<double, size_t>> order;
+    for (size_t f = 0; f < failed.size(); ++f) {
+      int sh;
+      order.push_back({stereo::bestShift(EL, ER[failed[f].first], &sh), f});
+    }
+    std::stable_sort(order.begin(), order.end());
+    if (order.size() > 6) order.resize(6);
+    StereoMatch best;
+    for (const auto& [ep, f] : order) {
+      const auto [j, s] = failed[f];
+      Quad ir;
+      for (int k = 0; k < 4; ++k) ir[k] = ER[j].corners[(k + s) % 4];
+      const auto rep = repairOneSide(EL.corners, ir, lv, rv, calib, F, *desk, o);
+      if (!rep) continue;
+      const Quad dl = toQuad(calib.distortLeft(toVec(rep->ideal_left)));
+      const Quad dr = toQuad(calib.distortRight(toVec(rep->ideal_right)));
+      auto book = stereo::reconstructBook(calib, F, rep->ideal_left, rep->ideal_right, grey_L, grey_R, dl, dr, o.stereo);
+      if (!book) continue;
+      const double score = book->ncc - 0.05 * book->epipolar_px;
+      if (best.left >= 0 && score <= best.score) continue;
+      best.left = static_cast<int>(i);
+      best.right = static_cast<int>(j);
+      best.book = *book;
+      best.image_right = dr;
+      best.score = score;
+      best.outline_left = rep->view == 0 ? std::optional<Quad>(dl) : std::nullopt;
+    }
+    if (best.left >= 0 && physical(&best)) out.push_back(best);
   }
   if (!desk) return out;
   // Only outermost outlines can be "top + side face": one inside another plausible book is part

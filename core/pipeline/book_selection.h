@@ -36,6 +36,23 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& left, const ViewResult&
                                        const std::optional<stereo::Plane>& desk,
                                        const ChainOptions& o);
 
+// A left and a right outline that agree on the epipolar lines but not on a rectangle in 3D:
+// one side may lie on the wrong line in one view (a side face's edge next to a border that has
+// no Hough line of its own). The top is parallel to the desk through the opposite side's
+// corners; the side is taken from the other view through that plane and accepted when it moves
+// by 1 px to repair_max_shift_px, the view's edges back it over min_mean_support of its length
+// (they are there, the Hough line is not) and the 3D quad then passes the shape checks. The
+// best-shaped of the eight hypotheses (view, side), in ideal pixels.
+struct RepairedPair {
+  Quad ideal_left, ideal_right;
+  int view = 0;  // 0: a left side was replaced, 1: a right one
+};
+std::optional<RepairedPair> repairOneSide(const Quad& ideal_left, const Quad& ideal_right,
+                                          const ViewResult& left, const ViewResult& right,
+                                          const camera::StereoCalibration& calib,
+                                          const cv::Matx33d& F, const stereo::Plane& desk,
+                                          const ChainOptions& o);
+
 // Indices of the matches that are books: outlines that run down a book's visible side face to
 // the desk are replaced by the top face they contain; then largest first, an outline is dropped
 // when it mostly overlaps a kept one in the same plane (inner cover frames) or reuses its right

@@ -21,7 +21,8 @@ void ChainOptions::check() const {
     throw Error(ErrorCode::kBadArgument, "max overlap must be in (0, 1]");
   if (!(same_plane_m > 0) || !(min_height_above_desk_m >= 0) ||
       !(max_height_above_desk_m > min_height_above_desk_m) || !(max_tilt_deg > 0 && max_tilt_deg <= 90) || !(side_face_match_px > 0) ||
-      !(rank_tie_fraction >= 0 && rank_tie_fraction < 1) || !(rank_tie_side_margin >= 0))
+      !(rank_tie_fraction >= 0 && rank_tie_fraction < 1) || !(rank_tie_side_margin >= 0) ||
+      !(repair_max_shift_px >= 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
 }
 

@@ -49,6 +49,10 @@ struct ChainOptions {
   // Two overlapping books on different planes are a stack only if the upper one's side faces are
   // seen ending on the lower one's top over at least this fraction (see book_selection.cpp).
   double min_stack_evidence = 0.5;
+  // A left outline without a right partner may have one side on the wrong line in one view;
+  // that side is taken from the other view when it moves by at most this (0 = never;
+  // book_selection.h, repairOneSide).
+  double repair_max_shift_px = 20.0;
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };

@@ -1,0 +1,85 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/book_selection.h"
+#include "sim/desk_scene.h"
+
+namespace rovis::pipeline {
+namespace {
+
+cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b) {
+  return cv::Vec3d(a.x, a.y, 1).cross(cv::Vec3d(b.x, b.y, 1));
+}
+cv::Point2d meet(const cv::Vec3d& l1, const cv::Vec3d& l2) {
+  const cv::Vec3d h = l1.cross(l2);
+  return {h[0] / h[2], h[1] / h[2]};
+}
+
+// A view whose only edges are the segment a-b (1 px wide, gradient across it).
+ViewResult viewWithEdge(cv::Size size, const std::optional<std::pair<cv::Point2d, cv::Point2d>>& seg) {
+  ViewResult v;
+  v.roi.rect = cv::Rect(0, 0, size.width, size.height);
+  v.segmentation.roi = v.roi;
+  v.segmentation.edges = cv::Mat::zeros(size, CV_8U);
+  v.segmentation.dx = cv::Mat::zeros(size, CV_16S);
+  v.segmentation.dy = cv::Mat::zeros(size, CV_16S);
+  if (seg) {
+    const auto [a, b] = *seg;
+    const cv::Point2d d = (b - a) / cv::norm(b - a);
+    cv::line(v.segmentation.edges, a, b, 255, 1);
+    v.segmentation.dx.setTo(static_cast<short>(std::lround(-d.y * 200)), v.segmentation.edges);
+    v.segmentation.dy.setTo(static_cast<short>(std::lround(d.x * 200)), v.segmentation.edges);
+  }
+  return v;
+}
+
+// A book top 15 mm above the desk; in the left view its near side lies on the bottom edge of the
+// front face (the border had no line), in the right view it is right. The repair takes the near
+// side from the right view through the top's plane, where the left view's edges back it.
+TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
+  const camera::StereoCalibration calib = sim::rigCalibration({});
+  const stereo::Plane desk{cv::Vec3d(0, 0, 1), 0.0};
+  const double h = 0.015;
+  const Corners3 top = {cv::Vec3d(0.8, 0.07, h), {0.8, -0.07, h}, {0.6, -0.07, h}, {0.6, 0.07, h}};
+  Quad L, R;
+  for (int k = 0; k < 4; ++k) {
+    L[k] = camera::StereoCalibration::project(calib.P_L, top[k]);
+    R[k] = camera::StereoCalibration::project(calib.P_R, top[k]);
+  }
+  // Side 2 (corners 2-3, x = 0.6, nearest the cameras) on the front face's bottom edge.
+  const cv::Vec3d down(0, 0, h);
+  const cv::Vec3d wrong = lineThrough(camera::StereoCalibration::project(calib.P_L, top[2] - down),
+                                      camera::StereoCalibration::project(calib.P_L, top[3] - down));
+  Quad bad = L;
+  bad[2] = meet(wrong, lineThrough(L[1], L[2]));
+  bad[3] = meet(wrong, lineThrough(L[3], L[0]));
+  ASSERT_GT(cv::norm(bad[2] - L[2]), 3.0);  // the wrong side is well off
+
+  const cv::Matx33d F = calib.fundamental();
+  ChainOptions o;
+  // As it is, the pair fails the 3D shape checks.
+  EXPECT_FALSE(stereo::triangulateBook(calib, F, bad, R, o.stereo).has_value());
+
+  const ViewResult lv = viewWithEdge(calib.image_size, std::make_pair(L[2], L[3]));
+  const ViewResult rv = viewWithEdge(calib.image_size, std::nullopt);
+  const auto rep = repairOneSide(bad, R, lv, rv, calib, F, desk, o);
+  ASSERT_TRUE(rep.has_value());
+  EXPECT_EQ(rep->view, 0);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_LT(cv::norm(rep->ideal_left[k] - L[k]), 0.3) << k;
+    EXPECT_LT(cv::norm(rep->ideal_right[k] - R[k]), 1e-9) << k;
+  }
+  const auto book = stereo::triangulateBook(calib, F, rep->ideal_left, rep->ideal_right, o.stereo);
+  ASSERT_TRUE(book.has_value());
+  for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(book->corners_world[k] - top[k]), 0.002) << k;
+
+  // No edge where the side would go: no repair (the image must back it).
+  EXPECT_FALSE(repairOneSide(bad, R, rv, rv, calib, F, desk, o).has_value());
+  // Switched off.
+  o.repair_max_shift_px = 0;
+  EXPECT_FALSE(repairOneSide(bad, R, lv, rv, calib, F, desk, o).has_value());
+}
+
+}  // namespace
+}  // namespace rovis::pipeline
