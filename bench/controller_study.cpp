@@ -24,14 +24,15 @@ struct Variant {
   int cold_ok = 0, warm_ok = 0, cold_evals = 0, warm_evals = 0;
 };
 
-Variant variant(int coarse, int warm_step, int starts, int initial) {
+Variant variant(int coarse, int warm_step, int starts, int initial, int radius = 0) {
   Variant v;
   v.options.coarse_th_step = coarse;
   v.options.warm_sweep_step = warm_step;
   v.options.refine_starts = starts;
   v.options.initial_step = initial;
+  v.options.refine_radius = radius;
   v.name = "every " + std::to_string(coarse) + ", warm every " + std::to_string(warm_step) + ", " +
-           std::to_string(starts) + " start(s)";
+           std::to_string(starts) + " start(s), radius " + std::to_string(radius);
   return v;
 }
 
@@ -44,8 +45,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: rovis_controller_study [first_seed [last_seed]]\n");
     return 2;
   }
-  std::vector<Variant> vs = {variant(8, 16, 1, 8), variant(8, 16, 3, 8), variant(6, 8, 4, 6),
-                             variant(5, 8, 4, 5), variant(4, 8, 3, 4)};
+  std::vector<Variant> vs = {variant(8, 16, 1, 8), variant(4, 8, 3, 4), variant(4, 8, 3, 4, 3),
+                             variant(4, 8, 4, 4, 3), variant(4, 8, 3, 4, 4), variant(4, 8, 4, 4, 4),
+                             variant(5, 8, 4, 5, 4), variant(6, 8, 4, 6, 5)};
   int n = 0;
   for (int seed = first; seed <= last; ++seed, ++n) {
     const double lux = eval::controllerSceneLux(static_cast<uint64_t>(seed));

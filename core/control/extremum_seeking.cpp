@@ -48,6 +48,8 @@ void ControllerOptions::check() const {
     throw Error(ErrorCode::kBadArgument, "controller: threshold ranges must lie in [0, 255] x [0, 100]");
   if (coarse_th_step < 1 || warm_sweep_step < 1 || initial_step < 1 || refine_starts < 1)
     throw Error(ErrorCode::kBadArgument, "controller: steps and refine_starts must be at least 1");
+  if (refine_radius < 0 || refine_radius > 32)
+    throw Error(ErrorCode::kBadArgument, "controller: refine_radius must be in [0, 32]");
   if (max_evaluations < 1) throw Error(ErrorCode::kBadArgument, "controller: max_evaluations must be at least 1");
   if (!(warm_keep_fraction >= 0 && warm_keep_fraction <= 1))
     throw Error(ErrorCode::kBadArgument, "controller: warm_keep_fraction must be in [0, 1]");
@@ -169,9 +171,20 @@ ControllerResult seekThresholds(QualityProbe& probe, const std::optional<cv::Poi
                    [](const auto& a, const auto& b) { return a.second.y > b.second.y; });
   if (starts.size() > static_cast<size_t>(o.refine_starts)) starts.resize(static_cast<size_t>(o.refine_starts));
   std::optional<Climb> winner;
-  for (const auto& [th, b] : starts) {
-    Climb c = climb(th, b, step);
-    c.path.insert(c.path.begin(), cv::Point(th, b.thg));
+  for (const auto& [th0, b0] : starts) {
+    // Every T_H within refine_radius of the start first: the profile has spikes one or two T_H
+    // wide whose neighbours are lower than the next sample, where a climb stops.
+    int th = th0;
+    Best b = b0;
+    for (int d = 1; d <= o.refine_radius && budget(); ++d)
+      for (int t : {th0 - d, th0 + d}) {
+        if (t < o.th_min || t > o.th_max || !budget()) continue;
+        const Best v = profile(t);
+        if (v.y > b.y) b = v, th = t;
+      }
+    Climb c = climb(th, b, o.refine_radius > 0 ? 1 : step);
+    if (th != th0) c.path.insert(c.path.begin(), cv::Point(th, b.thg));
+    c.path.insert(c.path.begin(), cv::Point(th0, b0.thg));
     if (!winner || c.b.y > winner->b.y) winner = std::move(c);
   }
   for (const auto& p : winner->path)

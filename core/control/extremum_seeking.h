@@ -69,7 +69,8 @@ struct ControllerOptions {
   // 401-450 (docs/paper-notes.md, "Closed loop").
   int coarse_th_step = 4;          // cold start: T_H sampled at this step first
   int warm_sweep_step = 8;         // warm start: ... and at this one, besides the start
-  int refine_starts = 3;           // the pattern search runs from this many best samples
+  int refine_starts = 4;           // the pattern search runs from this many best samples
+  int refine_radius = 3;           // ... after every T_H within this of each start is evaluated
   // Live video: the previous frame's y (negative = unknown). When y at the warm start is still
   // at least warm_keep_fraction of it, the light and the scene have not changed much and the
   // sparse sampling is skipped (only the local search runs).

@@ -167,12 +167,17 @@ void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
   // Angle cells within tol of the gradient direction (either side, wrapping at pi).
   const int centre = static_cast<int>(std::lround(ga / step));
   const int span = static_cast<int>(std::ceil(tol / step)) + 1;
+  // Cells at most span - 3 from the centre are within (span - 2.5) steps < tol of ga: only the
+  // outer ones need the test.
+  const int sure = span - 3;
   for (int dn = -span; dn <= span; ++dn) {
     int n = centre + dn;  // |dn| < num_angle_: one wrap at most
     if (n < 0) n += num_angle_;
     if (n >= num_angle_) n -= num_angle_;
-    const float d = std::abs(ga - tab_theta_[n]);
-    if (std::min(d, pi - d) > tol) continue;
+    if (std::abs(dn) > sure) {
+      const float d = std::abs(ga - tab_theta_[n]);
+      if (std::min(d, pi - d) > tol) continue;
+    }
     const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
     aligned_[static_cast<size_t>(n) * (num_rho_ + 2) + r + 1] += static_cast<int16_t>(sign);
   }

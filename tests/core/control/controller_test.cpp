@@ -103,6 +103,9 @@ TEST(ExtremumSeeking, BadOptionsAreRejected) {
   o = {};
   o.refine_starts = 0;
   EXPECT_THROW(seekThresholds(probe, std::nullopt, o), Error);
+  o = {};
+  o.refine_radius = -1;
+  EXPECT_THROW(seekThresholds(probe, std::nullopt, o), Error);
   EXPECT_THROW(probe.y(-1, 10), Error);
   EXPECT_THROW(QualityProbe(SurfaceInput{}), Error);
 }
