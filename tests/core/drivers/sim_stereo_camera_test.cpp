@@ -167,7 +167,9 @@ TEST(MarkerSearch, FindsTheDeskMarkerWithTheSimulatedHead) {
       ASSERT_EQ(e.code(), ErrorCode::kNotFound);
       seen = false;
     }
-    if (frames == 0) EXPECT_FALSE(seen) << "the marker must start out of view";
+    if (frames == 0) {
+      EXPECT_FALSE(seen) << "the marker must start out of view";
+    }
     found = seen && frames > 0;
     if (auto target = search.update(seen, head->state(), c.t)) head->setTarget(target->x, target->y);
     c.t += 0.25;

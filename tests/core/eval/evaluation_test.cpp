@@ -297,8 +297,11 @@ TEST(EvaluationRunner, TinySweepEndToEnd) {
     // Every book that had to be found says where it went; the others say nothing.
     if (b.required) {
       EXPECT_FALSE(b.loss.empty());
-      if (b.matched) EXPECT_EQ(b.loss, "found");
-      if (!b.matched) EXPECT_NE(b.loss, "found");
+      if (b.matched) {
+        EXPECT_EQ(b.loss, "found");
+      } else {
+        EXPECT_NE(b.loss, "found");
+      }
     } else {
       EXPECT_TRUE(b.loss.empty()) << b.loss;
     }
@@ -332,8 +335,9 @@ TEST(EvaluationRunner, TinySweepEndToEnd) {
   EXPECT_NE(why.find("## Why the closed loop misses its targets"), std::string::npos);
   int missed = 0;
   for (const BookRow& b : run.books) missed += b.required && !b.matched;
-  if (missed > 0)
+  if (missed > 0) {
     EXPECT_NE(why.find("| missed books | "), std::string::npos) << why;
+  }
 
   const auto book_rows = readCsv(dir / "books.csv");
   ASSERT_EQ(book_rows.size(), run.books.size() + 1);
