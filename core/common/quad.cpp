@@ -90,4 +90,24 @@ double maxCornerDistance(const Quad& a, const Quad& b, int* best_shift) {
   return best;
 }
 
+cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b) {
+  return cv::Vec3d(a.x, a.y, 1).cross(cv::Vec3d(b.x, b.y, 1));
+}
+
+bool meetLines(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p) {
+  const cv::Vec3d h = l1.cross(l2);
+  if (std::abs(h[2]) < 1e-12) return false;
+  *p = {h[0] / h[2], h[1] / h[2]};
+  return true;
+}
+
+bool replaceSide(const Quad& q, int k, const cv::Vec3d& line, Quad* out) {
+  Quad r = q;
+  if (!meetLines(line, lineThrough(q[(k + 3) % 4], q[k]), &r[k]) ||
+      !meetLines(line, lineThrough(q[(k + 1) % 4], q[(k + 2) % 4]), &r[(k + 1) % 4]))
+    return false;
+  *out = r;
+  return true;
+}
+
 }  // namespace rovis

@@ -36,4 +36,12 @@ double smallerOverlap(const Quad& a, const Quad& b);
 // Largest corner distance after the best cyclic alignment of b to a.
 double maxCornerDistance(const Quad& a, const Quad& b, int* best_shift = nullptr);
 
+// Homogeneous image line through a and b, and where two such lines meet (false: parallel).
+cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b);
+bool meetLines(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p);
+
+// q with side k (corners k, k + 1) moved onto `line`: its corners become the line's
+// intersections with the neighbouring sides. False when a neighbour is parallel to the line.
+bool replaceSide(const Quad& q, int k, const cv::Vec3d& line, Quad* out);
+
 }  // namespace rovis

@@ -63,23 +63,16 @@ const char* falseKindName(FalseKind k) {
 std::vector<FalseDiagnosis> diagnoseFalseDetections(const sim::SceneTruth& truth,
                                                     const std::vector<pipeline::Book3D>& books,
                                                     const MatchOptions& o) {
-  // scoreScene()'s greedy matching, to know which detections it counts as false.
-  std::vector<bool> truth_used(truth.books.size(), false);
+  // The detections scoreScene() counts as false: those it matched to no book.
+  std::vector<bool> matched(books.size(), false);
+  for (const BookError& e : scoreScene(truth, books, o).errors) matched[static_cast<size_t>(e.detection)] = true;
   std::vector<FalseDiagnosis> out;
   const auto poly = [](const Quad& q) { return std::vector<cv::Point2f>(q.begin(), q.end()); };
   for (size_t d = 0; d < books.size(); ++d) {
-    int best = -1;
-    double best_px = o.max_corner_px, nearest_px = 1e300;
-    for (size_t i = 0; i < truth.books.size(); ++i) {
-      const double px = maxCornerDistance(books[d].corners_left, truth.books[i].corners_left);
-      nearest_px = std::min(nearest_px, px);
-      if (truth_used[i]) continue;
-      if (px <= best_px) best_px = px, best = static_cast<int>(i);
-    }
-    if (best >= 0) {
-      truth_used[best] = true;
-      continue;
-    }
+    if (matched[d]) continue;
+    double nearest_px = 1e300;
+    for (const auto& t : truth.books)
+      nearest_px = std::min(nearest_px, maxCornerDistance(books[d].corners_left, t.corners_left));
     FalseDiagnosis f;
     f.detection = static_cast<int>(d);
     const auto det = poly(books[d].corners_left);

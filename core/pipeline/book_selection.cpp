@@ -11,34 +11,12 @@ namespace rovis::pipeline {
 namespace {
 
 std::vector<cv::Point2d> toVec(const Quad& q) { return {q.begin(), q.end()}; }
-struct FeatureOptionsView {
-  double tolerance_px, alignment_tol_deg;
-};
 Quad toQuad(const std::vector<cv::Point2d>& v) { return {v[0], v[1], v[2], v[3]}; }
 
-// Where the ray of ideal pixel x in camera P meets the plane n . X = d.
-std::optional<cv::Vec3d> onPlane(const cv::Matx34d& P, const cv::Point2d& x, const cv::Vec3d& n, double d) {
-  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(P);
-  const cv::Vec3d dir = P.get_minor<3, 3>(0, 0).inv() * cv::Vec3d(x.x, x.y, 1.0);
-  const double den = n.dot(dir);
-  if (std::abs(den) < 1e-12) return std::nullopt;
-  return C + dir * ((d - n.dot(C)) / den);
-}
-
-cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b) {
-  return cv::Vec3d(a.x, a.y, 1).cross(cv::Vec3d(b.x, b.y, 1));
-}
-
-bool meet(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p) {
-  const cv::Vec3d h = l1.cross(l2);
-  if (std::abs(h[2]) < 1e-12) return false;
-  *p = {h[0] / h[2], h[1] / h[2]};
-  return true;
-}
-
 // Fraction of the segment a-b (delivered pixels, inner 80 %, 1 px steps) with an edge pixel of
-// the view within 1.5 px whose gradient lies across the segment (the features' side support).
-double edgeSupport(const ViewResult& v, const FeatureOptionsView& f, cv::Point2d a, cv::Point2d b) {
+// the view within support_tolerance_px whose gradient lies across the segment (alignment_tol_deg),
+// as the features count a side's support.
+double edgeSupport(const ViewResult& v, const features::FeatureOptions& f, cv::Point2d a, cv::Point2d b) {
   const auto& sg = v.segmentation;
   a -= cv::Point2d(v.roi.rect.tl());
   b -= cv::Point2d(v.roi.rect.tl());
@@ -51,7 +29,7 @@ double edgeSupport(const ViewResult& v, const FeatureOptionsView& f, cv::Point2d
     const cv::Point2d p = a + d * t;
     ++total;
     bool hit = false;
-    for (double off = -f.tolerance_px; off <= f.tolerance_px + 1e-9 && !hit; off += 0.5) {
+    for (double off = -f.support_tolerance_px; off <= f.support_tolerance_px + 1e-9 && !hit; off += 0.5) {
       const cv::Point q(cvRound(p.x + n.x * off), cvRound(p.y + n.y * off));
       if (q.x < 0 || q.y < 0 || q.x >= sg.edges.cols || q.y >= sg.edges.rows) continue;
       hit = sg.edges.at<uchar>(q) && segmentation::aligned(sg.dx.at<short>(q), sg.dy.at<short>(q), n.x, n.y, cos_tol);
@@ -68,35 +46,34 @@ std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const 
                                           const cv::Matx33d& F, const stereo::Plane& desk,
                                           const ChainOptions& o) {
   const std::array<const cv::Matx34d*, 2> Ps = {&calib.P_L, &calib.P_R};
-  const FeatureOptionsView fv{o.features.support_tolerance_px, o.features.alignment_tol_deg};
+  std::array<camera::Triangulated, 4> t;
+  for (int c = 0; c < 4; ++c) t[c] = camera::triangulate(calib.P_L, calib.P_R, il[c], ir[c]);
   std::optional<RepairedPair> best;
   double best_shape = 1e300;
   for (int v = 0; v < 2; ++v) {  // the view whose side is replaced
     const int u = 1 - v;           // the view it is taken from
     for (int k = 0; k < 4; ++k) {
-      const int g1 = (k + 2) % 4, g2 = (k + 3) % 4;
-      const camera::Triangulated t1 = camera::triangulate(calib.P_L, calib.P_R, il[g1], ir[g1]);
-      const camera::Triangulated t2 = camera::triangulate(calib.P_L, calib.P_R, il[g2], ir[g2]);
+      const camera::Triangulated& t1 = t[(k + 2) % 4];
+      const camera::Triangulated& t2 = t[(k + 3) % 4];
       if (!t1.in_front || !t2.in_front) continue;
       // The top is parallel to the desk (books lie flat) through the two corners of the
       // opposite side, which both views agree on.
       const double h = 0.5 * (desk.signedDistance(t1.X) + desk.signedDistance(t2.X));
       if (h < o.min_height_above_desk_m) continue;
+      const stereo::Plane top{desk.n, desk.d + h};
       std::array<Quad, 2> q = {il, ir};
-      const auto A = onPlane(*Ps[u], q[u][k], desk.n, desk.d + h);
-      const auto B = onPlane(*Ps[u], q[u][(k + 1) % 4], desk.n, desk.d + h);
+      const auto A = stereo::backProject(*Ps[u], q[u][k], top);
+      const auto B = stereo::backProject(*Ps[u], q[u][(k + 1) % 4], top);
       if (!A || !B) continue;
       const cv::Vec3d side = lineThrough(camera::StereoCalibration::project(*Ps[v], *A),
                                          camera::StereoCalibration::project(*Ps[v], *B));
-      Quad moved = q[v];
-      if (!meet(side, lineThrough(q[v][(k + 3) % 4], q[v][k]), &moved[k]) ||
-          !meet(side, lineThrough(q[v][(k + 1) % 4], q[v][(k + 2) % 4]), &moved[(k + 1) % 4]))
-        continue;
+      Quad moved;
+      if (!replaceSide(q[v], k, side, &moved)) continue;
       const double shift = std::max(cv::norm(moved[k] - q[v][k]), cv::norm(moved[(k + 1) % 4] - q[v][(k + 1) % 4]));
       if (shift < 1.0 || shift > o.repair_max_shift_px) continue;
       q[v] = moved;
       const auto delivered = v == 0 ? calib.distortLeft(toVec(q[v])) : calib.distortRight(toVec(q[v]));
-      if (edgeSupport(v == 0 ? lv : rv, fv, delivered[k], delivered[(k + 1) % 4]) <
+      if (edgeSupport(v == 0 ? lv : rv, o.features, delivered[k], delivered[(k + 1) % 4]) <
           o.features.min_mean_support)
         continue;
       const auto book = stereo::triangulateBook(calib, F, q[0], q[1], o.stereo);
@@ -148,8 +125,35 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     m->height = mean;
     return true;
   };
-  // Left outlines without a partner, with the right outlines that failed only the 3D shape.
-  std::vector<std::pair<size_t, std::vector<std::pair<size_t, int>>>> pending;
+  // Keeps the better-scoring pair (appearance, then epipolar distance); true when it was taken.
+  auto offer = [](StereoMatch* best, size_t i, size_t j, const stereo::StereoBook& book, const Quad& dr) {
+    const double score = book.ncc - 0.05 * book.epipolar_px;
+    if (best->left >= 0 && score <= best->score) return false;
+    best->left = static_cast<int>(i);
+    best->right = static_cast<int>(j);
+    best->book = book;
+    best->image_right = dr;
+    best->score = score;
+    return true;
+  };
+  // Left outline a lies inside the larger left outline b (a cover part, an inner frame).
+  auto inside = [&](int a, int b) {
+    return PL[b].candidate.area_px > 1.02 * PL[a].candidate.area_px &&
+           overlapFraction(PL[a].corners, PL[b].corners) > 0.95;
+  };
+  // Left outlines without a partner, with the right outlines (and corner shifts) that failed
+  // only the 3D shape, and their epipolar distance.
+  struct ShapeFailed {
+    double epipolar_px;
+    size_t right;
+    int shift;
+  };
+  struct Pending {
+    size_t left;
+    stereo::EpipolarQuad EL;
+    std::vector<ShapeFailed> failed;
+  };
+  std::vector<Pending> pending;
   std::vector<StereoMatch> out;
   for (size_t i = 0; i < PL.size(); ++i) {
     const stereo::EpipolarQuad EL = stereo::EpipolarQuad::left(F, toQuad(calib.undistortLeft(toVec(PL[i].corners))));
@@ -157,17 +161,18 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     const double area_L = area(il);
     std::vector<double> samples_L;
     StereoMatch best;
-    std::vector<std::pair<size_t, int>> shape_failed;  // right outlines (and shifts) to repair
+    std::vector<ShapeFailed> shape_failed;
     for (size_t j = 0; j < PR.size(); ++j) {
       // The same outline seen from two points a baseline apart keeps roughly its image area.
       if (area_R[j] < 0.5 * area_L || area_R[j] > 2.0 * area_L) continue;
       int s = 0;
-      if (stereo::bestShift(EL, ER[j], &s) > o.stereo.max_epipolar_px) continue;
+      const double ep = stereo::bestShift(EL, ER[j], &s);
+      if (ep > o.stereo.max_epipolar_px) continue;
       Quad ir, dr;
       for (int k = 0; k < 4; ++k) ir[k] = ER[j].corners[(k + s) % 4], dr[k] = PR[j].corners[(k + s) % 4];
       auto book = stereo::triangulateBook(calib, F, il, ir, o.stereo, &corners);
       if (!book) {
-        if (desk && o.repair_max_shift_px > 0) shape_failed.push_back({j, s});
+        if (desk && o.repair_max_shift_px > 0) shape_failed.push_back({ep, j, s});
         continue;
       }
       if (samples_L.empty()) samples_L = stereo::sampleQuad(grey_L, PL[i].corners, stereo::kCoverGrid);
@@ -175,17 +180,10 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       if (sr.empty()) sr = stereo::sampleQuad(grey_R, dr, stereo::kCoverGrid);
       book->ncc = stereo::sampledNcc(samples_L, sr);
       if (book->ncc < o.stereo.min_ncc) continue;
-      const double score = book->ncc - 0.05 * book->epipolar_px;
-      if (best.left >= 0 && score <= best.score) continue;
-      best.left = static_cast<int>(i);
-      best.right = static_cast<int>(j);
-      book->frame = objectFrame(book->corners_world);
-      best.book = *book;
-      best.image_right = dr;
-      best.score = score;
+      if (offer(&best, i, j, *book, dr)) best.book.frame = objectFrame(best.book.corners_world);
     }
     if (best.left < 0) {
-      if (!shape_failed.empty()) pending.push_back({i, std::move(shape_failed)});
+      if (!shape_failed.empty()) pending.push_back({i, EL, std::move(shape_failed)});
       continue;
     }
     if (physical(&best)) out.push_back(best);
@@ -195,40 +193,24 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   // epipolar partners first. Not for an outline inside a matched one (a cover part: repairing
   // it would invent a book).
   const size_t matched = out.size();
-  for (auto& [i, failed] : pending) {
-    bool inside = false;
-    for (size_t k = 0; k < matched && !inside; ++k)
-      inside = PL[out[k].left].candidate.area_px > 1.02 * PL[i].candidate.area_px &&
-               overlapFraction(PL[i].corners, PL[out[k].left].corners) > 0.95;
-    if (inside) continue;
-    const Quad il = toQuad(calib.undistortLeft(toVec(PL[i].corners)));
-    const stereo::EpipolarQuad EL = stereo::EpipolarQuad::left(F, il);
-    std::vector<std::pair<double, size_t>> order;
-    for (size_t f = 0; f < failed.size(); ++f) {
-      int sh;
-      order.push_back({stereo::bestShift(EL, ER[failed[f].first], &sh), f});
-    }
-    std::stable_sort(order.begin(), order.end());
-    if (order.size() > 6) order.resize(6);
+  for (Pending& p : pending) {
+    bool in_matched = false;
+    for (size_t k = 0; k < matched && !in_matched; ++k) in_matched = inside(static_cast<int>(p.left), out[k].left);
+    if (in_matched) continue;
+    std::stable_sort(p.failed.begin(), p.failed.end(),
+                     [](const ShapeFailed& x, const ShapeFailed& y) { return x.epipolar_px < y.epipolar_px; });
+    if (p.failed.size() > 6) p.failed.resize(6);
     StereoMatch best;
-    for (const auto& [ep, f] : order) {
-      const auto [j, s] = failed[f];
+    for (const ShapeFailed& f : p.failed) {
       Quad ir;
-      for (int k = 0; k < 4; ++k) ir[k] = ER[j].corners[(k + s) % 4];
-      const auto rep = repairOneSide(EL.corners, ir, lv, rv, calib, F, *desk, o);
+      for (int k = 0; k < 4; ++k) ir[k] = ER[f.right].corners[(k + f.shift) % 4];
+      const auto rep = repairOneSide(p.EL.corners, ir, lv, rv, calib, F, *desk, o);
       if (!rep) continue;
       const Quad dl = toQuad(calib.distortLeft(toVec(rep->ideal_left)));
       const Quad dr = toQuad(calib.distortRight(toVec(rep->ideal_right)));
-      auto book = stereo::reconstructBook(calib, F, rep->ideal_left, rep->ideal_right, grey_L, grey_R, dl, dr, o.stereo);
-      if (!book) continue;
-      const double score = book->ncc - 0.05 * book->epipolar_px;
-      if (best.left >= 0 && score <= best.score) continue;
-      best.left = static_cast<int>(i);
-      best.right = static_cast<int>(j);
-      best.book = *book;
-      best.image_right = dr;
-      best.score = score;
-      best.outline_left = rep->view == 0 ? std::optional<Quad>(dl) : std::nullopt;
+      const auto book = stereo::reconstructBook(calib, F, rep->ideal_left, rep->ideal_right, grey_L, grey_R, dl, dr, o.stereo);
+      if (book && offer(&best, p.left, f.right, *book, dr))
+        best.outline_left = rep->view == 0 ? std::optional<Quad>(dl) : std::nullopt;
     }
     if (best.left >= 0 && physical(&best)) out.push_back(best);
   }
@@ -237,15 +219,13 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   // of a cover (its sides on printed lines), and lifting it would invent a book. Outlines that
   // failed the stereo or desk checks (the desk's own border, a sheet) do not count as outer.
   for (StereoMatch& m : out) {
-    const auto& ci = PL[m.left].candidate;
-    bool inside = false;
+    bool in_other = false;
     for (const StereoMatch& n : out)
-      if (&n != &m && PL[n.left].candidate.area_px > 1.02 * ci.area_px &&
-          overlapFraction(PL[m.left].corners, PL[n.left].corners) > 0.95) {
-        inside = true;
+      if (&n != &m && inside(m.left, n.left)) {
+        in_other = true;
         break;
       }
-    if (!inside)
+    if (!in_other)
       if (auto lifted = liftSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk)) {
         const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
         const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));

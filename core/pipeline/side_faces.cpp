@@ -40,26 +40,6 @@ int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::P
   return backed;
 }
 
-std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const cv::Vec3d& n,
-                                     double d) {
-  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(P);
-  const cv::Vec3d dir = P.get_minor<3, 3>(0, 0).inv() * cv::Vec3d(x.x, x.y, 1.0);
-  const double den = n.dot(dir);
-  if (std::abs(den) < 1e-12) return std::nullopt;
-  return C + dir * ((d - n.dot(C)) / den);
-}
-
-cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b) {
-  return cv::Vec3d(a.x, a.y, 1).cross(cv::Vec3d(b.x, b.y, 1));
-}
-
-bool meet(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p) {
-  const cv::Vec3d h = l1.cross(l2);
-  if (std::abs(h[2]) < 1e-12) return false;
-  *p = {h[0] / h[2], h[1] / h[2]};
-  return true;
-}
-
 }  // namespace
 
 bool sideVisible(const Corners3& P, int k, const cv::Vec3d& camera, const stereo::Plane& desk) {
@@ -88,8 +68,9 @@ std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
   for (const auto& X : P) h += 0.25 * desk.signedDistance(X);
   const cv::Point2d pa = camera::StereoCalibration::project(calib.P_L, P[k]);
   const cv::Point2d pb = camera::StereoCalibration::project(calib.P_L, P[(k + 1) % 4]);
-  const auto a = backProject(calib.P_L, pa, desk.n, desk.d + h);
-  const auto b = backProject(calib.P_L, pb, desk.n, desk.d + h);
+  const stereo::Plane top{desk.n, desk.d + h};
+  const auto a = stereo::backProject(calib.P_L, pa, top);
+  const auto b = stereo::backProject(calib.P_L, pb, top);
   if (!a || !b) return {0, 0};
   const auto px = calib.distortLeft({pa, pb, camera::StereoCalibration::project(calib.P_L, *a - desk.n * h),
                                      camera::StereoCalibration::project(calib.P_L, *b - desk.n * h)});
@@ -146,7 +127,7 @@ std::vector<Quad> sideFaceOutlines(const Corners3& P, const Quad& q,
       const int prev = (k + 3) % 4;
       const cv::Vec3d& l1 = dropped[prev] ? bottom_line[prev] : top_line[prev];
       const cv::Vec3d& l2 = dropped[k] ? bottom_line[k] : top_line[k];
-      if (!meet(l1, l2, &r[k])) return;
+      if (!meetLines(l1, l2, &r[k])) return;
     }
     out.push_back(r);
   };
@@ -178,18 +159,15 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left
     std::array<Quad, 2> moved = q;
     bool ok = true;
     for (int v = 0; v < 2 && ok; ++v) {
-      const auto b0 = backProject(*Ps[v], q[v][k], desk.n, desk.d);
-      const auto b1 = backProject(*Ps[v], q[v][(k + 1) % 4], desk.n, desk.d);
+      const auto b0 = stereo::backProject(*Ps[v], q[v][k], desk);
+      const auto b1 = stereo::backProject(*Ps[v], q[v][(k + 1) % 4], desk);
       if (!b0 || !b1) {
         ok = false;
         break;
       }
       const cv::Point2d t0 = camera::StereoCalibration::project(*Ps[v], *b0 + desk.n * h);
       const cv::Point2d t1 = camera::StereoCalibration::project(*Ps[v], *b1 + desk.n * h);
-      const cv::Vec3d top = lineThrough(t0, t1);
-      const cv::Vec3d prev = lineThrough(q[v][(k + 3) % 4], q[v][k]);
-      const cv::Vec3d next = lineThrough(q[v][(k + 1) % 4], q[v][(k + 2) % 4]);
-      ok = meet(top, prev, &moved[v][k]) && meet(top, next, &moved[v][(k + 1) % 4]);
+      ok = replaceSide(q[v], k, lineThrough(t0, t1), &moved[v]);
       if (ok && std::min(cv::norm(moved[v][k] - q[v][k]), cv::norm(moved[v][(k + 1) % 4] - q[v][(k + 1) % 4])) < so.min_band_px)
         ok = false;
     }
@@ -198,7 +176,7 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left
     // corners run down to it, and nothing lies on the desk below side k.
     int vb = 0, vt = 0;
     for (int e : {k, (k + 1) % 4}) {
-      const auto X = backProject(calib.P_L, moved[0][e], desk.n, desk.d + h);
+      const auto X = stereo::backProject(calib.P_L, moved[0][e], stereo::Plane{desk.n, desk.d + h});
       if (!X) continue;
       const cv::Point2d foot = camera::StereoCalibration::project(calib.P_L, *X - desk.n * h);
       const auto px = calib.distortLeft({moved[0][e], foot});

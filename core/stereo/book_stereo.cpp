@@ -19,6 +19,14 @@ void StereoOptions::check() const {
     throw Error(ErrorCode::kBadArgument, "stereo options out of range");
 }
 
+std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const Plane& plane) {
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(P);
+  const cv::Vec3d dir = P.get_minor<3, 3>(0, 0).inv() * cv::Vec3d(x.x, x.y, 1.0);
+  const double den = plane.n.dot(dir);
+  if (std::abs(den) < 1e-12) return std::nullopt;
+  return C + dir * ((plane.d - plane.n.dot(C)) / den);
+}
+
 std::optional<Plane> fitPlane(const std::vector<cv::Vec3d>& pts, const cv::Vec3d& viewpoint) {
   if (pts.size() < 3) return std::nullopt;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();

@@ -30,6 +30,9 @@ struct Plane {
   double signedDistance(const cv::Vec3d& X) const { return n.dot(X) - d; }
 };
 
+// Where the ray of ideal pixel x of camera P meets `plane`; nullopt when it runs parallel to it.
+std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const Plane& plane);
+
 // Least-squares plane through points (>= 3), its normal turned towards `viewpoint`.
 std::optional<Plane> fitPlane(const std::vector<cv::Vec3d>& pts, const cv::Vec3d& viewpoint);
 
@@ -56,8 +59,7 @@ std::optional<StereoBook> triangulateBook(const camera::StereoCalibration& calib
                                           const Quad& ideal_right, const StereoOptions& options,
                                           camera::TriangulationCache* cache = nullptr);
 
-// triangulateBook, then the appearance check and the object frame: the finished book.
-// Triangulates corresponding corners (ideal pixels) and checks the result against the options;
+// triangulateBook, then the appearance check and the object frame: the finished book, or
 // nullopt if it fails a check. `grey_L`/`grey_R` and the delivered (distorted) quads are used
 // for the appearance check (NCC of the cover sampled on a grid in both views).
 std::optional<StereoBook> reconstructBook(const camera::StereoCalibration& calib,
