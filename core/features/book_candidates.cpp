@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <opencv2/imgproc.hpp>
 
@@ -165,6 +166,23 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
   std::vector<double> ang(n);
   for (int i = 0; i < n; ++i)
     ang[i] = s.roi.image_from_desk ? deskAngle(lines[i], *s.roi.image_from_desk) : lineAngle(lines[i]);
+  // Which line pairs are perpendicular within the tolerance (row-major n x n).
+  std::vector<uint8_t> perpendicular(static_cast<size_t>(n) * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      perpendicular[static_cast<size_t>(i) * n + j] =
+          std::abs(angleDiff(ang[i], ang[j]) - CV_PI / 2) <= perp_tol;
+  // A perfect digital edge (a 4-connected staircase, as Canny leaves it) fills
+  // (1 + tan a) cos a / 2 of a 2 px wide band at angle a from the pixel axes: half of it
+  // when axis-aligned, 0.71 at 45 degrees. Foreground counts are normalised to the
+  // axis-aligned case with this weight per line, so that R_px does not depend on how a book
+  // is turned.
+  std::vector<double> fg_weight(n);
+  for (int i = 0; i < n; ++i) {
+    double a = std::fmod(lines[i].theta, CV_PI / 2);
+    if (a > CV_PI / 4) a = CV_PI / 2 - a;
+    fg_weight[i] = 0.5 / ((1 + std::tan(a)) * std::cos(a) / 2);
+  }
 
   const cv::Point2d centre(s.roi.rect.x + s.roi.rect.width / 2.0,
                            s.roi.rect.y + s.roi.rect.height / 2.0);
@@ -213,12 +231,9 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
       if (std::abs(angleDiff(P.angle, Q.angle) - CV_PI / 2) > perp_tol) continue;
       if (P.a == Q.a || P.a == Q.b || P.b == Q.a || P.b == Q.b) continue;
       // Every line pair must itself be perpendicular within the tolerance.
-      const int pl[2] = {P.a, P.b}, ql[2] = {Q.a, Q.b};
-      bool perp = true;
-      for (int x : pl)
-        for (int y : ql)
-          if (std::abs(angleDiff(ang[x], ang[y]) - CV_PI / 2) > perp_tol) perp = false;
-      if (!perp) continue;
+      const uint8_t* pa = &perpendicular[static_cast<size_t>(P.a) * n];
+      const uint8_t* pb = &perpendicular[static_cast<size_t>(P.b) * n];
+      if (!(pa[Q.a] && pa[Q.b] && pb[Q.a] && pb[Q.b])) continue;
       // Corners around the quad: a^c, a^d, b^d, b^c; sides on a, d, b, c.
       Quad q;
       if (!meet(P.a, Q.a, &q[0]) || !inside(q[0])) continue;
@@ -235,15 +250,7 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
         const SideCount sc = support.count(side_line[k], q[k], q[(k + 1) % 4]);
         c.side_support[k] = static_cast<double>(sc.backed) / sc.samples;
         ok = c.side_support[k] >= o.min_side_support;
-        // A perfect digital edge (a 4-connected staircase, as Canny leaves it) fills
-        // (1 + tan a) cos a / 2 of a 2 px wide band at angle a from the pixel axes: half of it
-        // when axis-aligned, 0.71 at 45 degrees. Counts are normalised to the axis-aligned case
-        // so that R_px does not depend on how a book is turned.
-        const double th = lines[side_line[k]].theta;
-        double a = std::fmod(th, CV_PI / 2);
-        if (a > CV_PI / 4) a = CV_PI / 2 - a;
-        const double w = 0.5 / ((1 + std::tan(a)) * std::cos(a) / 2);
-        const double f = sc.foreground * w;
+        const double f = sc.foreground * fg_weight[side_line[k]];
         fg += f;
         bg += std::max(0.0, sc.foreground + sc.background - f);
       }

@@ -17,7 +17,7 @@ struct BoundaryOptions {
   // (docs/paper-notes.md).
   double canny_high = 70.0;     // T_H, on the L2 magnitude of the 3x3 Sobel gradient, [0, 255]
   double low_ratio = 0.4;       // T_L = low_ratio * T_H (paper Eq. 3)
-  int hough_threshold = 40;     // T_HG, accumulator votes (edge pixels on the line), [0, 100]
+  int hough_threshold = 30;     // T_HG, accumulator votes (edge pixels on the line), [0, 100]
   double blur_sigma_px = 1.2;   // Gaussian smoothing before the derivative (Canny's scale sigma)
   double rho_step_px = 1.0;     // Hough accumulator resolution
   double theta_step_deg = 1.0;
