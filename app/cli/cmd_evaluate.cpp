@@ -15,13 +15,18 @@ namespace rovis::cli {
 
 namespace {
 
-using MethodFactory = std::function<eval::Method(const pipeline::ChainOptions&)>;
+using MethodFactory =
+    std::function<eval::Method(const pipeline::ChainOptions&, const control::QualityOptions&)>;
 
 // Every method `--methods` can name, in report order. Adding one is one line here.
 const std::vector<std::pair<std::string, MethodFactory>>& availableMethods() {
   static const std::vector<std::pair<std::string, MethodFactory>> m = {
-      {"open", eval::openLoopMethod}, {"median", eval::medianMethod}, {"otsu", eval::otsuMethod},
-      {eval::kClosedLoopName, [](const pipeline::ChainOptions& o) { return eval::closedLoopMethod(o); }},
+      {"open", [](const pipeline::ChainOptions& o, const control::QualityOptions&) { return eval::openLoopMethod(o); }},
+      {"median", [](const pipeline::ChainOptions& o, const control::QualityOptions&) { return eval::medianMethod(o); }},
+      {"otsu", [](const pipeline::ChainOptions& o, const control::QualityOptions&) { return eval::otsuMethod(o); }},
+      {eval::kClosedLoopName, [](const pipeline::ChainOptions& o, const control::QualityOptions& q) {
+         return eval::closedLoopMethod(o, q);
+       }},
   };
   return m;
 }
@@ -55,13 +60,14 @@ std::string helpText() {
          "                   T_L = T_H / 2\n"
          "  --min-lux L      lowest illumination, [1, 100000] (default 15)\n"
          "  --max-lux L      highest illumination, [1, 100000] (default 1200)\n"
+         "  --n-max N        N_max of the closed loop's quality measure (default 100)\n"
          "The chain options set the open loop's thresholds and the fixed Hough threshold of\n"
          "median and otsu:\n" +
          chainUsage();
 }
 
-std::vector<eval::Method> parseMethods(const std::string& list,
-                                       const pipeline::ChainOptions& base) {
+std::vector<eval::Method> parseMethods(const std::string& list, const pipeline::ChainOptions& base,
+                                       const control::QualityOptions& quality) {
   std::vector<eval::Method> out;
   std::stringstream ss(list);
   std::string name;
@@ -77,7 +83,7 @@ std::vector<eval::Method> parseMethods(const std::string& list,
     if (!factory)
       throw Error(ErrorCode::kBadArgument,
                   "--methods: unknown method '" + name + "' (choose from " + methodNames() + ")");
-    out.push_back((*factory)(base));
+    out.push_back((*factory)(base, quality));
   }
   if (out.empty() || list.back() == ',')
     throw Error(ErrorCode::kBadArgument, "--methods needs a comma-separated list of methods");
@@ -92,7 +98,7 @@ int runEvaluate(const std::vector<std::string>& argv) {
     return 0;
   }
   std::set<std::string> keys = chainKeys();
-  keys.insert({"pairs", "seed", "out", "methods", "min-lux", "max-lux"});
+  keys.insert({"pairs", "seed", "out", "methods", "min-lux", "max-lux", "n-max"});
   const Args a(argv, keys);
   eval::SweepOptions sweep;
   sweep.pairs = a.integer("pairs", sweep.pairs, 1, 100000);
@@ -105,7 +111,10 @@ int runEvaluate(const std::vector<std::string>& argv) {
                                              a.str("max-lux", "1200") + ")");
   sweep.check();
   const pipeline::ChainOptions base = chainOptions(a);
-  const std::vector<eval::Method> methods = parseMethods(a.str("methods", kDefaultMethods), base);
+  control::QualityOptions quality;
+  quality.n_max = a.integer("n-max", quality.n_max, 1, 100000);
+  const std::vector<eval::Method> methods =
+      parseMethods(a.str("methods", kDefaultMethods), base, quality);
   const std::string out = a.str("out", "evaluation");
   eval::prepareOutputDir(out);  // fail now, not after the run
 

@@ -223,7 +223,7 @@ TEST_F(Cli, EvaluateWritesTheReport) {
 TEST_F(Cli, EvaluateHelpListsTheOptions) {
   const CliRun r = run("evaluate --help");
   EXPECT_EQ(r.code, 0);
-  for (const char* o : {"--pairs", "--seed", "--out", "--methods", "--min-lux", "--max-lux", "median", "otsu"})
+  for (const char* o : {"--pairs", "--seed", "--out", "--methods", "--min-lux", "--max-lux", "--n-max", "median", "otsu"})
     EXPECT_NE(r.out.find(o), std::string::npos) << o;
   EXPECT_NE(run("--help").out.find("evaluate"), std::string::npos);
 }
@@ -238,6 +238,7 @@ TEST_F(Cli, EvaluateBadArgumentsFailWithOneLine) {
   expectCleanFailure("evaluate --methods open,open" + out, "twice");
   expectCleanFailure("evaluate --methods open," + out, "--methods");
   expectCleanFailure("evaluate --seed -1" + out, "--seed");
+  expectCleanFailure("evaluate --n-max 0" + out, "--n-max");
   expectCleanFailure("evaluate --bogus 3" + out, "unknown option");
   std::ofstream(tmp("a_file")) << "x";
   expectCleanFailure("evaluate --pairs 1 --out " + tmp("a_file") + "/sub", "output folder");
