@@ -310,10 +310,20 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
       }
       const double ov = smallerOverlap(m[k].leftCorners(lv), m[i].leftCorners(lv));
       if (ov <= o.max_overlap) continue;
-      // One surface: m[i]'s origin lies in m[k]'s plane.
-      const cv::Matx33d& R = m[k].book.frame.R;
-      const cv::Vec3d nk(R(0, 2), R(1, 2), R(2, 2));
-      const double gap = std::abs(nk.dot(m[i].book.frame.origin - m[k].book.frame.origin));
+      // One surface: with the desk known, both tops at the same height above it (books lie
+      // flat, while an outline strung across two books at different heights is tilted by up to
+      // max_tilt_deg, and a book under it can lie in its tilted plane though 2 cm lower).
+      // Without the desk, m[i]'s origin in m[k]'s plane. On demo --scenes 100: 246 / 52 ->
+      // 248 / 52 found / false (3 books gained, 1 lost); seeds 101-200 241 / 57 either way;
+      // 40 scenes at 60 lx 65 / 37 -> 65 / 38.
+      double gap;
+      if (m[i].height && m[k].height) {
+        gap = std::abs(*m[i].height - *m[k].height);
+      } else {
+        const cv::Matx33d& R = m[k].book.frame.R;
+        const cv::Vec3d nk(R(0, 2), R(1, 2), R(2, 2));
+        gap = std::abs(nk.dot(m[i].book.frame.origin - m[k].book.frame.origin));
+      }
       if (gap < o.same_plane_m || ov > 0.9) {
         keep = false;
         break;
