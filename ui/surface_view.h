@@ -41,7 +41,7 @@ class SurfaceView : public QWidget {
   QImage heat_;
   double y_max_ = 0, compute_ms_ = 0;
   cv::Point best_{-1, -1};
-  int th_ = 70, thg_ = 40;
+  int th_ = 70, thg_ = 30;
   std::vector<cv::Point> path_;
   int updates_ = 0;
 };
