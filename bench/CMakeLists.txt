@@ -9,3 +9,7 @@ target_link_libraries(rovis_control_bench PRIVATE rovis_eval rovis_control bench
 # Not a benchmark: the study behind the controller's sampling options (docs/paper-notes.md).
 add_executable(rovis_controller_study controller_study.cpp)
 target_link_libraries(rovis_controller_study PRIVATE rovis_eval rovis_control)
+
+# Not a benchmark: the best the thresholds could do per illumination band (docs/paper-notes.md).
+add_executable(rovis_threshold_oracle threshold_oracle.cpp)
+target_link_libraries(rovis_threshold_oracle PRIVATE rovis_eval)
