@@ -203,6 +203,19 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
   const cv::Rect2d bounds(s.roi.rect.x - 0.5, s.roi.rect.y - 0.5, s.roi.rect.width,
                           s.roi.rect.height);
   auto inside = [&](const cv::Point2d& p) { return bounds.contains(p); };
+  // Where every two lines meet, and whether inside the ROI: the four corners of an outline are
+  // looked up, not intersected again for every pair of pairs.
+  struct Corner {
+    cv::Point2d p;
+    bool ok = false;
+  };
+  std::vector<Corner> corners(static_cast<size_t>(n) * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      Corner& c = corners[static_cast<size_t>(i) * n + j];
+      c.ok = i != j && meet(i, j, &c.p) && inside(c.p);
+    }
+  auto corner = [&](int i, int j) -> const Corner& { return corners[static_cast<size_t>(i) * n + j]; };
 
   // Pairs sorted by direction: the perpendicular partners of a pair lie in one or two index
   // ranges (the direction interval wraps at pi), found by binary search.
@@ -235,11 +248,12 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
       const uint8_t* pb = &perpendicular[static_cast<size_t>(P.b) * n];
       if (!(pa[Q.a] && pa[Q.b] && pb[Q.a] && pb[Q.b])) continue;
       // Corners around the quad: a^c, a^d, b^d, b^c; sides on a, d, b, c.
-      Quad q;
-      if (!meet(P.a, Q.a, &q[0]) || !inside(q[0])) continue;
-      if (!meet(P.a, Q.b, &q[1]) || !inside(q[1])) continue;
-      if (!meet(P.b, Q.b, &q[2]) || !inside(q[2])) continue;
-      if (!meet(P.b, Q.a, &q[3]) || !inside(q[3])) continue;
+      const Corner& c0 = corner(P.a, Q.a);
+      const Corner& c1 = corner(P.a, Q.b);
+      const Corner& c2 = corner(P.b, Q.b);
+      const Corner& c3 = corner(P.b, Q.a);
+      if (!(c0.ok && c1.ok && c2.ok && c3.ok)) continue;
+      Quad q = {c0.p, c1.p, c2.p, c3.p};
       std::array<int, 4> side_line = {P.a, Q.b, P.b, Q.a};
       bool ok = true;
       for (int k = 0; k < 4 && ok; ++k) ok = cv::norm(q[(k + 1) % 4] - q[k]) >= o.min_side_px;
