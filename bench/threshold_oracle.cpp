@@ -44,7 +44,9 @@ int main(int argc, char** argv) {
       if (eval::illuminationBands()[static_cast<size_t>(eval::bandOf(p.light.lux))].name != band) continue;
       const sim::Scene scene = sim::generateScene(p.scene_seed, scenes);
       const sim::StereoRender r = sim::renderStereo(scene, rig, p.light, {}, p.noise_seed);
-      int best = 0, req = 0;
+      // Books that must be found (scoreScene with no detections), also when a run throws.
+      const int req = eval::scoreScene(r.truth, {}).required;
+      int best = 0;
       std::printf("pair %3d %6.1f lx:", p.index, p.light.lux);
       for (int th = 10; th <= 120; th += 5) {
         pipeline::ChainOptions o;
@@ -54,7 +56,6 @@ int main(int argc, char** argv) {
           const auto res = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, o);
           const auto sc = eval::scoreScene(r.truth, res.books);
           found = sc.found;
-          req = sc.required;
         } catch (const Error&) {  // the marker lost in the dark: nothing found
         }
         per_th[th] += found;

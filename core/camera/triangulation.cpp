@@ -1,8 +1,7 @@
 #include "camera/triangulation.h"
 
-#include <cstdint>
-
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/SVD>
 

@@ -36,6 +36,12 @@ double smallerOverlap(const Quad& a, const Quad& b);
 // Largest corner distance after the best cyclic alignment of b to a.
 double maxCornerDistance(const Quad& a, const Quad& b, int* best_shift = nullptr);
 
+// Mean of the four corners. maxCornerDistance(a, b) >= |cornerMean(a) - cornerMean(b)| (under
+// every alignment the corner differences average to the difference of the means), so quads
+// whose means are d apart cannot have all corners within d: a cheap test before
+// maxCornerDistance.
+inline cv::Point2d cornerMean(const Quad& q) { return (q[0] + q[1] + q[2] + q[3]) * 0.25; }
+
 // Homogeneous image line through a and b, and where two such lines meet (false: parallel).
 cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b);
 bool meetLines(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p);

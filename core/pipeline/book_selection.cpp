@@ -255,16 +255,14 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // An outline that the box of another outline's top face explains as "top + side face(s)" is
   // replaced by that top face when that box's side faces are clearly better seen than those
   // the outline's own box predicts (see side_faces.h).
-  // Corners within side_face_match_px of each other put the centroids that close: a cheap
-  // test before maxCornerDistance.
-  auto centroid = [](const Quad& q) { return (q[0] + q[1] + q[2] + q[3]) * 0.25; };
+  // Corner means first, a cheap test before maxCornerDistance (quad.h).
   std::vector<cv::Point2d> centre(n);
-  for (size_t b = 0; b < n; ++b) centre[b] = centroid(PL[m[b].left].corners);
+  for (size_t b = 0; b < n; ++b) centre[b] = cornerMean(PL[m[b].left].corners);
   if (desk)
     for (size_t a = 0; a < n; ++a) {
       const auto outlines = sideFaceOutlines(m[a].book.corners_world, m[a].leftCorners(lv), calib, *desk);
       std::vector<cv::Point2d> oc;
-      for (const Quad& q : outlines) oc.push_back(centroid(q));
+      for (const Quad& q : outlines) oc.push_back(cornerMean(q));
       for (size_t b = 0; b < n; ++b) {
         if (a == b || dropped[b]) continue;
         for (size_t k = 0; k < outlines.size(); ++k)

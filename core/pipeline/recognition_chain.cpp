@@ -47,11 +47,7 @@ ViewResult recognizeView(const cv::Mat& image, const cv::Mat& grey,
   v.segmentation = segmentation::segment(image, v.roi, o.boundary);
   v.candidates = features::findCandidates(v.segmentation, o.features, &v.candidates_truncated);
   const double roi_area = v.roi.area();
-  // Corner centroids of the positives: two quads whose centroids are d apart have corners at
-  // least d apart under every pairing (the mean of the corner differences is the centroid
-  // difference), so only close centroids need the full corner test.
-  std::vector<cv::Point2d> centroids;
-  auto centroid = [](const Quad& q) { return 0.25 * (q[0] + q[1] + q[2] + q[3]); };
+  std::vector<cv::Point2d> centroids;  // cornerMean of each positive, a prefilter (quad.h)
   for (const auto& c : v.candidates) {
     Book2D b;
     b.candidate = c;
@@ -59,7 +55,7 @@ ViewResult recognizeView(const cv::Mat& image, const cv::Mat& grey,
     b.decision = classify::classify(b.features, o.classifier);
     if (!b.decision.is_book) continue;
     // Near-identical outlines from neighbouring Hough lines: keep the first (best supported).
-    const cv::Point2d m = centroid(c.corners);
+    const cv::Point2d m = cornerMean(c.corners);
     bool dup = false;
     for (size_t k = 0; k < v.positives.size() && !dup; ++k)
       dup = cv::norm(centroids[k] - m) < 3.0 &&
