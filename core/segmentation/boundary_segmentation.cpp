@@ -14,17 +14,10 @@ namespace {
 
 [[noreturn]] void bad(const std::string& m) { throw Error(ErrorCode::kBadArgument, m); }
 
-// Angular and offset distance between two lines, treating (rho, theta) and (-rho, theta - pi)
-// as the same line.
-void lineDistance(const Line& a, const Line& b, double* dtheta, double* drho) {
-  double dt = std::abs(a.theta - b.theta);
-  double dr = std::abs(a.rho - b.rho);
-  if (dt > CV_PI / 2) {
-    dt = CV_PI - dt;
-    dr = std::abs(a.rho + b.rho);
-  }
-  *dtheta = dt;
-  *drho = dr;
+// Angle between two lines' directions, in [0, pi/2] (theta and theta - pi are one line).
+double angleApart(const Line& a, const Line& b) {
+  const double dt = std::abs(a.theta - b.theta);
+  return dt > CV_PI / 2 ? CV_PI - dt : dt;
 }
 
 }  // namespace
@@ -355,9 +348,7 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   const int b0 = bucketOf(theta);
   for (int db = -1; db <= 1; ++db)
     for (int k : claimer_buckets_[static_cast<size_t>(((b0 + db) % nb + nb) % nb)]) {
-      double dt, dr;
-      lineDistance(l, claimers_[static_cast<size_t>(k)], &dt, &dr);
-      if (dt > max_dt) continue;
+      if (angleApart(l, claimers_[static_cast<size_t>(k)]) > max_dt) continue;
       const auto& span = claimer_spans_[static_cast<size_t>(k)];
       if (std::abs(l.distance(span[0])) <= o.merge_distance_px &&
           std::abs(l.distance(span[1])) <= o.merge_distance_px)
