@@ -40,8 +40,9 @@ struct ProcessedFrame {
 
 // A quality surface to compute on the left image's ROI.
 struct SurfaceRequest {
-  cv::Mat image;
+  cv::Mat image;  // delivered, with its ROI in delivered pixels
   ImageRoi roi;
+  int working_width_px = 0;  // the chain's working resolution (pipeline/working_scale.h)
   segmentation::BoundaryOptions boundary;
   control::SurfaceGrid grid;
   unsigned long long sequence = 0;

@@ -55,13 +55,11 @@ void ChainWorker::processNewest() {
   pipeline::ChainOptions o = options_;
   try {
     if (closed_loop_) {
-      std::optional<roi::MarkerDetection> marker;
-      const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(out.frame.left), std::nullopt,
-                                             o, &marker);
+      const pipeline::WorkingView w = pipeline::workingView(out.frame.left, std::nullopt, o);
       control::ControllerOptions co = controller_;
       co.warm_reference_y = warm_start_ ? last_y_ : -1.0;  // steady scene: local search only
       const control::ControllerResult c = control::tuneThresholds(
-          out.frame.left, roi, o.boundary, warm_start_, quality_, co);
+          w.image, w.roi, o.boundary, warm_start_, quality_, co);
       last_y_ = c.y;
       o.boundary.canny_high = c.canny_high;
       o.boundary.hough_threshold = c.hough;
@@ -100,7 +98,9 @@ void SurfaceWorker::compute(const SurfaceRequest& request) {
   SurfaceResult r;
   r.sequence = request.sequence;
   try {
-    const control::SurfaceInput in = control::surfaceInput(request.image, request.roi, request.boundary);
+    const pipeline::WorkingScale ws(request.image.size(), request.working_width_px);
+    const control::SurfaceInput in =
+        control::surfaceInput(ws.image(request.image), ws.toWorking(request.roi), request.boundary);
     r.surface = control::fastSurface(in, request.grid);
   } catch (const std::exception& e) {
     r.error = e.what();

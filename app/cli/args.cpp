@@ -96,4 +96,28 @@ std::optional<cv::Rect> Args::rect(const std::string& key) const {
   return cv::Rect(v[0], v[1], v[2], v[3]);
 }
 
+cv::Size Args::size(const std::string& key, cv::Size fallback, int lo, int hi) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) return fallback;
+  const std::string& v = it->second;
+  const size_t x = v.find('x');
+  auto side = [&](const std::string& part) {
+    size_t pos = 0;
+    int n = 0;
+    try {
+      n = std::stoi(part, &pos);
+    } catch (...) {
+      pos = 0;
+    }
+    if (pos == 0 || pos != part.size() || part[0] == '-' || part[0] == '+')
+      bad("--" + key + " must be WxH in pixels, got '" + v + "'");
+    if (n < lo || n > hi)
+      bad("--" + key + ": each side must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+          "], got '" + v + "'");
+    return n;
+  };
+  if (x == std::string::npos) bad("--" + key + " must be WxH in pixels, got '" + v + "'");
+  return {side(v.substr(0, x)), side(v.substr(x + 1))};
+}
+
 }  // namespace rovis::cli

@@ -23,6 +23,8 @@ class Args {
   double number(const std::string& key, double fallback, double lo, double hi) const;
   int integer(const std::string& key, int fallback, int lo, int hi) const;
   std::optional<cv::Rect> rect(const std::string& key) const;  // "X,Y,W,H"
+  // "WxH", each side in [lo, hi]; fallback when the key is absent.
+  cv::Size size(const std::string& key, cv::Size fallback, int lo, int hi) const;
 
  private:
   std::map<std::string, std::string> values_;

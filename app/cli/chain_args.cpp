@@ -5,7 +5,7 @@
 namespace rovis::cli {
 
 const std::set<std::string>& chainKeys() {
-  static const std::set<std::string> k = {"canny-high", "hough-threshold", "desk", "classifier"};
+  static const std::set<std::string> k = {"canny-high", "hough-threshold", "desk", "classifier", "working-width"};
   return k;
 }
 
@@ -14,7 +14,9 @@ std::string chainUsage() {
          "  --hough-threshold T_HG Hough accumulator threshold, [0, 100]\n"
          "  --desk FILE            desk geometry relative to the marker (YAML/XML)\n"
          "  --classifier FILE      class means (YAML/XML), or 'paper' for the paper's Eq. 6;\n"
-         "                         default: resources/book_classifier.yml\n";
+         "                         default: resources/book_classifier.yml\n"
+         "  --working-width W      images of another width are resampled to W pixels for the\n"
+         "                         chain, results mapped back (default 1024; 0 = never)\n";
 }
 
 std::string defaultClassifierPath() {
@@ -25,6 +27,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   pipeline::ChainOptions o;
   o.boundary.canny_high = a.number("canny-high", o.boundary.canny_high, 0, 255);
   o.boundary.hough_threshold = a.integer("hough-threshold", o.boundary.hough_threshold, 0, 100);
+  o.working_width_px = a.integer("working-width", o.working_width_px, 0, 8192);
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");
   if (cls == "paper") {

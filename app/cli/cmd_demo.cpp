@@ -9,6 +9,7 @@
 
 #include "cli/chain_args.h"
 #include "cli/commands.h"
+#include "common/error.h"
 #include "eval/scene_evaluation.h"
 #include "sim/desk_scene.h"
 
@@ -23,6 +24,8 @@ std::string helpText() {
          "  --scenes K     number of scenes, [1, 10000] (default 3)\n"
          "  --lux L        illuminance (default 500)\n"
          "  --daylight F   share of daylight, [0, 1] (default 0)\n"
+         "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
+         "                 a book counts as found within 8 px per 1024 px of width)\n"
          "  --diagnose     say for every book that was not found at which stage it was lost,\n"
          "                 and what every false detection is\n" +
          chainUsage();
@@ -35,7 +38,7 @@ int runDemo(const std::vector<std::string>& argv) {
     return 0;
   }
   std::set<std::string> keys = chainKeys();
-  keys.insert({"seed", "scenes", "lux", "daylight"});
+  keys.insert({"seed", "scenes", "lux", "daylight", "image-size"});
   const Args a(argv, keys, {"diagnose"});
   std::map<std::string, int> losses, false_kinds;
   const pipeline::ChainOptions o = chainOptions(a);
@@ -44,19 +47,35 @@ int runDemo(const std::vector<std::string>& argv) {
   sim::Illumination light;
   light.lux = a.number("lux", 500, 1, 100000);
   light.daylight_fraction = a.number("daylight", 0, 0, 1);
-  const sim::RigOptions rig;
+  const sim::RigOptions rig = sim::RigOptions().withImageSize(
+      a.size("image-size", sim::RigOptions().image_size, 16, 8192));
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  eval::MatchOptions match;
+  match.max_corner_px *= rig.image_size.width / 1024.0;
 
-  int required = 0, found = 0, detections = 0, falses = 0, matched = 0;
+  int required = 0, found = 0, detections = 0, falses = 0, matched = 0, failed = 0;
   double sum_pos = 0, sum_psi = 0, sum_ms = 0;
   for (int s = first; s < first + n; ++s) {
     const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
     const sim::StereoRender r = sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(s));
     const auto t0 = std::chrono::steady_clock::now();
-    const pipeline::StereoResult res = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, o);
+    pipeline::StereoResult res;
+    try {
+      res = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, o);
+    } catch (const Error& e) {
+      // One scene the chain cannot take (the marker misread, say) is a result, not the end
+      // of the run: its books count as not found.
+      const eval::SceneScore sc = eval::scoreScene(r.truth, {}, match);
+      std::printf("scene %d (%.0f lx): %zu books on the desk, the chain failed: %s\n", s, light.lux,
+                  r.truth.books.size(), e.what());
+      ++failed;
+      required += sc.required;
+      if (a.has("diagnose")) losses["chain failed"] += sc.required;
+      continue;
+    }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     sum_ms += ms;
-    const eval::SceneScore sc = eval::scoreScene(r.truth, res.books);
+    const eval::SceneScore sc = eval::scoreScene(r.truth, res.books, match);
     std::printf("scene %d (%.0f lx): %zu books on the desk, %d detected, %d false, %.1f ms\n", s,
                 light.lux, r.truth.books.size(), sc.detections, sc.false_detections, ms);
     std::printf("  %-4s %-26s %-26s %8s %8s\n", "book", "position [m]", "truth [m]", "err [mm]", "psi err");
@@ -71,12 +90,12 @@ int runDemo(const std::vector<std::string>& argv) {
       ++matched;
     }
     if (a.has("diagnose")) {
-      for (const auto& d : eval::diagnoseScene(r.truth, res)) {
+      for (const auto& d : eval::diagnoseScene(r.truth, res, match, 3.0 * rig.image_size.width / 1024.0)) {
         ++losses[eval::lossName(d.loss)];
         if (d.loss != eval::Loss::kFound)
           std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
       }
-      for (const auto& f : eval::diagnoseFalseDetections(r.truth, res.books)) {
+      for (const auto& f : eval::diagnoseFalseDetections(r.truth, res.books, match)) {
         ++false_kinds[eval::falseKindName(f.kind)];
         std::printf("  detection %d is no book: %s", f.detection, eval::falseKindName(f.kind));
         if (f.truth_id >= 0)
@@ -95,7 +114,8 @@ int runDemo(const std::vector<std::string>& argv) {
               "%.1f ms per stereo pair\n",
               n, light.lux, found, required, required ? 100.0 * found / required : 100.0, falses,
               detections, matched ? 1000 * sum_pos / matched : 0.0, matched ? sum_psi / matched : 0.0,
-              sum_ms / n);
+              n > failed ? sum_ms / (n - failed) : 0.0);
+  if (failed) std::printf("the chain failed on %d of the %d scenes\n", failed, n);
   if (a.has("diagnose")) {
     std::printf("where the books that had to be found went:\n");
     for (const auto& [name, count] : losses) std::printf("  %-30s %d\n", name.c_str(), count);

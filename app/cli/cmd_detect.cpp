@@ -81,10 +81,9 @@ int runDetect(const std::vector<std::string>& argv) {
   if (a.has("closed-loop")) {
     control::QualityOptions qo;
     qo.n_max = a.integer("n-max", qo.n_max, 1, 100000);
-    std::optional<roi::MarkerDetection> marker;
-    const ImageRoi r = pipeline::findRoi(segmentation::toGrey(left), roi, o, &marker);
     const auto t0 = std::chrono::steady_clock::now();
-    const control::ControllerResult c = control::tuneThresholds(left, r, o.boundary, std::nullopt, qo);
+    const pipeline::WorkingView w = pipeline::workingView(left, roi, o);
+    const control::ControllerResult c = control::tuneThresholds(w.image, w.roi, o.boundary, std::nullopt, qo);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     o.boundary.canny_high = c.canny_high;
     o.boundary.hough_threshold = c.hough;

@@ -21,7 +21,8 @@ const char* kHelp =
     "  --daylight F    share of window daylight, [0, 1] (default 0: artificial light)\n"
     "  --min-books N, --max-books N   number of books, [1, 5] (default 1..5)\n"
     "  --pan DEG, --tilt DEG          pan-tilt head angles (default 0, -50)\n"
-    "  --k1 K          radial lens distortion of both cameras (default 0: none, no K/D written)\n";
+    "  --k1 K          radial lens distortion of both cameras (default 0: none, no K/D written)\n"
+    "  --image-size WxH  sensor size in pixels, same field of view (default 1024x768)\n";
 }
 
 int runSimulate(const std::vector<std::string>& argv) {
@@ -29,7 +30,7 @@ int runSimulate(const std::vector<std::string>& argv) {
     std::cout << kHelp;
     return 0;
   }
-  const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "k1"});
+  const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "k1", "image-size"});
   const int seed = a.integer("seed", 1, 0, 2000000000);
   sim::Illumination light;
   light.lux = a.number("lux", 500, 1, 100000);
@@ -39,7 +40,8 @@ int runSimulate(const std::vector<std::string>& argv) {
   so.max_books = a.integer("max-books", so.max_books, 1, 5);
   if (so.min_books > so.max_books)
     throw Error(ErrorCode::kBadArgument, "--min-books must not exceed --max-books");
-  sim::RigOptions rig;
+  sim::RigOptions rig = sim::RigOptions().withImageSize(
+      a.size("image-size", sim::RigOptions().image_size, 16, 8192));
   rig.pan_deg = a.number("pan", rig.pan_deg, -170, 170);
   rig.tilt_deg = a.number("tilt", rig.tilt_deg, -89, 30);
   rig.k1 = a.number("k1", 0, -1, 1);

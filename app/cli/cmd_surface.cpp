@@ -53,9 +53,9 @@ int runSurface(const std::vector<std::string>& argv) {
                                             std::to_string(calib.image_size.width) + "x" +
                                             std::to_string(calib.image_size.height));
   }
-  std::optional<roi::MarkerDetection> marker;
-  const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(left), a.rect("roi"), o, &marker);
-  const control::SurfaceInput in = control::surfaceInput(left, roi, o.boundary);
+  // At the chain's working resolution, like the thresholds the chain applies.
+  const pipeline::WorkingView w = pipeline::workingView(left, a.rect("roi"), o);
+  const control::SurfaceInput in = control::surfaceInput(w.image, w.roi, o.boundary);
   const auto t0 = std::chrono::steady_clock::now();
   const control::QualitySurface s = a.has("naive") ? control::naiveSurface(in, grid, qo) : control::fastSurface(in, grid, qo);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

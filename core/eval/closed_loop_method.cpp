@@ -11,9 +11,9 @@ Method closedLoopMethod(const pipeline::ChainOptions& base, const control::Quali
   m.run = [base, quality, controller](const cv::Mat& left, const cv::Mat& right,
                                       const camera::StereoCalibration& calib, MethodInfo* info) {
     pipeline::ChainOptions o = base;
-    std::optional<roi::MarkerDetection> marker;
-    const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(left), std::nullopt, o, &marker);
-    const control::ControllerResult c = control::tuneThresholds(left, roi, o.boundary, std::nullopt, quality, controller);
+    const pipeline::WorkingView w = pipeline::workingView(left, std::nullopt, o);
+    const control::ControllerResult c =
+        control::tuneThresholds(w.image, w.roi, o.boundary, std::nullopt, quality, controller);
     o.boundary.canny_high = c.canny_high;
     o.boundary.hough_threshold = c.hough;
     if (info) {

@@ -7,6 +7,7 @@
 #include "camera/triangulation.h"
 #include "common/error.h"
 #include "pipeline/book_selection.h"
+#include "pipeline/working_scale.h"
 
 namespace rovis::pipeline {
 
@@ -24,6 +25,8 @@ void ChainOptions::check() const {
       !(rank_tie_fraction >= 0 && rank_tie_fraction < 1) || !(rank_tie_side_margin >= 0) ||
       !(repair_max_shift_px >= 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
+  if (!(working_width_px == 0 || (working_width_px >= 64 && working_width_px <= 8192)))
+    throw Error(ErrorCode::kBadArgument, "working width must be 0 or in [64, 8192] pixels");
 }
 
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
@@ -38,6 +41,16 @@ ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_ro
 }
 
 namespace {
+
+// An explicit ROI, checked against the delivered image, in working pixels.
+cv::Rect workingRoi(const WorkingScale& ws, const cv::Rect& delivered) {
+  roi::explicitRoi(delivered, ws.delivered());  // throws when it is not inside the image
+  return ws.toWorking(delivered) & cv::Rect(cv::Point(0, 0), ws.working());
+}
+
+StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
+                              const camera::StereoCalibration& calib,
+                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o);
 
 // recognizeView for an image whose grey version the caller already has (options checked).
 ViewResult recognizeView(const cv::Mat& image, const cv::Mat& grey,
@@ -82,10 +95,29 @@ ViewResult recognizeView(const cv::Mat& image, const cv::Mat& grey,
 
 }  // namespace
 
+WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
+                        const ChainOptions& o) {
+  o.check();
+  if (image.empty()) throw Error(ErrorCode::kBadImage, "empty image");
+  WorkingView w{WorkingScale(image.size(), o.working_width_px), {}, {}, {}};
+  w.image = w.scale.image(image);
+  std::optional<cv::Rect> roi = explicit_roi;
+  if (roi) roi = workingRoi(w.scale, *roi);
+  w.roi = findRoi(segmentation::toGrey(w.image), roi, o, &w.marker);
+  return w;
+}
+
 ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
                          const ChainOptions& o) {
   o.check();
-  return recognizeView(image, segmentation::toGrey(image), explicit_roi, o);
+  if (image.empty()) throw Error(ErrorCode::kBadImage, "empty image");
+  const WorkingScale ws(image.size(), o.working_width_px);
+  const cv::Mat work = ws.image(image);
+  std::optional<cv::Rect> roi = explicit_roi;
+  if (roi) roi = workingRoi(ws, *roi);
+  ViewResult v = recognizeView(work, segmentation::toGrey(work), roi, o);
+  ws.toDelivered(&v);
+  return v;
 }
 
 namespace {
@@ -122,6 +154,20 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
                 "images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
                     " but the calibration is for " + std::to_string(calib.image_size.width) + "x" +
                     std::to_string(calib.image_size.height));
+  const WorkingScale ws(left.size(), o.working_width_px);
+  StereoResult res = recognizeWorking(ws.image(left), ws.image(right), ws.toWorking(calib),
+                                      explicit_roi ? std::optional<cv::Rect>(workingRoi(ws, *explicit_roi))
+                                                   : std::nullopt,
+                                      o);
+  ws.toDelivered(&res);
+  return res;
+}
+
+namespace {
+
+StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
+                              const camera::StereoCalibration& calib,
+                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
   StereoResult res;
   const cv::Mat grey_L = segmentation::toGrey(left), grey_R = segmentation::toGrey(right);
   res.left = recognizeView(left, grey_L, explicit_roi, o);
@@ -153,5 +199,7 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
   }
   return res;
 }
+
+}  // namespace
 
 }  // namespace rovis::pipeline

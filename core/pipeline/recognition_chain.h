@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "camera/stereo_calibration.h"
+#include "pipeline/working_scale.h"
 #include "classify/min_distance_classifier.h"
 #include "features/book_candidates.h"
 #include "roi/desk_geometry.h"
@@ -23,6 +24,10 @@ struct ChainOptions {
   classify::ClassifierOptions classifier;  // the paper's means unless trained ones are loaded
   stereo::StereoOptions stereo;
   roi::DeskGeometry desk;
+  // Images of another width are resampled to this one before the chain runs, and its results
+  // mapped back (pipeline/working_scale.h): the pixel parameters here were chosen for it.
+  // 0 = work at the delivered resolution.
+  int working_width_px = 1024;
   double roi_margin_px = 12.0;     // the desk polygon from the marker is grown by this
   // Two outlines overlapping by more than this fraction of the smaller one describe one object
   // (inner cover frames, duplicates) unless stereo puts them on different planes.
@@ -94,6 +99,18 @@ struct StereoResult {
 // rovis::Error(kNotFound) when the marker is not in view).
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
                  const ChainOptions& options, std::optional<roi::MarkerDetection>* marker);
+
+// One image at the chain's working resolution (pipeline/working_scale.h) with its ROI found
+// there: what the closed loop and the quality surface work on, so that the thresholds they
+// choose are those the chain then applies. Throws like findRoi.
+struct WorkingView {
+  WorkingScale scale;
+  cv::Mat image;  // resampled (or the delivered image itself)
+  ImageRoi roi;   // working pixels
+  std::optional<roi::MarkerDetection> marker;  // working pixels
+};
+WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
+                        const ChainOptions& options);
 
 // 2D recognition of one image.
 ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,

@@ -53,25 +53,46 @@ std::optional<MarkerDetection> detectAt(const cv::Mat& grey, int marker_id) {
 std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) {
   if (grey.empty() || grey.type() != CV_8UC1)
     throw Error(ErrorCode::kBadImage, "marker detection needs an 8-bit grey image");
-  // Large images: find the marker at half resolution (a quarter of the work), then refine its
-  // corners at full resolution. Fall back to full resolution for markers too small for that.
-  if (grey.cols >= 800) {
-    cv::Mat half;
-    cv::pyrDown(grey, half);
-    if (auto m = detectAt(half, marker_id)) {
-      // Detect again at full resolution in a window around it.
-      std::vector<cv::Point> pts;
-      for (auto& c : m->corners) pts.emplace_back(static_cast<int>(2 * c.x), static_cast<int>(2 * c.y));
-      cv::Rect box = cv::boundingRect(pts);
-      const int pad = std::max(box.width, box.height) / 2 + 8;
-      box = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, grey.cols, grey.rows);
-      if (auto full = detectAt(grey(box), marker_id)) {
-        for (auto& c : full->corners) c += cv::Point2d(box.tl());
-        return full;
-      }
-    }
+  // Find the marker at half resolution (a quarter of the work), then detect it again at full
+  // resolution in a window around it. Fall back to full resolution for markers too small for
+  // that, and to coarser levels for markers too large for ArUco's adaptive threshold (its
+  // largest window is narrower than their black cells; seen on 2048-pixel renders): their
+  // corners are refined on the full image.
+  std::vector<cv::Mat> pyramid{grey};
+  while (pyramid.size() < 4 && pyramid.back().cols >= 512 && pyramid.back().rows >= 384) {
+    cv::Mat next;
+    cv::pyrDown(pyramid.back(), next);
+    pyramid.push_back(next);
   }
-  return detectAt(grey, marker_id);
+  std::vector<size_t> order;
+  if (grey.cols >= 800 && pyramid.size() > 1) order.push_back(1);
+  order.push_back(0);
+  for (size_t l = 2; l < pyramid.size(); ++l) order.push_back(l);
+  for (size_t l : order) {
+    std::optional<MarkerDetection> m = detectAt(pyramid[l], marker_id);
+    if (!m || l == 0) {
+      if (m) return m;
+      continue;
+    }
+    const double f = static_cast<double>(1 << l);  // pyrDown: level pixel i sits at 2^l i
+    std::vector<cv::Point> pts;
+    for (auto& c : m->corners) pts.emplace_back(static_cast<int>(f * c.x), static_cast<int>(f * c.y));
+    cv::Rect box = cv::boundingRect(pts);
+    const int pad = std::max(box.width, box.height) / 2 + 8;
+    box = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, grey.cols, grey.rows);
+    if (auto full = detectAt(grey(box), marker_id)) {
+      for (auto& c : full->corners) c += cv::Point2d(box.tl());
+      return full;
+    }
+    std::vector<cv::Point2f> px;
+    for (auto& c : m->corners) px.emplace_back(static_cast<float>(f * c.x), static_cast<float>(f * c.y));
+    const int win = static_cast<int>(2 * f + 1);
+    cv::cornerSubPix(grey, px, cv::Size(win, win), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01));
+    for (int k = 0; k < 4; ++k) m->corners[k] = px[k];
+    return m;
+  }
+  return std::nullopt;
 }
 
 std::array<cv::Point2d, 4> deskPolygon(const MarkerDetection& m, const DeskGeometry& g) {

@@ -27,6 +27,9 @@ struct RigOptions {
   double tilt_deg = -50.0;       // about the head's Y axis, negative looks down
   double k1 = 0.0;               // radial distortion of both lenses; 0 writes no K/D
   void check() const;            // throws rovis::Error(kBadArgument)
+  // The same rig with another sensor: focal_px scaled with the width, so the horizontal field
+  // of view stays (other resolutions for the chain; each side must be in [1, 8192]).
+  RigOptions withImageSize(cv::Size size) const;
 };
 
 // Projection matrices for the rig at its current pan/tilt (world = robot base).

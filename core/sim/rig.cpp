@@ -49,6 +49,14 @@ void RigOptions::check() const {
           "RigOptions: k1 must be in [-0.5, 0.5], got " + str(k1));
 }
 
+RigOptions RigOptions::withImageSize(cv::Size size) const {
+  RigOptions r = *this;
+  r.image_size = size;
+  if (image_size.width > 0) r.focal_px = focal_px * size.width / image_size.width;
+  r.check();
+  return r;
+}
+
 void DeskLayout::check() const {
   require(finite(x_near) && finite(x_far) && x_far - x_near >= 0.3,
           "DeskLayout: x_far must exceed x_near by at least 0.3 m");

@@ -145,6 +145,28 @@ TEST_F(Cli, ExplicitRoi) {
   EXPECT_EQ(j["roi"][2], 800);
 }
 
+// Another sensor: the chain works at its working width and reports delivered pixels.
+TEST_F(Cli, OtherImageSizeIsReportedInItsOwnPixels) {
+  const CliRun s = run("simulate --seed 1 --image-size 640x480 --out " + tmp("vga"));
+  ASSERT_EQ(s.code, 0) << s.err;
+  ASSERT_EQ(cv::imread(tmp("vga/left.png")).size(), cv::Size(640, 480));
+  const CliRun r = run("detect --calib " + tmp("vga/calib.yml") + " --left " + tmp("vga/left.png") +
+                       " --right " + tmp("vga/right.png") + " --json " + tmp("vga.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(tmp("vga.json")));
+  EXPECT_EQ(j["image_size"][0], 640);
+  ASSERT_GE(j["books"].size(), 1u);
+  for (const auto& b : j["books"])
+    for (const auto& c : b["corners_left"]) {
+      EXPECT_LT(c[0].get<double>(), 640.0);
+      EXPECT_LT(c[1].get<double>(), 480.0);
+    }
+  expectCleanFailure("simulate --seed 1 --image-size 8x8 --out " + tmp("x"), "image-size");
+  expectCleanFailure("simulate --seed 1 --image-size 640 --out " + tmp("x"), "WxH");
+  expectCleanFailure("demo --scenes 1 --image-size 640x-480", "WxH");
+  expectCleanFailure("detect " + stereoArgs() + " --working-width 5", "working width");
+}
+
 TEST_F(Cli, BadInputFailsWithOneClearLine) {
   expectCleanFailure("detect --calib " + scene("calib.yml") + " --left " + tmp("missing.png") +
                          " --right " + scene("right.png"),

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "roi/desk_geometry.h"
 #include "roi/marker_roi.h"
+#include "sim/desk_scene.h"
 
 namespace rovis::roi {
 namespace {
@@ -74,6 +75,20 @@ TEST(MarkerRoi, DeskPolygonAndMask) {
   // Well outside the desk polygon: not in the ROI.
   EXPECT_FALSE(roi.contains(apply(kH, {0.5, 0.35})));
   EXPECT_LT(roi.area(), roi.rect.area());
+}
+
+// A 2048x1536 render: the marker's cells are wider than ArUco's largest adaptive-threshold
+// window, and at full and half resolution it is not found (seen with OpenCV 4.6 on this scene);
+// the coarser pyramid levels find it, and the corners come from the full image.
+TEST(MarkerRoi, LargeMarkerFromACoarserLevel) {
+  const sim::RigOptions rig = sim::RigOptions().withImageSize({2048, 1536});
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(8), rig, {}, {}, 8);
+  cv::Mat grey;
+  cv::cvtColor(r.right, grey, cv::COLOR_BGR2GRAY);
+  const auto m = detectMarker(grey, 0);
+  ASSERT_TRUE(m.has_value());
+  for (int k = 0; k < 4; ++k)
+    EXPECT_LT(cv::norm(m->corners[k] - r.truth.marker_right[k]), 1.5) << k << " " << m->corners[k];
 }
 
 TEST(MarkerRoi, MarkerNotInView) {
