@@ -7,7 +7,8 @@ add_executable(rovis-cli
   cli/cmd_demo.cpp
   cli/cmd_evaluate.cpp
   cli/cmd_train.cpp
-  cli/cmd_surface.cpp)
+  cli/cmd_surface.cpp
+  cli/cmd_calibrate.cpp)
 target_include_directories(rovis-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rovis-cli PRIVATE rovis_eval rovis_control opencv_imgcodecs)
 target_compile_definitions(rovis-cli PRIVATE ROVIS_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources")

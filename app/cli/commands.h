@@ -11,5 +11,6 @@ int runDemo(const std::vector<std::string>& args);
 int runEvaluate(const std::vector<std::string>& args);
 int runTrainClassifier(const std::vector<std::string>& args);
 int runSurface(const std::vector<std::string>& args);
+int runCalibrate(const std::vector<std::string>& args);
 
 }  // namespace rovis::cli

@@ -19,6 +19,7 @@ const char* kUsage =
     "  evaluate          the paper's Section V on the simulator: Table II, detection rates, plots\n"
     "  train-classifier  learn the classifier's class means from labelled simulated scenes\n"
     "  surface           the segmentation quality y(T_H, T_HG) of one image as CSV and heat map\n"
+    "  calibrate         stereo calibration from chessboard pairs, written as detect --calib reads it\n"
     "'rovis-cli <command> --help' lists a command's options.\n";
 
 }  // namespace
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
     if (cmd == "evaluate") return rovis::cli::runEvaluate(args);
     if (cmd == "train-classifier") return rovis::cli::runTrainClassifier(args);
     if (cmd == "surface") return rovis::cli::runSurface(args);
+    if (cmd == "calibrate") return rovis::cli::runCalibrate(args);
     std::cerr << "rovis-cli: unknown command '" << cmd << "'\n" << kUsage;
     return 2;
   } catch (const rovis::Error& e) {

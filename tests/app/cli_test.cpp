@@ -12,6 +12,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../support/chessboard.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -165,6 +167,56 @@ TEST_F(Cli, OtherImageSizeIsReportedInItsOwnPixels) {
   expectCleanFailure("simulate --seed 1 --image-size 640 --out " + tmp("x"), "WxH");
   expectCleanFailure("demo --scenes 1 --image-size 640x-480", "WxH");
   expectCleanFailure("detect " + stereoArgs() + " --working-width 5", "working width");
+}
+
+// Chessboard pairs rendered through a known rig (tests/support/chessboard.h): the written file
+// is one detect --calib reads, with the rig's baseline.
+TEST_F(Cli, CalibrateWritesACalibrationDetectReads) {
+  const rovis::test::SyntheticStereoBoards rig;
+  fs::create_directories(tmp("boards"));
+  for (size_t i = 0; i < rig.views.size(); ++i) {
+    cv::imwrite(tmp("boards/left" + std::to_string(i) + ".png"), rig.views[i].first);
+    cv::imwrite(tmp("boards/right" + std::to_string(i) + ".png"), rig.views[i].second);
+  }
+  std::ofstream(tmp("boards/notes.txt")) << "not an image";
+  const CliRun r = run("calibrate --dir " + tmp("boards") + " --square 0.03 --out " + tmp("boards.yml"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("8 of 8 pairs used"), std::string::npos) << r.out;
+  double baseline = 0;
+  const size_t at = r.out.find("baseline ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "baseline %lf", &baseline), 1);
+  EXPECT_NEAR(baseline, cv::norm(rig.t_rl), 0.002);
+  cv::FileStorage f(tmp("boards.yml"), cv::FileStorage::READ);
+  ASSERT_TRUE(f.isOpened());
+  EXPECT_EQ(static_cast<int>(f["image_width"]), 640);
+  cv::Mat K;
+  f["K_L"] >> K;
+  ASSERT_EQ(K.rows, 3);
+  EXPECT_NEAR(K.at<double>(0, 0), 600, 6);
+  // A board image as a "scene": detect accepts the calibration (no marker: explicit ROI).
+  const CliRun d = run("detect --calib " + tmp("boards.yml") + " --left " + tmp("boards/left0.png") +
+                       " --right " + tmp("boards/right0.png") + " --roi 10,10,600,450");
+  EXPECT_EQ(d.code, 0) << d.err;
+
+  // Bad input, and the existing file is kept.
+  const std::string before = slurp(tmp("boards.yml"));
+  expectCleanFailure("calibrate --dir " + tmp("no-such-dir") + " --out " + tmp("boards.yml"), "not found");
+  expectCleanFailure("calibrate --dir " + tmp("boards") + " --board 6x6 --out " + tmp("boards.yml"), "ambiguous");
+  expectCleanFailure("calibrate --dir " + tmp("boards") + " --board 9 --out " + tmp("boards.yml"), "WxH");
+  expectCleanFailure("calibrate --dir " + tmp("boards") + " --board 7x5 --square 0.03 --out " + tmp("boards.yml"),
+                     "found in both images of only 0 of 8");
+  expectCleanFailure("calibrate --dir " + tmp("boards") + " --left-prefix l --right-prefix l --out " + tmp("boards.yml"),
+                     "prefix");
+  expectCleanFailure("calibrate --dir " + tmp("boards") + " --world-from-left " + tmp("none.yml") + " --out " +
+                         tmp("boards.yml"),
+                     "none.yml");
+  expectCleanFailure("calibrate --dir " + tmp("boards") + " --square 0.03 --out /nonexistent-dir/c.yml", "c.yml");
+  fs::create_directories(tmp("empty"));
+  expectCleanFailure("calibrate --dir " + tmp("empty") + " --out " + tmp("boards.yml"), "no image pairs");
+  EXPECT_EQ(slurp(tmp("boards.yml")), before);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().rfind(".partial-", 0), std::string::npos) << e.path();
 }
 
 TEST_F(Cli, BadInputFailsWithOneClearLine) {

@@ -1,6 +1,6 @@
 // The calibration model and triangulation on a real stereo camera: OpenCV's stereo chessboard
-// sample (13 pairs, 640x480, 9x6 inner corners; ../shared/data). The rig is calibrated with
-// OpenCV, written and read back in our format (P_L, P_R, K, D), and the board's corners are
+// sample (13 pairs, 640x480, 9x6 inner corners; ../shared/data). The rig is calibrated
+// (camera/chessboard_calibration.h: OpenCV per camera, then stereo), written and read back in our format (P_L, P_R, K, D), and the board's corners are
 // reconstructed with our undistortion and SVD triangulation: they must lie on a plane with the
 // board's 25 mm squares.
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "camera/chessboard_calibration.h"
 #include "camera/stereo_calibration.h"
 #include "camera/triangulation.h"
 #include "stereo/book_stereo.h"
@@ -25,52 +26,36 @@ TEST(RealStereo, ChessboardReconstructionFromOpenCvSample) {
   if (!fs::exists(dir / "left01.jpg")) GTEST_SKIP() << "shared test data not found at " << dir;
   const cv::Size board(9, 6);
   const double square = 0.025;  // metres, as in OpenCV's own sample run
-  std::vector<std::vector<cv::Point3f>> object;
-  std::vector<std::vector<cv::Point2f>> left, right;
-  cv::Size size;
+  std::vector<ChessboardPair> pairs;
   for (int i = 1; i <= 14; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "%02d.jpg", i);
     const cv::Mat l = cv::imread((dir / ("left" + std::string(name))).string(), cv::IMREAD_GRAYSCALE);
     const cv::Mat r = cv::imread((dir / ("right" + std::string(name))).string(), cv::IMREAD_GRAYSCALE);
-    if (l.empty() || r.empty()) continue;  // there is no pair 10
-    size = l.size();
+    if (!l.empty() && !r.empty()) pairs.push_back({name, l, r});  // there is no pair 10
+  }
+  ChessboardOptions o;
+  o.inner_corners = board;
+  o.square_m = square;
+  const ChessboardCalibration cal = calibrateChessboard(pairs, o);  // world = left camera
+  ASSERT_EQ(cal.used.size(), 13u);  // OpenCV's stereo_calib finds all 13 pairs
+  // The sample's published figures (data README): about 0.4-0.5 px per camera, 0.63 px stereo,
+  // baseline about 3.34 squares.
+  EXPECT_LT(cal.rms_left_px, 0.6);
+  EXPECT_LT(cal.rms_right_px, 0.6);
+  EXPECT_LT(cal.rms_stereo_px, 1.0);
+  EXPECT_NEAR(cal.baseline_m / square, 3.34, 0.2);
+  std::vector<std::vector<cv::Point2f>> left, right;
+  for (const auto& p : pairs) {
     std::vector<cv::Point2f> cl, cr;
-    if (!cv::findChessboardCorners(l, board, cl) || !cv::findChessboardCorners(r, board, cr)) continue;
-    const auto crit = cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01);
-    cv::cornerSubPix(l, cl, {11, 11}, {-1, -1}, crit);
-    cv::cornerSubPix(r, cr, {11, 11}, {-1, -1}, crit);
-    std::vector<cv::Point3f> obj;
-    for (int y = 0; y < board.height; ++y)
-      for (int x = 0; x < board.width; ++x) obj.emplace_back(x * square, y * square, 0.f);
-    object.push_back(obj);
+    if (!findChessboard(p.left, board, &cl) || !findChessboard(p.right, board, &cr)) continue;
     left.push_back(cl);
     right.push_back(cr);
   }
-  ASSERT_EQ(object.size(), 13u);  // OpenCV's stereo_calib finds all 13 pairs
+  ASSERT_EQ(left.size(), 13u);
 
-  cv::Mat K1, D1, K2, D2, R, T, E, F;
-  const double rms_l = cv::calibrateCamera(object, left, size, K1, D1, cv::noArray(), cv::noArray());
-  const double rms_r = cv::calibrateCamera(object, right, size, K2, D2, cv::noArray(), cv::noArray());
-  const double rms = cv::stereoCalibrate(object, left, right, K1, D1, K2, D2, size, R, T, E, F,
-                                         cv::CALIB_FIX_INTRINSIC);
-  // The sample's published figures (data README): about 0.4-0.5 px per camera, 0.63 px stereo,
-  // baseline about 3.34 squares.
-  EXPECT_LT(rms_l, 0.6);
-  EXPECT_LT(rms_r, 0.6);
-  EXPECT_LT(rms, 1.0);
-  EXPECT_NEAR(cv::norm(T) / square, 3.34, 0.2);
-
-  // Into our model: world = left camera frame.
-  StereoCalibration c;
-  c.image_size = size;
-  const cv::Matx33d KL(K1), KR(K2), RR(R);
-  const cv::Vec3d t(T);
-  c.P_L = KL * cv::Matx34d(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0);
-  c.P_R = KR * cv::Matx34d(RR(0, 0), RR(0, 1), RR(0, 2), t[0], RR(1, 0), RR(1, 1), RR(1, 2), t[1],
-                           RR(2, 0), RR(2, 1), RR(2, 2), t[2]);
-  c.lens_L = Lens{KL, D1.reshape(1, 1)};
-  c.lens_R = Lens{KR, D2.reshape(1, 1)};
+  // Into our file format and back.
+  const StereoCalibration& c = cal.calib;
   const std::string path = (fs::temp_directory_path() / ("rovis_real_" + std::to_string(::getpid()) + ".yml")).string();
   saveCalibration(c, path);
   const StereoCalibration loaded = loadCalibration(path);

@@ -1,0 +1,118 @@
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include <unistd.h>
+
+#include "camera/chessboard_calibration.h"
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "cli/image_io.h"
+#include "common/error.h"
+
+namespace rovis::cli {
+
+namespace {
+const char* kHelp =
+    "usage: rovis-cli calibrate --dir DIR --out CALIB.yml [options]\n"
+    "Calibrates the stereo rig from chessboard pairs: DIR/<left-prefix>NAME and\n"
+    "DIR/<right-prefix>NAME (png, jpg, bmp, tif) with the same NAME are one pair. Writes P_L,\n"
+    "P_R, image_width, image_height, K_L, D_L, K_R, D_R (the format detect --calib reads) and\n"
+    "prints the reprojection and epipolar errors and the baseline.\n"
+    "  --board WxH         inner corners of the chessboard (default 9x6)\n"
+    "  --square M          side of a square in metres (default 0.025)\n"
+    "  --left-prefix P     (default left)\n"
+    "  --right-prefix P    (default right)\n"
+    "  --fix-aspect        fx = fy\n"
+    "  --world-from-left F the left camera's pose in the robot base (4x4 rigid transform under\n"
+    "                      key world_from_left in a YAML/XML file, from a hand-eye\n"
+    "                      calibration); without it the world is the left camera's frame\n"
+    "An existing CALIB.yml is replaced only by a complete new one.\n";
+
+bool isImage(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const char* x : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff"})
+    if (e == x) return true;
+  return false;
+}
+
+}  // namespace
+
+int runCalibrate(const std::vector<std::string>& argv) {
+  if (!argv.empty() && argv[0] == "--help") {
+    std::cout << kHelp;
+    return 0;
+  }
+  namespace fs = std::filesystem;
+  const Args a(argv, {"dir", "out", "board", "square", "left-prefix", "right-prefix", "world-from-left"},
+               {"fix-aspect"});
+  camera::ChessboardOptions o;
+  o.inner_corners = a.size("board", o.inner_corners, 2, 100);
+  o.square_m = a.number("square", o.square_m, 1e-4, 10);
+  o.fix_aspect_ratio = a.has("fix-aspect");
+  o.check();
+  const std::string dir = a.str("dir"), out = a.str("out");
+  const std::string lp = a.str("left-prefix", "left"), rp = a.str("right-prefix", "right");
+  if (lp.empty() || rp.empty() || lp == rp)
+    throw Error(ErrorCode::kBadArgument, "--left-prefix and --right-prefix must be different and not empty");
+  std::optional<cv::Matx44d> world_from_left;
+  if (a.has("world-from-left")) world_from_left = camera::loadRigidTransform(a.str("world-from-left"), "world_from_left");
+  if (!fs::is_directory(dir)) throw Error(ErrorCode::kFileNotFound, "chessboard folder not found: " + dir);
+
+  // Pairs by the part of the file name after the prefix.
+  std::map<std::string, fs::path> lefts, rights;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_regular_file() || !isImage(e.path())) continue;
+    const std::string name = e.path().filename().string();
+    if (name.rfind(lp, 0) == 0) lefts[name.substr(lp.size())] = e.path();
+    else if (name.rfind(rp, 0) == 0) rights[name.substr(rp.size())] = e.path();
+  }
+  std::vector<camera::ChessboardPair> pairs;
+  for (const auto& [key, path] : lefts) {
+    auto r = rights.find(key);
+    if (r == rights.end()) {
+      std::printf("%s: no %s%s, not used\n", path.filename().c_str(), rp.c_str(), key.c_str());
+      continue;
+    }
+    pairs.push_back({key, loadImage(path.string(), "left"), loadImage(r->second.string(), "right")});
+  }
+  if (pairs.empty())
+    throw Error(ErrorCode::kFileNotFound, "no image pairs " + lp + "NAME / " + rp + "NAME in " + dir);
+
+  const camera::ChessboardCalibration c = camera::calibrateChessboard(pairs, o, world_from_left);
+  for (const auto& s : c.skipped) std::printf("pair %s: board not found in both images, not used\n", s.c_str());
+  std::printf("%zu of %zu pairs used, %dx%d pixels\n", c.used.size(), pairs.size(), c.calib.image_size.width,
+              c.calib.image_size.height);
+  std::printf("reprojection RMS: left %.3f px, right %.3f px, stereo %.3f px\n", c.rms_left_px,
+              c.rms_right_px, c.rms_stereo_px);
+  std::printf("mean epipolar error %.3f px, baseline %.4f m\n", c.mean_epipolar_px, c.baseline_m);
+  const cv::Matx33d& KL = c.calib.lens_L->K;
+  const cv::Matx33d& KR = c.calib.lens_R->K;
+  std::printf("left:  fx %.2f fy %.2f cx %.2f cy %.2f\nright: fx %.2f fy %.2f cx %.2f cy %.2f\n", KL(0, 0),
+              KL(1, 1), KL(0, 2), KL(1, 2), KR(0, 0), KR(1, 1), KR(0, 2), KR(1, 2));
+  std::printf("world: %s\n", world_from_left ? "robot base (--world-from-left)" : "the left camera's frame");
+
+  // Write next to the target, then rename: a failure never leaves a half-written file.
+  const fs::path target(out);
+  const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  if (!fs::is_directory(folder))
+    throw Error(ErrorCode::kFileNotFound, "cannot write " + out + ": folder " + folder.string() + " does not exist");
+  const fs::path part = folder / (".partial-" + std::to_string(::getpid()) + "-" + target.filename().string());
+  try {
+    camera::saveCalibration(c.calib, part.string());
+    std::error_code ec;
+    fs::rename(part, target, ec);
+    if (ec) throw Error(ErrorCode::kFileNotFound, "cannot write " + out + ": " + ec.message());
+  } catch (const Error& e) {
+    std::error_code ec;
+    fs::remove(part, ec);
+    throw Error(e.code(), "cannot write " + out);
+  }
+  std::printf("-> %s\n", out.c_str());
+  return 0;
+}
+
+}  // namespace rovis::cli

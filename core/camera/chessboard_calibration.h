@@ -1,0 +1,55 @@
+#pragma once
+// Stereo calibration from chessboard pairs (OpenCV's calibrateCamera per camera, then
+// stereoCalibrate with the intrinsics fixed), into the chain's model: P_L, P_R, K and D of both
+// cameras. The world is the left camera's frame unless the left camera's pose in the robot base
+// is given (from a hand-eye calibration): then the world is the robot base, as the paper's
+// Q_L, Q_R are.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_calibration.h"
+
+namespace rovis::camera {
+
+struct ChessboardOptions {
+  cv::Size inner_corners{9, 6};  // corners where four squares meet, along x and y
+  double square_m = 0.025;       // side of one square
+  bool fix_aspect_ratio = false; // fx = fy (cameras with square pixels and few views)
+  void check() const;            // throws rovis::Error(kBadArgument)
+};
+
+struct ChessboardPair {
+  std::string name;        // for the report (e.g. the file name's common part)
+  cv::Mat left, right;     // 8-bit grey or BGR, one size for every pair
+};
+
+struct ChessboardCalibration {
+  StereoCalibration calib;
+  double rms_left_px = 0, rms_right_px = 0;  // calibrateCamera's reprojection RMS
+  double rms_stereo_px = 0;                  // stereoCalibrate's
+  double mean_epipolar_px = 0;  // mean distance of a corner to its partner's epipolar line
+  double baseline_m = 0;        // distance of the camera centres
+  std::vector<std::string> used;     // pairs with the board found in both images
+  std::vector<std::string> skipped;  // pairs without it in one of them
+};
+
+// The board's inner corners in one 8-bit grey image, refined to sub-pixel, row by row from the
+// first corner OpenCV reports; false when the whole board is not found.
+bool findChessboard(const cv::Mat& grey, cv::Size inner_corners, std::vector<cv::Point2f>* corners);
+
+// Throws rovis::Error: kBadArgument for bad options or fewer than 3 pairs with the board in both
+// images (naming how many had it), kBadImage for empty images or sizes that differ, and
+// kBadCalibration when the optimisation gives non-finite values or world_from_left is not a
+// rigid transform (4x4, orthonormal rotation with determinant +1, last row 0 0 0 1).
+ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pairs,
+                                          const ChessboardOptions& options,
+                                          const std::optional<cv::Matx44d>& world_from_left = std::nullopt);
+
+// Reads a 4x4 rigid transform stored under `key` in an OpenCV FileStorage file; throws
+// rovis::Error (kFileNotFound, kCorruptFile, kBadCalibration) naming the file and key.
+cv::Matx44d loadRigidTransform(const std::string& path, const std::string& key);
+
+}  // namespace rovis::camera

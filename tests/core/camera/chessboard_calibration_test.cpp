@@ -1,0 +1,161 @@
+// Stereo calibration from chessboard pairs (camera/chessboard_calibration.h): on pairs rendered
+// through a known rig (exact oracle, no data needed), on OpenCV's real stereo sample
+// (../shared/data, published figures), and on bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "../../support/chessboard.h"
+#include "camera/chessboard_calibration.h"
+#include "camera/triangulation.h"
+#include "common/error.h"
+
+namespace rovis::camera {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kSquare = test::kBoardSquare;
+
+struct SyntheticRig : test::SyntheticStereoBoards {
+  std::vector<ChessboardPair> pairs;
+  SyntheticRig() {
+    for (size_t i = 0; i < views.size(); ++i) pairs.push_back({std::to_string(i), views[i].first, views[i].second});
+  }
+};
+
+TEST(ChessboardCalibration, RecoversASyntheticRig) {
+  const SyntheticRig rig;
+  ChessboardOptions o;
+  o.square_m = kSquare;
+  const ChessboardCalibration c = calibrateChessboard(rig.pairs, o);
+  EXPECT_EQ(c.used.size(), rig.pairs.size());
+  EXPECT_LT(c.rms_left_px, 0.2);
+  EXPECT_LT(c.rms_stereo_px, 0.3);
+  EXPECT_LT(c.mean_epipolar_px, 0.15);
+  EXPECT_NEAR(c.baseline_m, cv::norm(rig.t_rl), 0.002);  // 2 % of the baseline
+  const cv::Matx33d& K = c.calib.lens_L->K;
+  EXPECT_NEAR(K(0, 0), 600, 6);
+  EXPECT_NEAR(K(1, 1), 600, 6);
+  EXPECT_NEAR(K(0, 2), 319.5, 4);
+  EXPECT_NEAR(K(1, 2), 239.5, 4);
+  // World = left camera: P_L = K [I | 0], and a point in front triangulates back.
+  EXPECT_LT(cv::norm(StereoCalibration::cameraCentre(c.calib.P_L)), 1e-9);
+  const cv::Vec3d X(0.05, -0.02, 0.6);
+  const cv::Point2d xl = StereoCalibration::project(rig.K * cv::Matx34d::eye(), X);
+  const cv::Matx34d Pr(rig.R_rl(0, 0), rig.R_rl(0, 1), rig.R_rl(0, 2), rig.t_rl[0], rig.R_rl(1, 0), rig.R_rl(1, 1),
+                       rig.R_rl(1, 2), rig.t_rl[1], rig.R_rl(2, 0), rig.R_rl(2, 1), rig.R_rl(2, 2), rig.t_rl[2]);
+  const cv::Point2d xr = StereoCalibration::project(rig.K * Pr, X);
+  const auto ul = c.calib.undistortLeft({xl}), ur = c.calib.undistortRight({xr});
+  EXPECT_LT(cv::norm(triangulate(c.calib.P_L, c.calib.P_R, ul[0], ur[0]).X - X), 0.006);
+
+  // With the left camera's pose in the robot base, the world is the base.
+  cv::Matx44d world_from_left = cv::Matx44d::eye();
+  const cv::Matx33d Rw = test::rotation(0.2, -1.0, 0.4);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) world_from_left(i, j) = Rw(i, j);
+  }
+  world_from_left(0, 3) = 0.1, world_from_left(1, 3) = 0.2, world_from_left(2, 3) = 0.9;
+  const ChessboardCalibration b = calibrateChessboard(rig.pairs, o, world_from_left);
+  EXPECT_LT(cv::norm(StereoCalibration::cameraCentre(b.calib.P_L) - cv::Vec3d(0.1, 0.2, 0.9)), 1e-9);
+  const auto t = triangulate(b.calib.P_L, b.calib.P_R, ul[0], ur[0]);
+  const cv::Vec3d Xw = Rw * X + cv::Vec3d(0.1, 0.2, 0.9);
+  EXPECT_LT(cv::norm(t.X - Xw), 0.006);
+}
+
+TEST(ChessboardCalibration, BadInput) {
+  const SyntheticRig rig;
+  ChessboardOptions o;
+  o.square_m = kSquare;
+  std::vector<ChessboardPair> few(rig.pairs.begin(), rig.pairs.begin() + 2);
+  const cv::Mat blank(480, 640, CV_8U, cv::Scalar(128));
+  few.push_back({"blank", blank, blank});
+  try {
+    calibrateChessboard(few, o);
+    FAIL() << "calibrated from 2 boards";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kBadArgument);
+    EXPECT_NE(std::string(e.what()).find("only 2 of 3"), std::string::npos) << e.what();
+  }
+  std::vector<ChessboardPair> sizes = rig.pairs;
+  cv::resize(sizes[3].left, sizes[3].left, {320, 240});
+  EXPECT_THROW(calibrateChessboard(sizes, o), Error);
+  sizes = rig.pairs;
+  cv::resize(sizes[3].left, sizes[3].left, {320, 240});
+  cv::resize(sizes[3].right, sizes[3].right, {320, 240});
+  EXPECT_THROW(calibrateChessboard(sizes, o), Error);  // differs from the first pair
+  std::vector<ChessboardPair> empty = rig.pairs;
+  empty[0].right = cv::Mat();
+  EXPECT_THROW(calibrateChessboard(empty, o), Error);
+  ChessboardOptions square = o;
+  square.inner_corners = {6, 6};
+  EXPECT_THROW(calibrateChessboard(rig.pairs, square), Error);
+  ChessboardOptions size0 = o;
+  size0.square_m = 0;
+  EXPECT_THROW(calibrateChessboard(rig.pairs, size0), Error);
+  cv::Matx44d shear = cv::Matx44d::eye();
+  shear(0, 1) = 0.1;
+  try {
+    calibrateChessboard(rig.pairs, o, shear);
+    FAIL() << "accepted a non-rigid pose";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kBadCalibration);
+  }
+}
+
+TEST(ChessboardCalibration, RigidTransformFile) {
+  const fs::path dir = fs::temp_directory_path() / ("rovis_T_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  cv::Matx44d T = cv::Matx44d::eye();
+  T(0, 3) = 0.5;
+  {
+    cv::FileStorage fs((dir / "t.yml").string(), cv::FileStorage::WRITE);
+    fs << "world_from_left" << cv::Mat(T);
+    fs << "not_rigid" << cv::Mat(cv::Matx44d::eye() * 2.0);
+    fs << "small" << cv::Mat(cv::Matx33d::eye());
+  }
+  EXPECT_LT(cv::norm(loadRigidTransform((dir / "t.yml").string(), "world_from_left") - T), 1e-12);
+  EXPECT_THROW(loadRigidTransform((dir / "t.yml").string(), "not_rigid"), Error);
+  EXPECT_THROW(loadRigidTransform((dir / "t.yml").string(), "small"), Error);
+  EXPECT_THROW(loadRigidTransform((dir / "t.yml").string(), "missing"), Error);
+  EXPECT_THROW(loadRigidTransform((dir / "none.yml").string(), "world_from_left"), Error);
+  std::ofstream(dir / "junk.yml") << "{{{ not yaml";
+  EXPECT_THROW(loadRigidTransform((dir / "junk.yml").string(), "world_from_left"), Error);
+  fs::remove_all(dir);
+}
+
+// OpenCV's stereo sample (13 pairs, 640x480, 9x6, 25 mm as in OpenCV's own run): all pairs
+// used, the published intrinsics (left_intrinsics.yml: fx = fy = 535.92, cx 342.28, cy 235.57)
+// and baseline (about 3.34 squares).
+TEST(ChessboardCalibration, OpenCvStereoSample) {
+  const fs::path dir = fs::path(ROVIS_TEST_DATA_DIR) / "opencv-stereo-chessboard";
+  if (!fs::exists(dir / "left01.jpg")) GTEST_SKIP() << "shared test data not found at " << dir;
+  std::vector<ChessboardPair> pairs;
+  for (int i = 1; i <= 14; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%02d.jpg", i);
+    const cv::Mat l = cv::imread((dir / ("left" + std::string(name))).string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat r = cv::imread((dir / ("right" + std::string(name))).string(), cv::IMREAD_GRAYSCALE);
+    if (!l.empty() && !r.empty()) pairs.push_back({name, l, r});
+  }
+  ChessboardOptions o;  // 9x6, 25 mm
+  o.fix_aspect_ratio = true;
+  const ChessboardCalibration c = calibrateChessboard(pairs, o);
+  EXPECT_EQ(c.used.size(), 13u);
+  EXPECT_LT(c.rms_left_px, 0.5);
+  EXPECT_LT(c.rms_stereo_px, 0.7);
+  EXPECT_LT(c.mean_epipolar_px, 0.5);
+  EXPECT_NEAR(c.baseline_m / 0.025, 3.34, 0.1);
+  const cv::Matx33d& K = c.calib.lens_L->K;
+  EXPECT_NEAR(K(0, 0), 535.92, 0.01 * 535.92);
+  EXPECT_NEAR(K(0, 2), 342.28, 5);
+  EXPECT_NEAR(K(1, 2), 235.57, 5);
+}
+
+}  // namespace
+}  // namespace rovis::camera
