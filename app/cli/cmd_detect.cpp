@@ -7,6 +7,8 @@
 #include "cli/image_io.h"
 #include "pipeline/overlay.h"
 #include "pipeline/result_json.h"
+#include "roi/marker_roi.h"
+#include "segmentation/boundary_segmentation.h"
 #include "control/extremum_seeking.h"
 
 namespace rovis::cli {
@@ -17,7 +19,8 @@ std::string helpText() {
   return "usage: rovis-cli detect --calib CALIB --left L.png --right R.png [options]\n"
          "       rovis-cli detect --left L.png [options]      (2D recognition only)\n"
          "Finds the books on the desk, prints a table and optionally writes JSON.\n"
-         "  --roi X,Y,W,H          explicit region of interest (default: from the desk marker)\n"
+         "  --roi X,Y,W,H          explicit region of interest (default: from the desk marker;\n"
+         "                         with --left alone and no marker in view, the whole image)\n"
          "  --json OUT.json        write the result as JSON\n"
          "  --overlay OUT.png      draw ROI, Hough lines and books on the left image\n"
          "  --overlay-candidates   also draw every candidate outline\n"
@@ -75,8 +78,17 @@ int runDetect(const std::vector<std::string>& argv) {
   keys.insert({"calib", "left", "right", "roi", "json", "overlay", "n-max"});
   const Args a(argv, keys, {"overlay-candidates", "closed-loop"});
   pipeline::ChainOptions o = chainOptions(a);
-  const std::optional<cv::Rect> roi = a.rect("roi");
+  std::optional<cv::Rect> roi = a.rect("roi");
   const cv::Mat left = loadImage(a.str("left"), "left");
+  if (a.has("right") != a.has("calib"))
+    throw Error(ErrorCode::kBadArgument,
+                "--right and --calib go together (stereo), or give --left alone (2D only)");
+  // One photograph to examine (2D only) seldom shows the desk marker: then the whole image is
+  // the ROI. A stereo pair needs the marker (the desk plane) or an explicit ROI.
+  if (!a.has("right") && !roi && !roi::detectMarker(segmentation::toGrey(left), o.desk.marker_id)) {
+    roi = cv::Rect(0, 0, left.cols, left.rows);
+    std::printf("desk marker not in view: the whole image is the region of interest\n");
+  }
   if (a.has("n-max") && !a.has("closed-loop")) throw Error(ErrorCode::kBadArgument, "--n-max needs --closed-loop");
   if (a.has("closed-loop")) {
     control::QualityOptions qo;
@@ -91,9 +103,6 @@ int runDetect(const std::vector<std::string>& argv) {
                 c.canny_high, c.hough, c.y, c.evaluations,
                 c.converged ? "converged" : "evaluation budget spent", c.th_floor, ms);
   }
-  if (a.has("right") != a.has("calib"))
-    throw Error(ErrorCode::kBadArgument,
-                "--right and --calib go together (stereo), or give --left alone (2D only)");
   if (!a.has("right")) {
     const pipeline::ViewResult v = pipeline::recognizeView(left, roi, o);
     printView(v);

@@ -137,6 +137,16 @@ TEST_F(Cli, DetectLeftOnlyIs2D) {
   ASSERT_GE(j["books"].size(), 1u);
   EXPECT_EQ(j["books"][0]["corners_left"].size(), 4u);
   EXPECT_FALSE(j["books"][0].contains("corners_world"));
+
+  // A photograph without the desk marker: the whole image is examined.
+  const cv::Mat img = cv::imread(scene("left.png"));
+  cv::imwrite(tmp("no_marker.png"), img(cv::Rect(300, 150, 724, 500)).clone());
+  const CliRun p = run("detect --left " + tmp("no_marker.png") + " --json " + tmp("nm.json"));
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(p.out.find("whole image"), std::string::npos) << p.out;
+  const auto k = nlohmann::json::parse(slurp(tmp("nm.json")));
+  EXPECT_EQ(k["roi"], nlohmann::json({0, 0, 724, 500}));
+  EXPECT_GE(k["books"].size(), 1u);
 }
 
 TEST_F(Cli, ExplicitRoi) {
