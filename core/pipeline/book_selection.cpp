@@ -225,16 +225,23 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
         in_other = true;
         break;
       }
-    if (!in_other)
-      if (auto lifted = liftSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk)) {
-        const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
-        const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));
-        if (auto book = stereo::reconstructBook(calib, F, lifted->ideal_left, lifted->ideal_right, grey_L, grey_R, dl, dr, o.stereo)) {
-          m.book = *book;
-          m.image_right = dr;
-          m.outline_left = dl;
-        }
-      }
+    if (in_other) continue;
+    // A band of the cover's colour along a side first (the side moves out to a seen face
+    // bottom), else "top + side face" (the side is lifted to the top's edge): when a side's own
+    // face bottom is not seen, both hypotheses apply, and only the first has evidence of its
+    // own (extendToSideFaces; scenes 1-100 248 / 52 -> 249 / 51 found / false, seeds 101-200
+    // 241 / 57 -> 242 / 56, 60 lx 65 / 38 -> 66 / 36).
+    std::optional<LiftedTop> lifted =
+        extendToSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
+    if (!lifted) lifted = liftSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
+    if (!lifted) continue;
+    const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
+    const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));
+    if (auto book = stereo::reconstructBook(calib, F, lifted->ideal_left, lifted->ideal_right, grey_L, grey_R, dl, dr, o.stereo)) {
+      m.book = *book;
+      m.image_right = dr;
+      m.outline_left = dl;
+    }
   }
   return out;
 }

@@ -1,5 +1,6 @@
 #include "pipeline/side_faces.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -12,12 +13,12 @@ namespace {
 // Samples along a-b (inner 80 %, 1 px apart) with a gradient across the segment of at least
 // min_gradient within +-search px of it; `total` receives the number of samples.
 int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::Point2d b,
-                  const SideFaceOptions& so, int* total) {
+                  const SideFaceOptions& so, int* total, double min_len = 10) {
   a -= cv::Point2d(off);
   b -= cv::Point2d(off);
   *total = 0;
   const double len = cv::norm(b - a);
-  if (len < 10) return 0;
+  if (len < min_len) return 0;
   const cv::Point2d d = (b - a) / len, n(-d.y, d.x);
   int backed = 0;
   for (double t = 0.1 * len; t <= 0.9 * len; t += 1.0) {
@@ -188,6 +189,85 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left
     const double vertical = vt > 0 ? static_cast<double>(vb) / vt : 0.0;
     const double below = bt > 0 ? static_cast<double>(bb) / bt : 0.0;
     if (vt == 0 || vertical < so.min_lift_evidence || below > so.max_below_evidence) continue;
+    q = moved;
+    changed = true;
+  }
+  if (!changed) return std::nullopt;
+  return LiftedTop{q[0], q[1]};
+}
+
+std::optional<LiftedTop> extendToSideFaces(const Corners3& P, const Quad& ideal_left,
+                                           const Quad& ideal_right, const ViewResult& lv,
+                                           const camera::StereoCalibration& calib,
+                                           const stereo::Plane& desk, const SideFaceOptions& so) {
+  const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
+  double h = 0;
+  for (const auto& X : P) h += 0.25 * desk.signedDistance(X);
+  const stereo::Plane top{desk.n, desk.d + h};
+  // The top's corners on its mean plane along the left rays (as sideBottom puts them).
+  Corners3 A;
+  for (int i = 0; i < 4; ++i) {
+    const auto X = stereo::backProject(calib.P_L, ideal_left[i], top);
+    if (!X) return std::nullopt;
+    A[i] = *X;
+  }
+  const cv::Vec3d centre = (A[0] + A[1] + A[2] + A[3]) * 0.25;
+  std::array<Quad, 2> q = {ideal_left, ideal_right};
+  const std::array<const cv::Matx34d*, 2> Ps = {&calib.P_L, &calib.P_R};
+  bool changed = false;
+  for (int k = 0; k < 4; ++k) {
+    if (!sideVisible(A, k, C_L, desk)) continue;
+    const auto [b0, t0] = sideBottom(A, k, lv, calib, desk, so);
+    if (t0 == 0 || b0 > so.max_below_evidence * t0) continue;  // a face bottom is there: a border
+    const int k1 = (k + 1) % 4;
+    cv::Vec3d along = A[k1] - A[k];
+    along -= desk.n * along.dot(desk.n);
+    cv::Vec3d u = (A[k] + A[k1]) * 0.5 - centre;
+    u -= desk.n * u.dot(desk.n);
+    if (along.dot(along) > 0) u -= along * (u.dot(along) / along.dot(along));
+    const double un = cv::norm(u);
+    if (!(un > 0)) continue;
+    u *= 1.0 / un;
+    // A band is narrower than half the book across it.
+    const double reach = std::min(so.max_extend_m, un);
+    std::vector<double> deltas, evidence;
+    for (double delta = 2 * so.extend_step_m; delta <= reach + 1e-12; delta += so.extend_step_m) {
+      Corners3 B = A;
+      B[k] += u * delta;
+      B[k1] += u * delta;
+      const auto [b, t] = sideBottom(B, k, lv, calib, desk, so);
+      deltas.push_back(delta);
+      evidence.push_back(t > 0 ? static_cast<double>(b) / t : 0.0);
+    }
+    if (evidence.empty()) continue;
+    // The search around each predicted bottom makes a plateau of offsets that all see the edge:
+    // its middle is where the edge is.
+    const size_t first = static_cast<size_t>(std::max_element(evidence.begin(), evidence.end()) - evidence.begin());
+    const double best = evidence[first];
+    size_t last = first;
+    while (last + 1 < evidence.size() && evidence[last + 1] >= best - 0.02) ++last;
+    const double best_delta = 0.5 * (deltas[first] + deltas[last]);
+    if (best < so.min_extend_evidence) continue;
+    // The lateral sides run on along the band (the cover's edges there have contrast).
+    const cv::Vec3d nk = A[k] + u * best_delta, nk1 = A[k1] + u * best_delta;
+    const auto px = calib.distortLeft({camera::StereoCalibration::project(calib.P_L, A[k]),
+                                       camera::StereoCalibration::project(calib.P_L, nk),
+                                       camera::StereoCalibration::project(calib.P_L, A[k1]),
+                                       camera::StereoCalibration::project(calib.P_L, nk1)});
+    int lb = 0, lt = 0;
+    for (int e = 0; e < 2; ++e) {
+      int t = 0;
+      lb += backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[2 * e], px[2 * e + 1], so, &t, 5);
+      lt += t;
+    }
+    if (lt == 0 || lb < so.min_lateral_evidence * lt) continue;
+    std::array<Quad, 2> moved = q;
+    bool ok = true;
+    for (int v = 0; v < 2 && ok; ++v)
+      ok = replaceSide(q[v], k, lineThrough(camera::StereoCalibration::project(*Ps[v], nk),
+                                            camera::StereoCalibration::project(*Ps[v], nk1)),
+                       &moved[v]);
+    if (!ok) continue;
     q = moved;
     changed = true;
   }

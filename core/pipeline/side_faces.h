@@ -27,6 +27,13 @@ struct SideFaceOptions {
   // the supposed bottom edge over at most that one.
   double min_lift_evidence = 0.6;
   double max_below_evidence = 0.3;
+  // extendToSideFaces: how far a side may move out (world, in the top's plane), in steps of
+  // extend_step_m; the moved side's face bottom must be backed over min_extend_evidence, and the
+  // lateral sides' extensions over min_lateral_evidence.
+  double max_extend_m = 0.06;
+  double extend_step_m = 0.001;
+  double min_extend_evidence = 0.7;
+  double min_lateral_evidence = 0.6;
 };
 
 // Fraction of the predicted side-face bottom edges (visible sides of the box whose top is
@@ -57,5 +64,18 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& top, const Quad& ideal_le
                                        const Quad& ideal_right, const ViewResult& left,
                                        const camera::StereoCalibration& calib,
                                        const stereo::Plane& desk, const SideFaceOptions& so = {});
+
+// A cover part taken for the top: a spine band printed along the cover has the colour of the
+// spine below it, so the top's border there has no contrast and the outline stops at the band.
+// The box model still sees the book: the side face's bottom on the desk (against the desk it
+// has contrast) lies where the top's true side, dropped by the top's height, puts it. For each
+// visible side k whose own predicted face bottom is not backed (at most max_below_evidence),
+// side k is moved outwards in the top's plane to the offset whose face bottom is backed best;
+// kept when that is at least min_extend_evidence and the lateral sides' image lines are backed
+// along the extension. Returns the corrected corresponding quads (ideal pixels), or nullopt.
+std::optional<LiftedTop> extendToSideFaces(const Corners3& top, const Quad& ideal_left,
+                                           const Quad& ideal_right, const ViewResult& left,
+                                           const camera::StereoCalibration& calib,
+                                           const stereo::Plane& desk, const SideFaceOptions& so = {});
 
 }  // namespace rovis::pipeline

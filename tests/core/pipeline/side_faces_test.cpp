@@ -1,0 +1,52 @@
+// The box model's side faces (pipeline/side_faces.h) on a rendered book whose cover carries a
+// spine band of the spine's colour along its near side (scene 14, book 3: the top's border
+// there has no contrast, the band's inner edge has).
+#include <gtest/gtest.h>
+
+#include "pipeline/recognition_chain.h"
+#include "pipeline/side_faces.h"
+#include "sim/desk_scene.h"
+
+namespace rovis::pipeline {
+namespace {
+
+Quad project(const cv::Matx34d& P, const Corners3& X) {
+  Quad q;
+  for (int i = 0; i < 4; ++i) q[i] = camera::StereoCalibration::project(P, X[i]);
+  return q;
+}
+
+TEST(SideFaces, ExtendsACoverPartToTheSeenFaceBottom) {
+  const sim::RigOptions rig;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(14), rig, {}, {}, 14);
+  const sim::BookTruth& book = r.truth.books.at(3);
+  const ViewResult lv = recognizeView(r.left, std::nullopt, ChainOptions{});
+  const stereo::Plane desk{{0, 0, 1}, 0.0};  // the simulator's desk top (world Z = 0)
+  const Corners3& T = book.corners_world;
+  // Which side faces the camera: the one whose face the box model sees.
+  const Quad truth_left = project(calib.P_L, T);
+  for (int i = 0; i < 4; ++i) ASSERT_LT(cv::norm(truth_left[i] - book.corners_left[i]), 0.5);
+  // The true top: its own face bottoms are seen, nothing to extend.
+  EXPECT_FALSE(extendToSideFaces(T, truth_left, project(calib.P_R, T), lv, calib, desk).has_value());
+  EXPECT_GT(sideFaceEvidence(T, lv, calib, desk), 0.8);
+  // The cover part that stops at the band (18 mm inside the near side, corners 2 and 3): moved
+  // back out to the true near side.
+  Corners3 part = T;
+  const cv::Vec3d in = (T[1] - T[2]) / cv::norm(T[1] - T[2]);
+  part[2] += in * 0.018;
+  part[3] += in * 0.018;
+  const auto e = extendToSideFaces(part, project(calib.P_L, part), project(calib.P_R, part), lv, calib, desk);
+  ASSERT_TRUE(e.has_value());
+  const Quad truth_right = project(calib.P_R, T);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(cv::norm(e->ideal_left[i] - truth_left[i]), 2.5) << i << " " << e->ideal_left[i];
+    EXPECT_LT(cv::norm(e->ideal_right[i] - truth_right[i]), 2.5) << i << " " << e->ideal_right[i];
+  }
+  // "Top + side face" is the other reading of such an outline; with the face bottom seen below
+  // the band, the extension is the one with evidence.
+  EXPECT_LT(sideFaceEvidence(part, lv, calib, desk), 0.6);
+}
+
+}  // namespace
+}  // namespace rovis::pipeline
