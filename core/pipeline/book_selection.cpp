@@ -230,7 +230,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     // bottom), else "top + side face" (the side is lifted to the top's edge): when a side's own
     // face bottom is not seen, both hypotheses apply, and only the first has evidence of its
     // own (extendToSideFaces; scenes 1-100 248 / 52 -> 249 / 51 found / false, seeds 101-200
-    // 241 / 57 -> 242 / 56, 60 lx 65 / 38 -> 66 / 36).
+    // 241 / 57 -> 243 / 55, 60 lx 65 / 38 -> 65 / 37).
     std::optional<LiftedTop> lifted =
         extendToSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
     if (!lifted) lifted = liftSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
