@@ -57,6 +57,10 @@ MainWindow::MainWindow(RigSession* session, QWidget* parent)
   retranslate();
   updateLayers();
   restoreSettings();
+  if (session_->replaying()) {  // no simulated rig to drive
+    dock_rig_->hide();
+    reseed_->setEnabled(false);
+  }
 }
 
 MainWindow::~MainWindow() = default;
@@ -392,7 +396,7 @@ void MainWindow::retranslate() {
 void MainWindow::saveSettings() const {
   QSettings s;
   s.setValue("window/geometry", saveGeometry());
-  s.setValue("window/state", saveState());
+  if (!session_->replaying()) s.setValue("window/state", saveState());  // keeps the rig's dock
   s.setValue("thresholds/canny_high", thresholds_->cannyHigh());
   s.setValue("thresholds/hough", thresholds_->hough());
   s.setValue("thresholds/closed_loop", thresholds_->closedLoop());

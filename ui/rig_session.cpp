@@ -43,8 +43,10 @@ RigSession::RigSession(const SessionOptions& options, QObject* parent)
   auto head = std::make_shared<drivers::SimPanTilt>(o_.head, o_.head_pan_deg, o_.head_tilt_deg);
   auto box = std::make_shared<FrameMailbox>();
   live_box_ = std::make_shared<FrameMailbox>();
-  auto* camera = new CameraWorker(std::make_unique<drivers::SimStereoCamera>(o_.camera, head),
-                                  box, live_box_, o_.camera_interval_ms);
+  std::unique_ptr<drivers::StereoCamera> device;
+  if (o_.replay_dir.empty()) device = std::make_unique<drivers::SimStereoCamera>(o_.camera, head);
+  else device = std::make_unique<drivers::ReplayStereoCamera>(o_.replay_dir, o_.replay);
+  auto* camera = new CameraWorker(std::move(device), box, live_box_, o_.camera_interval_ms);
   auto* pan_tilt = new PanTiltWorker(head, o_.search);
   auto* chain = new ChainWorker(box, o_.chain);
   auto* surface = new SurfaceWorker;
@@ -93,6 +95,7 @@ RigSession::RigSession(const SessionOptions& options, QObject* parent)
   connect(this, &RigSession::toHeadAutoSearch, pan_tilt, &PanTiltWorker::setAutoSearch, q);
   connect(this, &RigSession::toSurface, surface, &SurfaceWorker::compute, q);
   emit toChainClosedLoop(closed_loop_);
+  if (replaying()) emit toHeadAutoSearch(false);  // the head does not move a recording
 }
 
 RigSession::~RigSession() { shutdown(); }

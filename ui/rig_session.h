@@ -12,6 +12,7 @@
 #include <QThread>
 
 #include "drivers/marker_search.h"
+#include "drivers/replay_stereo_camera.h"
 #include "drivers/sim_stereo_camera.h"
 #include "ui/book_tracker.h"
 #include "ui/frame_mailbox.h"
@@ -26,6 +27,10 @@ class SurfaceWorker;
 
 struct SessionOptions {
   drivers::SimCameraOptions camera;        // the simulated rig (the default device)
+  // Not empty: replay recorded pairs from this folder instead (drivers/replay_stereo_camera.h);
+  // the head then does not move the camera, and the marker search is off.
+  std::string replay_dir;
+  drivers::ReplayOptions replay;
   int camera_interval_ms = 50;             // camera frame period (20 fps)
   drivers::PanTiltLimits head;
   double head_pan_deg = 0, head_tilt_deg = -50;  // start pose
@@ -58,8 +63,10 @@ class RateMeter {
 class RigSession : public QObject {
   Q_OBJECT
  public:
+  // Throws rovis::Error when the replay folder cannot be used (see ReplayStereoCamera).
   explicit RigSession(const SessionOptions& options = defaultSessionOptions(),
                       QObject* parent = nullptr);
+  bool replaying() const { return !o_.replay_dir.empty(); }
   ~RigSession() override;
 
   void start();

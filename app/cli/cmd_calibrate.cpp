@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/image_io.h"
 #include "common/error.h"
+#include "common/image_pairs.h"
 
 namespace rovis::cli {
 
@@ -31,14 +32,6 @@ const char* kHelp =
     "                      calibration); without it the world is the left camera's frame\n"
     "An existing CALIB.yml is replaced only by a complete new one.\n";
 
-bool isImage(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  for (const char* x : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff"})
-    if (e == x) return true;
-  return false;
-}
-
 }  // namespace
 
 int runCalibrate(const std::vector<std::string>& argv) {
@@ -56,29 +49,12 @@ int runCalibrate(const std::vector<std::string>& argv) {
   o.check();
   const std::string dir = a.str("dir"), out = a.str("out");
   const std::string lp = a.str("left-prefix", "left"), rp = a.str("right-prefix", "right");
-  if (lp.empty() || rp.empty() || lp == rp)
-    throw Error(ErrorCode::kBadArgument, "--left-prefix and --right-prefix must be different and not empty");
   std::optional<cv::Matx44d> world_from_left;
   if (a.has("world-from-left")) world_from_left = camera::loadRigidTransform(a.str("world-from-left"), "world_from_left");
-  if (!fs::is_directory(dir)) throw Error(ErrorCode::kFileNotFound, "chessboard folder not found: " + dir);
-
-  // Pairs by the part of the file name after the prefix.
-  std::map<std::string, fs::path> lefts, rights;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (!e.is_regular_file() || !isImage(e.path())) continue;
-    const std::string name = e.path().filename().string();
-    if (name.rfind(lp, 0) == 0) lefts[name.substr(lp.size())] = e.path();
-    else if (name.rfind(rp, 0) == 0) rights[name.substr(rp.size())] = e.path();
-  }
+  const ImagePairListing listing = listImagePairs(dir, lp, rp);
+  for (const auto& u : listing.unmatched) std::printf("%s: no partner, not used\n", u.c_str());
   std::vector<camera::ChessboardPair> pairs;
-  for (const auto& [key, path] : lefts) {
-    auto r = rights.find(key);
-    if (r == rights.end()) {
-      std::printf("%s: no %s%s, not used\n", path.filename().c_str(), rp.c_str(), key.c_str());
-      continue;
-    }
-    pairs.push_back({key, loadImage(path.string(), "left"), loadImage(r->second.string(), "right")});
-  }
+  for (const auto& p : listing.pairs) pairs.push_back({p.name, loadImage(p.left, "left"), loadImage(p.right, "right")});
   if (pairs.empty())
     throw Error(ErrorCode::kFileNotFound, "no image pairs " + lp + "NAME / " + rp + "NAME in " + dir);
 

@@ -1,6 +1,7 @@
 // rovis: the operator application on the simulated rig. Parses options, wires the rig session
 // to the main window, runs the event loop.
 #include <cstdio>
+#include <memory>
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -9,6 +10,7 @@
 #include <QSettings>
 #include <QTimer>
 
+#include "common/error.h"
 #include "ui/book_selection.h"
 #include "ui/desk_view_3d.h"
 #include "ui/fps_probe.h"
@@ -23,7 +25,7 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName("rovis-desk");
 
   QCommandLineParser p;
-  p.setApplicationDescription("ROVIS desk operator application (simulated stereo rig)");
+  p.setApplicationDescription("ROVIS desk operator application (simulated stereo rig, or a recorded one)");
   p.addHelpOption();
   QCommandLineOption seed("seed", "scene seed (default 6: four books)", "N", "6");
   QCommandLineOption lux("lux", "illuminance of the simulated desk (default 500)", "LUX", "500");
@@ -35,7 +37,11 @@ int main(int argc, char** argv) {
   QCommandLineOption select("select", "with --screenshot: highlight the next book N times", "N", "0");
   QCommandLineOption fps("measure-fps", "measure the live view rate, open then closed loop, S seconds each; then quit", "S");
   QCommandLineOption fresh("no-settings", "ignore saved settings (layout, thresholds, language)");
-  for (const auto& o : {seed, lux, closed, contrast, lang, shot, after, select, fps, fresh}) p.addOption(o);
+  QCommandLineOption replay("replay", "replay recorded stereo pairs DIR/leftNAME, DIR/rightNAME with DIR/calib.yml instead of the simulated rig", "DIR");
+  QCommandLineOption replay_calib("replay-calib", "calibration of the replayed pairs (default DIR/calib.yml)", "FILE");
+  QCommandLineOption replay_interval("replay-interval", "time between replayed pairs (default 50)", "MS", "50");
+  for (const auto& o : {seed, lux, closed, contrast, lang, shot, after, select, fps, fresh, replay, replay_calib, replay_interval})
+    p.addOption(o);
   p.process(app);
 
   if (p.isSet(fresh)) {
@@ -46,8 +52,26 @@ int main(int argc, char** argv) {
   o.camera.scene_seed = p.value(seed).toULongLong();
   o.camera.light.lux = p.value(lux).toDouble();
   o.closed_loop = p.isSet(closed);
+  if (p.isSet(replay)) {
+    o.replay_dir = p.value(replay).toStdString();
+    o.replay.calibration = p.value(replay_calib).toStdString();
+    bool ok = false;
+    const int ms = p.value(replay_interval).toInt(&ok);
+    if (!ok || ms < 1 || ms > 60000) {
+      std::fprintf(stderr, "rovis: --replay-interval must be 1 to 60000 ms\n");
+      return 2;
+    }
+    o.camera_interval_ms = ms;
+  }
   rovis::ui::applyTheme(app, false);
-  rovis::ui::RigSession session(o);
+  std::unique_ptr<rovis::ui::RigSession> session_ptr;
+  try {
+    session_ptr = std::make_unique<rovis::ui::RigSession>(o);
+  } catch (const rovis::Error& e) {
+    std::fprintf(stderr, "rovis: %s\n", e.what());
+    return 1;
+  }
+  rovis::ui::RigSession& session = *session_ptr;
   rovis::ui::MainWindow window(&session);
   if (p.isSet(closed)) window.setClosedLoop(true);  // over the saved setting
   if (p.isSet(lang)) window.setLanguage(p.value(lang));
