@@ -58,18 +58,26 @@ std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) 
   // that, and to coarser levels for markers too large for ArUco's adaptive threshold (its
   // largest window is narrower than their black cells; seen on 2048-pixel renders): their
   // corners are refined on the full image.
+  // Levels are made when first needed: most images are done at level 1.
   std::vector<cv::Mat> pyramid{grey};
-  while (pyramid.size() < 4 && pyramid.back().cols >= 512 && pyramid.back().rows >= 384) {
-    cv::Mat next;
-    cv::pyrDown(pyramid.back(), next);
-    pyramid.push_back(next);
-  }
+  auto level = [&](size_t l) -> const cv::Mat* {
+    while (pyramid.size() <= l) {
+      const cv::Mat& last = pyramid.back();
+      if (pyramid.size() >= 4 || last.cols < 512 || last.rows < 384) return nullptr;
+      cv::Mat next;
+      cv::pyrDown(last, next);
+      pyramid.push_back(next);
+    }
+    return &pyramid[l];
+  };
   std::vector<size_t> order;
-  if (grey.cols >= 800 && pyramid.size() > 1) order.push_back(1);
+  if (grey.cols >= 800) order.push_back(1);
   order.push_back(0);
-  for (size_t l = 2; l < pyramid.size(); ++l) order.push_back(l);
+  for (size_t l = 2; l < 4; ++l) order.push_back(l);
   for (size_t l : order) {
-    std::optional<MarkerDetection> m = detectAt(pyramid[l], marker_id);
+    const cv::Mat* img = level(l);
+    if (!img) continue;
+    std::optional<MarkerDetection> m = detectAt(*img, marker_id);
     if (!m || l == 0) {
       if (m) return m;
       continue;
