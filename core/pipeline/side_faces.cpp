@@ -13,7 +13,7 @@ namespace {
 // Samples along a-b (inner 80 %, 1 px apart) with a gradient across the segment of at least
 // min_gradient within +-search px of it; `total` receives the number of samples.
 int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::Point2d b,
-                  const SideFaceOptions& so, int* total, double min_len = 10) {
+                  const SideFaceOptions& so, int* total, double min_len = 10, double stride = 1.0) {
   a -= cv::Point2d(off);
   b -= cv::Point2d(off);
   *total = 0;
@@ -21,7 +21,7 @@ int backedSamples(const cv::Mat& img, const cv::Point& off, cv::Point2d a, cv::P
   if (len < min_len) return 0;
   const cv::Point2d d = (b - a) / len, n(-d.y, d.x);
   int backed = 0;
-  for (double t = 0.1 * len; t <= 0.9 * len; t += 1.0) {
+  for (double t = 0.1 * len; t <= 0.9 * len; t += stride) {
     const cv::Point2d p = a + d * t;
     ++*total;
     // Backed when the central difference over 2 px reaches 2 min_gradient at any offset within
@@ -61,7 +61,7 @@ bool sideVisible(const Corners3& P, int k, const cv::Vec3d& camera, const stereo
 // total = 0 when the face looks away or is too thin in the image to judge.
 std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
                                const camera::StereoCalibration& calib, const stereo::Plane& desk,
-                               const SideFaceOptions& so) {
+                               const SideFaceOptions& so, double stride = 1.0) {
   if (!sideVisible(P, k, camera::StereoCalibration::cameraCentre(calib.P_L), desk)) return {0, 0};
   // A corner's height is the weak part of its triangulation (it slides along the left ray); the
   // top is flat, so each corner is put on the top's mean plane along its left ray.
@@ -81,7 +81,7 @@ std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
   SideFaceOptions wide = so;
   wide.search_px = std::max(so.search_px, so.search_fraction * band);
   int t = 0;
-  const int backed = backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[2], px[3], wide, &t);
+  const int backed = backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[2], px[3], wide, &t, 10, stride);
   return {backed, t};
 }
 
@@ -235,7 +235,7 @@ std::optional<LiftedTop> extendToSideFaces(const Corners3& P, const Quad& ideal_
       Corners3 B = A;
       B[k] += u * delta;
       B[k1] += u * delta;
-      const auto [b, t] = sideBottom(B, k, lv, calib, desk, so);
+      const auto [b, t] = sideBottom(B, k, lv, calib, desk, so, 3.0);  // every third sample
       deltas.push_back(delta);
       evidence.push_back(t > 0 ? static_cast<double>(b) / t : 0.0);
     }
@@ -248,6 +248,13 @@ std::optional<LiftedTop> extendToSideFaces(const Corners3& P, const Quad& ideal_
     while (last + 1 < evidence.size() && evidence[last + 1] >= best - 0.02) ++last;
     const double best_delta = 0.5 * (deltas[first] + deltas[last]);
     if (best < so.min_extend_evidence) continue;
+    {  // the chosen offset with every sample
+      Corners3 B = A;
+      B[k] += u * best_delta;
+      B[k1] += u * best_delta;
+      const auto [b, t] = sideBottom(B, k, lv, calib, desk, so);
+      if (t == 0 || b < so.min_extend_evidence * t) continue;
+    }
     // The lateral sides run on along the band (the cover's edges there have contrast).
     const cv::Vec3d nk = A[k] + u * best_delta, nk1 = A[k1] + u * best_delta;
     const auto px = calib.distortLeft({camera::StereoCalibration::project(calib.P_L, A[k]),

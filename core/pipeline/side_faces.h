@@ -31,7 +31,7 @@ struct SideFaceOptions {
   // extend_step_m; the moved side's face bottom must be backed over min_extend_evidence, and the
   // lateral sides' extensions over min_lateral_evidence.
   double max_extend_m = 0.06;
-  double extend_step_m = 0.001;
+  double extend_step_m = 0.002;
   double min_extend_evidence = 0.7;
   double min_lateral_evidence = 0.6;
 };
