@@ -1,8 +1,6 @@
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <map>
 
 #include <unistd.h>
 
