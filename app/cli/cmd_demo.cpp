@@ -6,6 +6,7 @@
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cli/chain_args.h"
 #include "cli/commands.h"
@@ -24,6 +25,8 @@ std::string helpText() {
          "  --scenes K     number of scenes, [1, 10000] (default 3)\n"
          "  --lux L        illuminance (default 500)\n"
          "  --daylight F   share of daylight, [0, 1] (default 0)\n"
+         "  --jpeg-quality Q  pass both images through JPEG at quality Q, [1, 100] (default: no)\n"
+         "  --extra-blur S    blur both images with a Gaussian of S px before, [0, 10] (default 0)\n"
          "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
          "                 a book counts as found within 8 px per 1024 px of width)\n"
          "  --diagnose     say for every book that was not found at which stage it was lost,\n"
@@ -38,7 +41,7 @@ int runDemo(const std::vector<std::string>& argv) {
     return 0;
   }
   std::set<std::string> keys = chainKeys();
-  keys.insert({"seed", "scenes", "lux", "daylight", "image-size"});
+  keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "jpeg-quality", "extra-blur"});
   const Args a(argv, keys, {"diagnose"});
   std::map<std::string, int> losses, false_kinds;
   const pipeline::ChainOptions o = chainOptions(a);
@@ -50,6 +53,18 @@ int runDemo(const std::vector<std::string>& argv) {
   const sim::RigOptions rig = sim::RigOptions().withImageSize(
       a.size("image-size", sim::RigOptions().image_size, 16, 8192));
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  const int jpeg = a.integer("jpeg-quality", 0, 1, 100);
+  const double blur = a.number("extra-blur", 0, 0, 10);
+  // What a real camera's pipeline adds to the simulator's images: more blur, JPEG coding
+  // (block artefacts, chroma at half resolution).
+  auto degrade = [&](cv::Mat* img) {
+    if (blur > 0) cv::GaussianBlur(*img, *img, {0, 0}, blur);
+    if (a.has("jpeg-quality")) {
+      std::vector<uchar> buf;
+      cv::imencode(".jpg", *img, buf, {cv::IMWRITE_JPEG_QUALITY, jpeg});
+      *img = cv::imdecode(buf, cv::IMREAD_COLOR);
+    }
+  };
   eval::MatchOptions match;
   match.max_corner_px *= rig.image_size.width / 1024.0;
 
@@ -57,7 +72,9 @@ int runDemo(const std::vector<std::string>& argv) {
   double sum_pos = 0, sum_psi = 0, sum_ms = 0;
   for (int s = first; s < first + n; ++s) {
     const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
-    const sim::StereoRender r = sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(s));
+    sim::StereoRender r = sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(s));
+    degrade(&r.left);
+    degrade(&r.right);
     const auto t0 = std::chrono::steady_clock::now();
     pipeline::StereoResult res;
     try {

@@ -176,6 +176,12 @@ TEST_F(Cli, OtherImageSizeIsReportedInItsOwnPixels) {
   expectCleanFailure("simulate --seed 1 --image-size 8x8 --out " + tmp("x"), "image-size");
   expectCleanFailure("simulate --seed 1 --image-size 640 --out " + tmp("x"), "WxH");
   expectCleanFailure("demo --scenes 1 --image-size 640x-480", "WxH");
+  expectCleanFailure("demo --scenes 1 --jpeg-quality 0", "jpeg-quality");
+  expectCleanFailure("demo --scenes 1 --extra-blur -1", "extra-blur");
+  // A real camera's artefacts on the simulator's images: the demo runs through them.
+  const CliRun degraded = run("demo --scenes 1 --jpeg-quality 80 --extra-blur 0.5");
+  ASSERT_EQ(degraded.code, 0) << degraded.err;
+  EXPECT_NE(degraded.out.find("summary over 1 scene"), std::string::npos) << degraded.out;
   expectCleanFailure("detect " + stereoArgs() + " --working-width 5", "working width");
 }
 
