@@ -8,6 +8,17 @@
 namespace rovis::cli {
 namespace {
 [[noreturn]] void bad(const std::string& m) { throw Error(ErrorCode::kBadArgument, m); }
+
+// The whole string as an int (an optional sign, then digits only); false otherwise.
+bool wholeNumber(const std::string& s, int* n) {
+  size_t pos = 0;
+  try {
+    *n = std::stoi(s, &pos);
+  } catch (...) {
+    return false;
+  }
+  return pos > 0 && pos == s.size();
+}
 }  // namespace
 
 Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& keys,
@@ -81,14 +92,8 @@ std::optional<cv::Rect> Args::rect(const std::string& key) const {
   std::string part;
   std::vector<int> v;
   while (std::getline(ss, part, ',')) {
-    size_t pos = 0;
     int x = 0;
-    try {
-      x = std::stoi(part, &pos);
-    } catch (...) {
-      pos = 0;
-    }
-    if (pos == 0 || pos != part.size()) bad("--" + key + " must be X,Y,W,H in pixels, got '" + it->second + "'");
+    if (!wholeNumber(part, &x)) bad("--" + key + " must be X,Y,W,H in pixels, got '" + it->second + "'");
     v.push_back(x);
   }
   if (v.size() != 4) bad("--" + key + " must be X,Y,W,H in pixels, got '" + it->second + "'");
@@ -102,14 +107,8 @@ cv::Size Args::size(const std::string& key, cv::Size fallback, int lo, int hi) c
   const std::string& v = it->second;
   const size_t x = v.find('x');
   auto side = [&](const std::string& part) {
-    size_t pos = 0;
     int n = 0;
-    try {
-      n = std::stoi(part, &pos);
-    } catch (...) {
-      pos = 0;
-    }
-    if (pos == 0 || pos != part.size() || part[0] == '-' || part[0] == '+')
+    if (part.empty() || part[0] == '-' || part[0] == '+' || !wholeNumber(part, &n))
       bad("--" + key + " must be WxH in pixels, got '" + v + "'");
     if (n < lo || n > hi)
       bad("--" + key + ": each side must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +

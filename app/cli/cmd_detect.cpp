@@ -7,8 +7,6 @@
 #include "cli/image_io.h"
 #include "pipeline/overlay.h"
 #include "pipeline/result_json.h"
-#include "roi/marker_roi.h"
-#include "segmentation/boundary_segmentation.h"
 #include "control/extremum_seeking.h"
 
 namespace rovis::cli {
@@ -78,17 +76,14 @@ int runDetect(const std::vector<std::string>& argv) {
   keys.insert({"calib", "left", "right", "roi", "json", "overlay", "n-max"});
   const Args a(argv, keys, {"overlay-candidates", "closed-loop"});
   pipeline::ChainOptions o = chainOptions(a);
-  std::optional<cv::Rect> roi = a.rect("roi");
+  const std::optional<cv::Rect> roi = a.rect("roi");
   const cv::Mat left = loadImage(a.str("left"), "left");
   if (a.has("right") != a.has("calib"))
     throw Error(ErrorCode::kBadArgument,
                 "--right and --calib go together (stereo), or give --left alone (2D only)");
   // One photograph to examine (2D only) seldom shows the desk marker: then the whole image is
   // the ROI. A stereo pair needs the marker (the desk plane) or an explicit ROI.
-  if (!a.has("right") && !roi && !roi::detectMarker(segmentation::toGrey(left), o.desk.marker_id)) {
-    roi = cv::Rect(0, 0, left.cols, left.rows);
-    std::printf("desk marker not in view: the whole image is the region of interest\n");
-  }
+  o.whole_image_without_marker = !a.has("right");
   if (a.has("n-max") && !a.has("closed-loop")) throw Error(ErrorCode::kBadArgument, "--n-max needs --closed-loop");
   if (a.has("closed-loop")) {
     control::QualityOptions qo;
@@ -105,6 +100,7 @@ int runDetect(const std::vector<std::string>& argv) {
   }
   if (!a.has("right")) {
     const pipeline::ViewResult v = pipeline::recognizeView(left, roi, o);
+    if (!roi && !v.marker) std::printf("desk marker not in view: the whole image is the region of interest\n");
     printView(v);
     if (a.has("json")) pipeline::writeJsonFile(pipeline::toJson(v, left.size(), o), a.str("json"));
     std::vector<Quad> quads;

@@ -33,6 +33,7 @@ ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_ro
                  const ChainOptions& o, std::optional<roi::MarkerDetection>* marker) {
   *marker = roi::detectMarker(grey, o.desk.marker_id);
   if (explicit_roi) return roi::explicitRoi(*explicit_roi, grey.size());
+  if (!*marker && o.whole_image_without_marker) return roi::explicitRoi({0, 0, grey.cols, grey.rows}, grey.size());
   if (!*marker)
     throw Error(ErrorCode::kNotFound,
                 "desk marker (ArUco 4x4 id " + std::to_string(o.desk.marker_id) +
@@ -52,11 +53,12 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o);
 
-// recognizeView for an image whose grey version the caller already has (options checked).
-ViewResult recognizeView(const cv::Mat& image, const cv::Mat& grey,
-                         const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
+// The 2D recognition in an ROI already found (options checked).
+ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::MarkerDetection> marker,
+                       const ChainOptions& o) {
   ViewResult v;
-  v.roi = findRoi(grey, explicit_roi, o, &v.marker);
+  v.roi = std::move(roi);
+  v.marker = std::move(marker);
   v.segmentation = segmentation::segment(image, v.roi, o.boundary);
   v.candidates = features::findCandidates(v.segmentation, o.features, &v.candidates_truncated);
   const double roi_area = v.roi.area();
@@ -109,14 +111,9 @@ WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& exp
 
 ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
                          const ChainOptions& o) {
-  o.check();
-  if (image.empty()) throw Error(ErrorCode::kBadImage, "empty image");
-  const WorkingScale ws(image.size(), o.working_width_px);
-  const cv::Mat work = ws.image(image);
-  std::optional<cv::Rect> roi = explicit_roi;
-  if (roi) roi = workingRoi(ws, *roi);
-  ViewResult v = recognizeView(work, segmentation::toGrey(work), roi, o);
-  ws.toDelivered(&v);
+  const WorkingView w = workingView(image, explicit_roi, o);
+  ViewResult v = recognizeIn(w.image, w.roi, w.marker, o);
+  w.scale.toDelivered(&v);
   return v;
 }
 
@@ -170,8 +167,11 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
   StereoResult res;
   const cv::Mat grey_L = segmentation::toGrey(left), grey_R = segmentation::toGrey(right);
-  res.left = recognizeView(left, grey_L, explicit_roi, o);
-  res.right = recognizeView(right, grey_R, explicit_roi, o);
+  std::optional<roi::MarkerDetection> marker_L, marker_R;
+  ImageRoi roi_L = findRoi(grey_L, explicit_roi, o, &marker_L);
+  ImageRoi roi_R = findRoi(grey_R, explicit_roi, o, &marker_R);
+  res.left = recognizeIn(left, std::move(roi_L), std::move(marker_L), o);
+  res.right = recognizeIn(right, std::move(roi_R), std::move(marker_R), o);
   res.desk_plane = deskPlane(res.left, res.right, calib);
 
   const std::vector<StereoMatch> matches =

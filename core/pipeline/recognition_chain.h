@@ -28,6 +28,9 @@ struct ChainOptions {
   // mapped back (pipeline/working_scale.h): the pixel parameters here were chosen for it.
   // 0 = work at the delivered resolution.
   int working_width_px = 1024;
+  // Without an explicit ROI and with the desk marker out of view: the whole image is the ROI
+  // (one photograph to examine) instead of an error (a stereo pair needs the desk plane).
+  bool whole_image_without_marker = false;
   double roi_margin_px = 12.0;     // the desk polygon from the marker is grown by this
   // Two outlines overlapping by more than this fraction of the smaller one describe one object
   // (inner cover frames, duplicates) unless stereo puts them on different planes.
@@ -96,7 +99,7 @@ struct StereoResult {
 };
 
 // ROI from an explicit rectangle or, without one, from the desk marker (throws
-// rovis::Error(kNotFound) when the marker is not in view).
+// rovis::Error(kNotFound) when the marker is not in view, unless whole_image_without_marker).
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
                  const ChainOptions& options, std::optional<roi::MarkerDetection>* marker);
 

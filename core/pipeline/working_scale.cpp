@@ -57,22 +57,27 @@ Quad WorkingScale::toDelivered(const Quad& q) const {
   return out;
 }
 
-// Rectangles as pixel areas: a pixel's edges lie at integers, and resampling scales them.
-cv::Rect WorkingScale::toWorking(const cv::Rect& r) const {
-  if (identity_) return r;
-  const int x0 = static_cast<int>(std::floor(r.x * sx_)), y0 = static_cast<int>(std::floor(r.y * sy_));
-  const int x1 = static_cast<int>(std::ceil((r.x + r.width) * sx_));
-  const int y1 = static_cast<int>(std::ceil((r.y + r.height) * sy_));
+namespace {
+
+// Rectangles as pixel areas: a pixel's edges lie at integers, and resampling scales them (by
+// sx, sy, or by their inverses when `back`); the result covers every pixel the rectangle touches.
+cv::Rect scaleRect(const cv::Rect& r, double sx, double sy, bool back) {
+  auto x = [&](double v) { return back ? v / sx : v * sx; };
+  auto y = [&](double v) { return back ? v / sy : v * sy; };
+  const int x0 = static_cast<int>(std::floor(x(r.x))), y0 = static_cast<int>(std::floor(y(r.y)));
+  const int x1 = static_cast<int>(std::ceil(x(r.x + r.width)));
+  const int y1 = static_cast<int>(std::ceil(y(r.y + r.height)));
   return cv::Rect(x0, y0, std::max(1, x1 - x0), std::max(1, y1 - y0));
 }
 
+}  // namespace
+
+cv::Rect WorkingScale::toWorking(const cv::Rect& r) const {
+  return identity_ ? r : scaleRect(r, sx_, sy_, false);
+}
+
 cv::Rect WorkingScale::toDelivered(const cv::Rect& r) const {
-  if (identity_) return r;
-  const int x0 = static_cast<int>(std::floor(r.x / sx_)), y0 = static_cast<int>(std::floor(r.y / sy_));
-  const int x1 = static_cast<int>(std::ceil((r.x + r.width) / sx_));
-  const int y1 = static_cast<int>(std::ceil((r.y + r.height) / sy_));
-  return cv::Rect(x0, y0, std::max(1, x1 - x0), std::max(1, y1 - y0)) &
-         cv::Rect(0, 0, delivered_.width, delivered_.height);
+  return identity_ ? r : scaleRect(r, sx_, sy_, true) & cv::Rect(0, 0, delivered_.width, delivered_.height);
 }
 
 namespace {

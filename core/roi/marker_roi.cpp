@@ -78,10 +78,8 @@ std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) 
     const cv::Mat* img = level(l);
     if (!img) continue;
     std::optional<MarkerDetection> m = detectAt(*img, marker_id);
-    if (!m || l == 0) {
-      if (m) return m;
-      continue;
-    }
+    if (!m) continue;
+    if (l == 0) return m;
     const double f = static_cast<double>(1 << l);  // pyrDown: level pixel i sits at 2^l i
     std::vector<cv::Point> pts;
     for (auto& c : m->corners) pts.emplace_back(static_cast<int>(f * c.x), static_cast<int>(f * c.y));

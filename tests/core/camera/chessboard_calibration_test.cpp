@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../../support/chessboard.h"
+#include "../../support/opencv_sample.h"
 #include "camera/chessboard_calibration.h"
 #include "camera/triangulation.h"
 #include "common/error.h"
@@ -133,16 +134,8 @@ TEST(ChessboardCalibration, RigidTransformFile) {
 // used, the published intrinsics (left_intrinsics.yml: fx = fy = 535.92, cx 342.28, cy 235.57)
 // and baseline (about 3.34 squares).
 TEST(ChessboardCalibration, OpenCvStereoSample) {
-  const fs::path dir = fs::path(ROVIS_TEST_DATA_DIR) / "opencv-stereo-chessboard";
-  if (!fs::exists(dir / "left01.jpg")) GTEST_SKIP() << "shared test data not found at " << dir;
-  std::vector<ChessboardPair> pairs;
-  for (int i = 1; i <= 14; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%02d.jpg", i);
-    const cv::Mat l = cv::imread((dir / ("left" + std::string(name))).string(), cv::IMREAD_GRAYSCALE);
-    const cv::Mat r = cv::imread((dir / ("right" + std::string(name))).string(), cv::IMREAD_GRAYSCALE);
-    if (!l.empty() && !r.empty()) pairs.push_back({name, l, r});
-  }
+  const std::vector<ChessboardPair> pairs = test::openCvStereoSample();
+  if (pairs.empty()) GTEST_SKIP() << "shared test data not found at " << test::openCvStereoSampleDir();
   ChessboardOptions o;  // 9x6, 25 mm
   o.fix_aspect_ratio = true;
   const ChessboardCalibration c = calibrateChessboard(pairs, o);

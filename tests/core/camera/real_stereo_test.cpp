@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../../support/opencv_sample.h"
 #include "camera/chessboard_calibration.h"
 #include "camera/stereo_calibration.h"
 #include "camera/triangulation.h"
@@ -22,18 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(RealStereo, ChessboardReconstructionFromOpenCvSample) {
-  const fs::path dir = fs::path(ROVIS_TEST_DATA_DIR) / "opencv-stereo-chessboard";
-  if (!fs::exists(dir / "left01.jpg")) GTEST_SKIP() << "shared test data not found at " << dir;
+  const std::vector<ChessboardPair> pairs = test::openCvStereoSample();
+  if (pairs.empty()) GTEST_SKIP() << "shared test data not found at " << test::openCvStereoSampleDir();
   const cv::Size board(9, 6);
   const double square = 0.025;  // metres, as in OpenCV's own sample run
-  std::vector<ChessboardPair> pairs;
-  for (int i = 1; i <= 14; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%02d.jpg", i);
-    const cv::Mat l = cv::imread((dir / ("left" + std::string(name))).string(), cv::IMREAD_GRAYSCALE);
-    const cv::Mat r = cv::imread((dir / ("right" + std::string(name))).string(), cv::IMREAD_GRAYSCALE);
-    if (!l.empty() && !r.empty()) pairs.push_back({name, l, r});  // there is no pair 10
-  }
   ChessboardOptions o;
   o.inner_corners = board;
   o.square_m = square;
