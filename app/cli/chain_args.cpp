@@ -9,6 +9,11 @@ const std::set<std::string>& chainKeys() {
   return k;
 }
 
+std::set<std::string> chainFlags(std::set<std::string> own) {
+  own.insert("no-occlusion-search");
+  return own;
+}
+
 std::string chainUsage() {
   return "  --canny-high T_H       Canny high threshold, [0, 255] (T_L = 0.4 T_H)\n"
          "  --hough-threshold T_HG Hough accumulator threshold, [0, 100]\n"
@@ -16,7 +21,9 @@ std::string chainUsage() {
          "  --classifier FILE      class means (YAML/XML), or 'paper' for the paper's Eq. 6;\n"
          "                         default: resources/book_classifier.yml\n"
          "  --working-width W      images of another width are resampled to W pixels for the\n"
-         "                         chain, results mapped back (default 1024; 0 = never)\n";
+         "                         chain, results mapped back (default 1024; 0 = never)\n"
+         "  --no-occlusion-search  do not look again for books partly hidden under the books\n"
+         "                         found (ChainOptions::find_occluded)\n";
 }
 
 std::string defaultClassifierPath() {
@@ -28,6 +35,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.boundary.canny_high = a.number("canny-high", o.boundary.canny_high, 0, 255);
   o.boundary.hough_threshold = a.integer("hough-threshold", o.boundary.hough_threshold, 0, 100);
   o.working_width_px = a.integer("working-width", o.working_width_px, 0, 8192);
+  o.find_occluded = !a.has("no-occlusion-search");
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");
   if (cls == "paper") {

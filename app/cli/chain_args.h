@@ -10,6 +10,8 @@ namespace rovis::cli {
 
 // --canny-high T_H, --hough-threshold T_HG, --desk FILE, --classifier FILE|paper
 const std::set<std::string>& chainKeys();
+// The command's own flags and the chain's (--no-occlusion-search).
+std::set<std::string> chainFlags(std::set<std::string> own = {});
 std::string chainUsage();
 pipeline::ChainOptions chainOptions(const Args& args);
 

@@ -25,6 +25,8 @@ std::string helpText() {
          "  --scenes K     number of scenes, [1, 10000] (default 3)\n"
          "  --lux L        illuminance (default 500)\n"
          "  --daylight F   share of daylight, [0, 1] (default 0)\n"
+         "  --noise-seed N    the sensor noise of scene S drawn with seed N + S (default: S):\n"
+         "                 the same scenes with other noise, for the spread of the figures\n"
          "  --jpeg-quality Q  pass both images through JPEG at quality Q, [1, 100] (default: no)\n"
          "  --extra-blur S    blur both images with a Gaussian of S px before, [0, 10] (default 0)\n"
          "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
@@ -41,12 +43,13 @@ int runDemo(const std::vector<std::string>& argv) {
     return 0;
   }
   std::set<std::string> keys = chainKeys();
-  keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "jpeg-quality", "extra-blur"});
-  const Args a(argv, keys, {"diagnose"});
+  keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "jpeg-quality", "extra-blur", "noise-seed"});
+  const Args a(argv, keys, chainFlags({"diagnose"}));
   std::map<std::string, int> losses, false_kinds;
   const pipeline::ChainOptions o = chainOptions(a);
   const int first = a.integer("seed", 1, 0, 2000000000);
   const int n = a.integer("scenes", 3, 1, 10000);
+  const int noise_offset = a.integer("noise-seed", 0, 0, 1000000000);
   sim::Illumination light;
   light.lux = a.number("lux", 500, 1, 100000);
   light.daylight_fraction = a.number("daylight", 0, 0, 1);
@@ -72,7 +75,8 @@ int runDemo(const std::vector<std::string>& argv) {
   double sum_pos = 0, sum_psi = 0, sum_ms = 0;
   for (int s = first; s < first + n; ++s) {
     const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
-    sim::StereoRender r = sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(s));
+    sim::StereoRender r =
+        sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(s) + static_cast<uint64_t>(noise_offset));
     degrade(&r.left);
     degrade(&r.right);
     const auto t0 = std::chrono::steady_clock::now();

@@ -74,7 +74,7 @@ int runDetect(const std::vector<std::string>& argv) {
   }
   std::set<std::string> keys = chainKeys();
   keys.insert({"calib", "left", "right", "roi", "json", "overlay", "n-max"});
-  const Args a(argv, keys, {"overlay-candidates", "closed-loop"});
+  const Args a(argv, keys, chainFlags({"overlay-candidates", "closed-loop"}));
   pipeline::ChainOptions o = chainOptions(a);
   const std::optional<cv::Rect> roi = a.rect("roi");
   const cv::Mat left = loadImage(a.str("left"), "left");

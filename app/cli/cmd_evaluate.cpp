@@ -99,7 +99,7 @@ int runEvaluate(const std::vector<std::string>& argv) {
   }
   std::set<std::string> keys = chainKeys();
   keys.insert({"pairs", "seed", "out", "methods", "min-lux", "max-lux", "n-max"});
-  const Args a(argv, keys);
+  const Args a(argv, keys, chainFlags());
   eval::SweepOptions sweep;
   sweep.pairs = a.integer("pairs", sweep.pairs, 1, 100000);
   sweep.seed = static_cast<uint64_t>(a.integer("seed", 1, 0, 2000000000));

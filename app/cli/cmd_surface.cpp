@@ -36,7 +36,7 @@ int runSurface(const std::vector<std::string>& argv) {
   }
   std::set<std::string> keys = chainKeys();
   keys.insert({"calib", "left", "roi", "csv", "png", "step", "n-max"});
-  const Args a(argv, keys, {"naive"});
+  const Args a(argv, keys, chainFlags({"naive"}));
   if (!a.has("csv") && !a.has("png"))
     throw Error(ErrorCode::kBadArgument, "give --csv OUT.csv and/or --png OUT.png");
   const pipeline::ChainOptions o = chainOptions(a);

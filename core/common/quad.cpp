@@ -18,6 +18,22 @@ double signedArea(const Quad& q) {
   return 0.5 * s;  // with y down, clockwise on screen gives a positive value
 }
 
+bool insideQuad(const Quad& q, const cv::Point2d& p, double margin) {
+  const double sgn = signedArea(q) >= 0 ? 1.0 : -1.0;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d e = q[(k + 1) % 4] - q[k], r = p - q[k];
+    const double len = cv::norm(e);
+    if (len <= 0 || sgn * (e.x * r.y - e.y * r.x) / len < -margin) return false;
+  }
+  return true;
+}
+
+bool quadInside(const Quad& inner, const Quad& outer, double margin) {
+  for (const auto& p : inner)
+    if (!insideQuad(outer, p, margin)) return false;
+  return true;
+}
+
 bool isConvex(const Quad& q) {
   int sign = 0;
   for (int i = 0; i < 4; ++i) {

@@ -24,6 +24,12 @@ inline double area(const Quad& q) { return std::abs(signedArea(q)); }
 
 bool isConvex(const Quad& q);
 
+// Whether p lies inside the convex quad q (either orientation) or within `margin` of it.
+bool insideQuad(const Quad& q, const cv::Point2d& p, double margin = 0.0);
+
+// Whether every corner of `inner` does (insideQuad).
+bool quadInside(const Quad& inner, const Quad& outer, double margin = 0.0);
+
 // Intersection of the diagonals P1P3 and P2P4 (the paper's object origin, in 2D).
 cv::Point2d diagonalIntersection(const Quad& q);
 

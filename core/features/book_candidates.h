@@ -3,6 +3,7 @@
 // a pair of parallel lines perpendicular to another pair of parallel lines; corners are the four
 // intersections, first the top-left one, then clockwise.
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "common/quad.h"
@@ -29,6 +30,21 @@ struct FeatureOptions {
   double corner_reach_px = 20.0;
   int min_backed_corners = 3;
   int max_candidates = 20000;           // safety cap on the combinatorial expansion
+  // Outlines of books partly hidden by objects in front (findCandidates with a `hidden` mask):
+  // every side must still be seen over at least min_visible_side of its length, at least
+  // min_hidden_perimeter of the outline and min_hidden_area of its area must lie under the
+  // occluders (less hidden, a book keeps most of every side and the plain search has judged it
+  // already), and at most max_hidden_area of its area may be covered.
+  double min_visible_side = 0.05;
+  double min_hidden_perimeter = 0.05;
+  double min_hidden_area = 0.04;
+  double max_hidden_area = 0.35;
+  int hidden_side_run_px = 20;     // a lateral border stopping in the open, seen over this
+  // The hidden side's seen stretch is examined from that corner over hidden_side_seen_px, or up
+  // to the first hidden pixel, and must be at least hidden_side_min_seen_px long.
+  int hidden_side_seen_px = 12;
+  int hidden_side_min_seen_px = 4;
+  double hidden_side_reach_px = 400;
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };
@@ -44,6 +60,10 @@ struct Candidate {
   int foreground_px = 0;
   int background_px = 0;
   double area_px = 0;
+  // With a `hidden` mask: the fraction of the perimeter under it (its samples count neither as
+  // backed nor as unbacked: side_support is over the seen part), and of the area.
+  double hidden_perimeter = 0;
+  double hidden_area = 0;
 
   double minSupport() const;
   double meanSupport() const;
@@ -64,20 +84,78 @@ struct SideCount {
 class LineSupport {
  public:
   LineSupport(const segmentation::Segmentation& s, double tolerance_px, double alignment_tol_deg);
+  // The same for other lines than the segmentation's (full-image coordinates).
+  LineSupport(const segmentation::Segmentation& s, const std::vector<segmentation::Line>& lines,
+              double tolerance_px, double alignment_tol_deg);
+  // Profiles for more lines (indices continue), of the same segmentation.
+  void add(const segmentation::Segmentation& s, const std::vector<segmentation::Line>& more);
   SideCount count(int line, const cv::Point2d& from, const cv::Point2d& to) const;
+  // Ends of the runs of backed samples along the line of at least min_run samples (gaps up to
+  // max_gap), full-image pixels, except ends next to hidden samples (hide()): where a border
+  // stops in the open, at a corner.
+  std::vector<cv::Point2d> freeRunEnds(int line, int min_run, int max_gap) const;
+  // Marks what is hidden: `labels` (CV_8U, the ROI's size), a bit per occluder.
+  void hide(const cv::Mat& labels);
+  // The bits of the labels the line passes over inside the ROI (0 before hide()).
+  uint8_t crosses(int line) const { return crosses_.empty() ? 0 : crosses_[line]; }
+  // The bits of the occluders where an edge run along the line stops or starts (0 before hide()):
+  // what a border passing under an occluder shows.
+  uint8_t touches(int line) const { return touches_.empty() ? 0 : touches_[line]; }
+  // count() over the samples of the side where the labels have none of `bits` set;
+  // *hidden_samples receives the others.
+  SideCount countSeen(int line, const cv::Point2d& from, const cv::Point2d& to, uint8_t bits,
+                      int* hidden_samples) const;
 
  private:
   struct Profile {
     bool steep = false;   // walks rows (else columns)
+    double c = 1, s = 0;  // cos and sin of the line's theta
     int first = 0;        // first row or column
     std::vector<int> backed, fg, bg;  // prefix sums
+    std::vector<int> hid, hid_backed, hid_fg, hid_bg;  // the same over hidden samples (hide())
   };
+  // Sample index range [ka, kb) of the side and its number of samples.
+  void range(int line, const cv::Point2d& from, const cv::Point2d& to, int* ka, int* kb,
+             int* samples) const;
+  // Where line i is at major coordinate `major` (a row of a steep line, else a column), in ROI
+  // pixels; false outside the ROI.
+  bool at(int i, int major, cv::Point* roi_px) const;
+
   std::vector<Profile> profiles_;
   std::vector<segmentation::Line> lines_;
+  cv::Rect rect_;
+  double tolerance_px_ = 0, alignment_tol_deg_ = 0;
+  cv::Mat labels_;
+  std::vector<uint8_t> crosses_, touches_;
+};
+
+// The hidden side of a book that an occluder lies across: its Hough line is missing when only a
+// short stretch of it is seen, by the corner where a lateral border of the book stops in the
+// open. At every such end of a line's edge run (LineSupport::freeRunEnds), the line through it
+// perpendicular to that border on the desk (in the image without the desk homography), moved
+// along the border onto the edge pixels of the seen stretch, is a hidden side when they back 70 %
+// of that stretch and it runs on into an occluder within hidden_side_reach_px. Lines of `existing` (within 2 degrees and 2 px at the
+// end) are not repeated.
+std::vector<segmentation::Line> hiddenSideLines(const segmentation::Segmentation& s,
+                                                const LineSupport& support, const cv::Mat& labels,
+                                                const std::vector<segmentation::Line>& existing,
+                                                const FeatureOptions& options);
+
+// Objects in front of the books, as seen in one view.
+struct Occluders {
+  cv::Mat labels;              // CV_8U of the ROI's size: bit j set where occluder j hides
+  std::vector<Quad> outlines;  // occluder j's outline, full-image pixels (at most 8)
 };
 
 // Candidates strongest-evidence first (mean support, then area). Duplicates are not removed here.
+// With `occluders`: only outlines that run partly under one (their sides on the segmentation's
+// lines and on hiddenSideLines), their support measured over what is
+// seen (the paper counts books occluded by less than 30 %; an occluder's border crosses their
+// sides, and the Hough line of a side stands on its seen stretches). A hidden corner counts as
+// backed. An occluder whose outline lies inside the outline (within 4 px) hides nothing of it: it
+// is a part of that cover, not in front of it.
 std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
-                                      const FeatureOptions& options, bool* truncated = nullptr);
+                                      const FeatureOptions& options, bool* truncated = nullptr,
+                                      const Occluders* occluders = nullptr);
 
 }  // namespace rovis::features

@@ -7,6 +7,7 @@
 #include "camera/triangulation.h"
 #include "common/error.h"
 #include "pipeline/book_selection.h"
+#include "pipeline/occluded_books.h"
 #include "pipeline/working_scale.h"
 
 namespace rovis::pipeline {
@@ -61,25 +62,7 @@ ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::Ma
   v.marker = std::move(marker);
   v.segmentation = segmentation::segment(image, v.roi, o.boundary);
   v.candidates = features::findCandidates(v.segmentation, o.features, &v.candidates_truncated);
-  const double roi_area = v.roi.area();
-  std::vector<cv::Point2d> centroids;  // cornerMean of each positive, a prefilter (quad.h)
-  for (const auto& c : v.candidates) {
-    Book2D b;
-    b.candidate = c;
-    b.features = classify::computeFeatures(c, roi_area);
-    b.decision = classify::classify(b.features, o.classifier);
-    if (!b.decision.is_book) continue;
-    // Near-identical outlines from neighbouring Hough lines: keep the first (best supported).
-    const cv::Point2d m = cornerMean(c.corners);
-    bool dup = false;
-    for (size_t k = 0; k < v.positives.size() && !dup; ++k)
-      dup = cv::norm(centroids[k] - m) < 3.0 &&
-            maxCornerDistance(v.positives[k].candidate.corners, c.corners) < 3.0;
-    if (dup) continue;
-    b.corners = c.corners;  // intersections of sub-pixel lines
-    v.positives.push_back(b);
-    centroids.push_back(m);
-  }
+  appendPositives(&v, v.candidates, o);
   // 2D result: most edge evidence first (as in book_selection.cpp), an outline
   // mostly inside an accepted one is suppressed (a cover's inner frames, a title block).
   std::vector<int> order(v.positives.size());
@@ -160,6 +143,30 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
   return res;
 }
 
+void appendPositives(ViewResult* v, const std::vector<features::Candidate>& candidates,
+                     const ChainOptions& o) {
+  const double roi_area = v->roi.area();
+  std::vector<cv::Point2d> centroids;  // cornerMean of each positive, a prefilter (quad.h)
+  for (const auto& p : v->positives) centroids.push_back(cornerMean(p.candidate.corners));
+  for (const auto& c : candidates) {
+    Book2D b;
+    b.candidate = c;
+    b.features = classify::computeFeatures(c, roi_area);
+    b.decision = classify::classify(b.features, o.classifier);
+    if (!b.decision.is_book) continue;
+    // Near-identical outlines from neighbouring Hough lines: keep the first (best supported).
+    const cv::Point2d m = cornerMean(c.corners);
+    bool dup = false;
+    for (size_t k = 0; k < v->positives.size() && !dup; ++k)
+      dup = cv::norm(centroids[k] - m) < 3.0 &&
+            maxCornerDistance(v->positives[k].candidate.corners, c.corners) < 3.0;
+    if (dup) continue;
+    b.corners = c.corners;  // intersections of sub-pixel lines
+    v->positives.push_back(b);
+    centroids.push_back(m);
+  }
+}
+
 namespace {
 
 StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
@@ -180,6 +187,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
   for (int k : selectBooks(matches, res.left, res.right, calib, res.desk_plane, o))
     kept_matches.push_back(matches[k]);
   kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
+  addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
   const auto& PL = res.left.positives;
   int id = 0;
   for (const StereoMatch& km : kept_matches) {

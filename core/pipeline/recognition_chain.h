@@ -61,6 +61,14 @@ struct ChainOptions {
   // that side is taken from the other view when it moves by at most this (0 = never;
   // book_selection.h, repairOneSide).
   double repair_max_shift_px = 20.0;
+  // After the books are chosen, look again for books they partly hide (pipeline/occluded_books.h).
+  bool find_occluded = true;
+  // ... where an outline found so replaces a chosen one inside it in its plane (a part of its
+  // cover) only when that is smaller than this fraction of its area.
+  double max_part_area = 0.6;
+  // How far a chosen book's side faces are taken to hide what lies below it: down to the desk,
+  // but at most this (a book lying on another shows them only down to that one).
+  double occluder_max_drop_m = 0.03;
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };
@@ -114,6 +122,11 @@ struct WorkingView {
 };
 WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
                         const ChainOptions& options);
+
+// Classifies `candidates` and appends the books among them to v->positives, skipping outlines
+// near-identical to a positive already there.
+void appendPositives(ViewResult* v, const std::vector<features::Candidate>& candidates,
+                     const ChainOptions& options);
 
 // 2D recognition of one image.
 ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,

@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -91,6 +94,26 @@ TEST_F(Cli, DemoPrintsPosesAndDiagnosis) {
   const CliRun bad = run("demo --scenes 0");
   EXPECT_NE(bad.code, 0);
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
+TEST_F(Cli, DemoWithOtherNoiseAndWithoutTheOcclusionSearch) {
+  // Scene 58: a book under another one is found only by the search for books under books.
+  const CliRun with = run("demo --seed 58 --scenes 1");
+  const CliRun without = run("demo --seed 58 --scenes 1 --no-occlusion-search");
+  ASSERT_EQ(with.code, 0) << with.err;
+  ASSERT_EQ(without.code, 0) << without.err;
+  auto found = [](const std::string& out) {
+    const auto at = out.find("found ");
+    return at == std::string::npos ? -1 : std::stoi(out.substr(at + 6));
+  };
+  EXPECT_EQ(found(with.out), found(without.out) + 1) << with.out << without.out;
+  // The same scene with other sensor noise is another render: other poses (times removed).
+  const CliRun other = run("demo --seed 58 --scenes 1 --noise-seed 7");
+  ASSERT_EQ(other.code, 0) << other.err;
+  auto poses = [](const std::string& out) { return std::regex_replace(out, std::regex("[0-9.]+ ms"), ""); };
+  EXPECT_NE(poses(other.out), poses(with.out));
+  EXPECT_EQ(poses(run("demo --seed 58 --scenes 1 --noise-seed 0").out), poses(with.out));
+  expectCleanFailure("demo --scenes 1 --noise-seed -3", "noise-seed");
 }
 
 TEST_F(Cli, DetectStereoWritesTheDocumentedJson) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "common/object_frame.h"
 #include "common/quad.h"
 
@@ -81,6 +83,26 @@ TEST(ObjectFrame, TiltedBookGivesPitch) {
   const ObjectFrame f = objectFrame(P);
   EXPECT_NEAR(f.theta_deg, 10.0, 1e-9);
   EXPECT_NEAR(f.psi_deg, 0.0, 1e-9);
+}
+
+TEST(Quad, InsideWithAMargin) {
+  const Quad q = {cv::Point2d(0, 0), cv::Point2d(10, 0), cv::Point2d(10, 5), cv::Point2d(0, 5)};
+  Quad ccw = q;
+  std::reverse(ccw.begin(), ccw.end());
+  for (const Quad& r : {q, ccw}) {  // either orientation
+    EXPECT_TRUE(insideQuad(r, {5, 2.5}));
+    EXPECT_TRUE(insideQuad(r, {10, 5}));  // on the border
+    EXPECT_FALSE(insideQuad(r, {11, 2}));
+    EXPECT_TRUE(insideQuad(r, {11, 2}, 1.5));
+    EXPECT_FALSE(insideQuad(r, {5, -2}, 1.5));
+  }
+  const Quad inner = {cv::Point2d(1, 1), cv::Point2d(9, 1), cv::Point2d(9, 4), cv::Point2d(1, 4)};
+  EXPECT_TRUE(quadInside(inner, q));
+  EXPECT_FALSE(quadInside(q, inner));
+  EXPECT_TRUE(quadInside(q, inner, 1.0));
+  // A degenerate outline contains nothing.
+  const Quad flat = {cv::Point2d(0, 0), cv::Point2d(0, 0), cv::Point2d(1, 0), cv::Point2d(1, 0)};
+  EXPECT_FALSE(insideQuad(flat, {0.5, 0}));
 }
 
 TEST(ObjectFrame, AngleDifferenceModulo) {

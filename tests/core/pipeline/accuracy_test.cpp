@@ -1,8 +1,8 @@
 // Accuracy of the whole chain against the simulator's ground truth: 100 random scenes at 500 lx
 // with default settings (the acceptance figures).
 //
-// DISABLED until the chain meets the targets: on 2026-12-12 it found 77 % of the books with
-// 23 % false detections (see docs/paper-notes.md, "Open problems"). Run it by hand with
+// DISABLED until the chain meets the targets: on 2026-12-12 it found 86.6 % of the books with
+// 16.3 % false detections (see docs/paper-notes.md, "Open problems"). Run it by hand with
 //   build/tests/rovis_pipeline_test --gtest_also_run_disabled_tests
 #include <gtest/gtest.h>
 

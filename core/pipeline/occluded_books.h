@@ -1,0 +1,32 @@
+#pragma once
+// Books partly hidden by other books lying on them (the paper counts books occluded by less than
+// 30 %). The plain candidate search needs every side of an outline backed by edges over half its
+// length; a book lying across another hides a stretch of the lower one's sides, often most of
+// one side. Once the books in front are known, their boxes (top and side faces, both views) mark
+// what is hidden, and the search runs again with the hidden stretches excused
+// (features::findCandidates with a mask). A new outline becomes a book when its stereo match
+// passes the same checks as any other, a chosen book higher above the desk overlaps it (the
+// occluder that hid it), and every other chosen book it overlaps lies in its plane, inside it:
+// a visible part of this very cover, which it replaces.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/book_selection.h"
+
+namespace rovis::pipeline {
+
+// The pixels of `roi` covered by the boxes of the first 8 `books` (top face and its drop towards
+// `desk`, by at most max_drop_m), grown by grow_px, book j as bit j; their outlines in that view.
+// `left` selects the camera.
+features::Occluders occluders(const std::vector<StereoMatch>& books, const ViewResult& view_left,
+                     const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                     const ImageRoi& roi, bool left, int grow_px, double max_drop_m);
+
+// Adds the books that `kept` hides to `kept` (and their outlines to the views' candidates and
+// positives), removing the kept parts they replace. Needs the desk plane; does nothing without.
+void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const cv::Mat& grey_L,
+                      const cv::Mat& grey_R, const camera::StereoCalibration& calib,
+                      const ChainOptions& o);
+
+}  // namespace rovis::pipeline

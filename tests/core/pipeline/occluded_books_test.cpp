@@ -1,0 +1,87 @@
+// Books partly hidden by a book lying on them (pipeline/occluded_books.h), on simulated scenes
+// with exact truth.
+#include <gtest/gtest.h>
+
+#include "eval/scene_evaluation.h"
+#include "pipeline/occluded_books.h"
+#include "sim/desk_scene.h"
+
+namespace rovis::pipeline {
+namespace {
+
+struct ChainRun {
+  sim::StereoRender render;
+  StereoResult result;
+};
+
+ChainRun run(int seed, bool find_occluded) {
+  const sim::RigOptions rig;
+  ChainOptions o;
+  o.find_occluded = find_occluded;
+  ChainRun r{sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed), {}};
+  r.result = recognizeStereo(r.render.left, r.render.right, sim::rigCalibration(rig), std::nullopt, o);
+  return r;
+}
+
+// The detection within 3 px of the book's left corners, or nullptr.
+const Book3D* detectionOf(const ChainRun& r, int book) {
+  for (const auto& b : r.result.books)
+    if (maxCornerDistance(b.corners_left, r.render.truth.books.at(book).corners_left) < 3.0) return &b;
+  return nullptr;
+}
+
+// Scene 58: book 1 lies under another book that hides 28 % of its top, most of one end (no
+// Hough line there) and one corner.
+TEST(OccludedBooks, TheHiddenEndOfABookUnderAnother) {
+  const ChainRun before = run(58, false);
+  const sim::BookTruth& t = before.render.truth.books.at(1);
+  ASSERT_GT(t.occluded_left, 0.2);
+  ASSERT_LT(t.occluded_left, 0.3);
+  EXPECT_EQ(detectionOf(before, 1), nullptr);
+  const ChainRun after = run(58, true);
+  const Book3D* b = detectionOf(after, 1);
+  ASSERT_NE(b, nullptr);
+  EXPECT_LT(cv::norm(b->frame.origin - t.centre), 0.005);
+  // The book on top is still there, and nothing else was lost.
+  EXPECT_GE(eval::scoreScene(after.render.truth, after.result.books).found,
+            eval::scoreScene(before.render.truth, before.result.books).found + 1);
+}
+
+// Scene 18: the seen part of a cover (stopping where the book on it begins) was taken for the
+// book; the whole book replaces it.
+TEST(OccludedBooks, TheWholeBookReplacesItsSeenPart) {
+  const ChainRun before = run(18, false);
+  EXPECT_EQ(detectionOf(before, 0), nullptr);
+  const auto false_before = eval::diagnoseFalseDetections(before.render.truth, before.result.books);
+  ASSERT_EQ(false_before.size(), 1u);
+  EXPECT_EQ(false_before[0].kind, eval::FalseKind::kInsideBook);
+  EXPECT_EQ(false_before[0].truth_id, 0);
+  const ChainRun after = run(18, true);
+  EXPECT_NE(detectionOf(after, 0), nullptr);
+  EXPECT_TRUE(eval::diagnoseFalseDetections(after.render.truth, after.result.books).empty());
+  EXPECT_EQ(after.result.books.size(), before.result.books.size());
+}
+
+TEST(OccludedBooks, OccludersMarkEachBoxAsItsBit) {
+  const ChainRun r = run(13, true);
+  ASSERT_TRUE(r.result.desk_plane.has_value());
+  std::vector<StereoMatch> books(2);
+  const Corners3& top = r.render.truth.books.at(0).corners_world;
+  for (auto& m : books) m.book.corners_world = top;
+  books[0].outline_left = r.render.truth.books.at(0).corners_left;
+  books[1].outline_left = r.render.truth.books.at(0).corners_left;
+  books[0].image_right = books[1].image_right = r.render.truth.books.at(0).corners_right;
+  const sim::RigOptions rig;
+  const auto occ = occluders(books, r.result.left, sim::rigCalibration(rig), *r.result.desk_plane,
+                             r.result.left.roi, true, 0, 1.0);
+  ASSERT_EQ(occ.outlines.size(), 2u);
+  ASSERT_EQ(occ.labels.size(), r.result.left.roi.rect.size());
+  // The top's centre carries both bits; the box reaches below the top (its side faces).
+  const cv::Point2d c = cornerMean(r.render.truth.books.at(0).corners_left) - cv::Point2d(r.result.left.roi.rect.tl());
+  EXPECT_EQ(occ.labels.at<uchar>(cv::Point(c)), 3);
+  const int top_px = static_cast<int>(area(r.render.truth.books.at(0).corners_left));
+  EXPECT_GT(cv::countNonZero(occ.labels), top_px * 1.05);
+}
+
+}  // namespace
+}  // namespace rovis::pipeline
