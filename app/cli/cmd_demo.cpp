@@ -28,7 +28,7 @@ std::string helpText() {
          "  --noise-seed N    the sensor noise of scene S drawn with seed N + S (default: S):\n"
          "                 the same scenes with other noise, for the spread of the figures\n"
          "  --jpeg-quality Q  pass both images through JPEG at quality Q, [1, 100] (default: no)\n"
-         "  --extra-blur S    blur both images with a Gaussian of S px before, [0, 10] (default 0)\n"
+         "  --extra-blur S    blur both images with a Gaussian of S px first, [0, 10] (default 0)\n"
          "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
          "                 a book counts as found within 8 px per 1024 px of width)\n"
          "  --diagnose     say for every book that was not found at which stage it was lost,\n"
@@ -43,7 +43,8 @@ int runDemo(const std::vector<std::string>& argv) {
     return 0;
   }
   std::set<std::string> keys = chainKeys();
-  keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "jpeg-quality", "extra-blur", "noise-seed"});
+  keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "jpeg-quality", "extra-blur",
+               "noise-seed"});
   const Args a(argv, keys, chainFlags({"diagnose"}));
   std::map<std::string, int> losses, false_kinds;
   const pipeline::ChainOptions o = chainOptions(a);
@@ -75,8 +76,8 @@ int runDemo(const std::vector<std::string>& argv) {
   double sum_pos = 0, sum_psi = 0, sum_ms = 0;
   for (int s = first; s < first + n; ++s) {
     const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
-    sim::StereoRender r =
-        sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(s) + static_cast<uint64_t>(noise_offset));
+    sim::StereoRender r = sim::renderStereo(
+        scene, rig, light, {}, static_cast<uint64_t>(s) + static_cast<uint64_t>(noise_offset));
     degrade(&r.left);
     degrade(&r.right);
     const auto t0 = std::chrono::steady_clock::now();

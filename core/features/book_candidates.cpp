@@ -23,9 +23,11 @@ void FeatureOptions::check() const {
   if (!(min_side_support >= 0 && min_side_support <= 1) || !(min_mean_support >= 0 && min_mean_support <= 1))
     bad("support fractions must be in [0, 1]");
   if (max_candidates < 1) bad("max_candidates must be at least 1");
-  if (hidden_side_run_px < 1 || hidden_side_seen_px < 1 || hidden_side_min_seen_px < 1 || !(hidden_side_reach_px > 0))
+  if (hidden_side_run_px < 1 || hidden_side_seen_px < 1 || hidden_side_min_seen_px < 1 ||
+      !(hidden_side_reach_px > 0))
     bad("hidden-side lengths must be positive");
-  if (!(min_visible_side >= 0 && min_visible_side <= 1) || !(min_hidden_perimeter >= 0 && min_hidden_perimeter <= 1) ||
+  if (!(min_visible_side >= 0 && min_visible_side <= 1) ||
+      !(min_hidden_perimeter >= 0 && min_hidden_perimeter <= 1) ||
       !(min_hidden_area >= 0 && min_hidden_area <= 1) ||
       !(max_hidden_area >= 0 && max_hidden_area <= 1))
     bad("occlusion fractions must be in [0, 1]");
@@ -139,7 +141,8 @@ bool LineSupport::at(int i, int major, cv::Point* px) const {
   const Profile& pr = profiles_[i];
   const double rho = lines_[i].rho;
   const int minor = cvRound(pr.steep ? (rho - major * pr.s) / pr.c : (rho - major * pr.c) / pr.s);
-  *px = pr.steep ? cv::Point(minor - rect_.x, major - rect_.y) : cv::Point(major - rect_.x, minor - rect_.y);
+  *px = pr.steep ? cv::Point(minor - rect_.x, major - rect_.y)
+                 : cv::Point(major - rect_.x, minor - rect_.y);
   return px->x >= 0 && px->y >= 0 && px->x < rect_.width && px->y < rect_.height;
 }
 
@@ -215,7 +218,8 @@ void LineSupport::hide(const cv::Mat& labels) {
         if (run == 0 || gap > kGap) run = 0, run_start = k;
         ++run;
         gap = 0;
-        if (run >= kRun && last && run_start - hidden_end <= kGap + 1) touches_[i] |= last;  // starts at it
+        if (run >= kRun && last && run_start - hidden_end <= kGap + 1)
+          touches_[i] |= last;  // starts at it
       } else if (++gap > kGap) {
         run = 0;
       }
@@ -306,7 +310,8 @@ std::vector<Line> hiddenSideLines(const segmentation::Segmentation& s, const Lin
   // The seen stretch from p along dir, up to the first hidden sample: the offset across it (along
   // nrm) of its aligned edge pixels (median, within 3 px), when they back at least 70 % of at
   // least hidden_side_min_seen_px samples after that shift.
-  auto seen = [&](const cv::Point2d& p, const cv::Point2d& dir, const cv::Point2d& nrm, double* shift) {
+  auto seen = [&](const cv::Point2d& p, const cv::Point2d& dir, const cv::Point2d& nrm,
+                  double* shift) {
     std::vector<std::pair<int, int>> hits;  // (sample, offset)
     int samples = 0;
     for (int t = 3; t < 3 + o.hidden_side_seen_px; ++t) {  // past the corner's blur
@@ -315,7 +320,8 @@ std::vector<Line> hiddenSideLines(const segmentation::Segmentation& s, const Lin
       ++samples;
       for (int off = -3; off <= 3; ++off) {
         if (!roi_px(p + dir * t + nrm * off, &q)) continue;
-        if (s.edges.at<uchar>(q) && segmentation::aligned(s.dx.at<short>(q), s.dy.at<short>(q), nrm.x, nrm.y, cos_tol))
+        if (s.edges.at<uchar>(q) &&
+            segmentation::aligned(s.dx.at<short>(q), s.dy.at<short>(q), nrm.x, nrm.y, cos_tol))
           hits.emplace_back(t, off);
       }
     }
@@ -364,7 +370,8 @@ std::vector<Line> hiddenSideLines(const segmentation::Segmentation& s, const Lin
       cv::Point2d dir = a.normal();
       if (H_inv) {
         const cv::Vec3d P = *H_inv * cv::Vec3d(p.x, p.y, 1.0);
-        const cv::Vec3d ld = s.roi.image_from_desk->t() * cv::Vec3d(std::cos(a.theta), std::sin(a.theta), -a.rho);
+        const cv::Vec3d ld =
+            s.roi.image_from_desk->t() * cv::Vec3d(std::cos(a.theta), std::sin(a.theta), -a.rho);
         const double nn = std::hypot(ld[0], ld[1]);
         if (std::abs(P[2]) < 1e-12 || nn < 1e-12) continue;
         const double eps = 1e-3 * std::max(1.0, std::hypot(P[0] / P[2], P[1] / P[2]));
@@ -397,9 +404,8 @@ std::vector<Line> hiddenSideLines(const segmentation::Segmentation& s, const Lin
   return out;
 }
 
-std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
-                                      const FeatureOptions& o, bool* truncated,
-                                      const Occluders* occluders) {
+std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const FeatureOptions& o,
+                                      bool* truncated, const Occluders* occluders) {
   o.check();
   if (truncated) *truncated = false;
   std::vector<Candidate> out;
@@ -407,8 +413,9 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
   const cv::Mat hidden = occluded ? occluders->labels : cv::Mat();
   if (occluded && (hidden.type() != CV_8UC1 || hidden.size() != s.roi.rect.size() ||
                    occluders->outlines.size() > 8))
-    throw Error(ErrorCode::kBadArgument,
-                "occluder labels must be 8-bit, one channel, of the ROI's size, for at most 8 outlines");
+    throw Error(
+        ErrorCode::kBadArgument,
+        "occluder labels must be 8-bit, one channel, of the ROI's size, for at most 8 outlines");
   std::vector<Line> lines = s.lines;
   LineSupport support(s, o.support_tolerance_px, o.alignment_tol_deg);
   if (occluded && lines.size() >= 3) {
@@ -426,8 +433,10 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
     for (int i = 0; i < n; ++i) crosses[i] = support.crosses(i), touches[i] = support.touches(i);
   }
   auto quadBounds = [](const Quad& q) {
-    const double x0 = std::min({q[0].x, q[1].x, q[2].x, q[3].x}), y0 = std::min({q[0].y, q[1].y, q[2].y, q[3].y});
-    const double x1 = std::max({q[0].x, q[1].x, q[2].x, q[3].x}), y1 = std::max({q[0].y, q[1].y, q[2].y, q[3].y});
+    const double x0 = std::min({q[0].x, q[1].x, q[2].x, q[3].x}),
+                 y0 = std::min({q[0].y, q[1].y, q[2].y, q[3].y});
+    const double x1 = std::max({q[0].x, q[1].x, q[2].x, q[3].x}),
+                 y1 = std::max({q[0].y, q[1].y, q[2].y, q[3].y});
     return cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
   };
   std::vector<cv::Rect2d> occluder_bounds;
@@ -576,7 +585,8 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
         }
         return c.meanSupport() >= o.min_mean_support;
       };
-      const uint8_t all_bits = occluded ? static_cast<uint8_t>((1u << occluders->outlines.size()) - 1) : 0;
+      const uint8_t all_bits =
+          occluded ? static_cast<uint8_t>((1u << occluders->outlines.size()) - 1) : 0;
       if (!sides(all_bits, occluded)) continue;
       uint8_t bits = all_bits;  // the occluders in front of this outline
       if (occluded) {
@@ -587,16 +597,18 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
         for (size_t j = 0; j < occluders->outlines.size(); ++j) {
           const cv::Rect2d& ob = occluder_bounds[j];
           if ((ob & qb).area() <= 0) continue;
-          const bool maybe_inside = ob.x >= qb.x - 4 && ob.y >= qb.y - 4 && ob.br().x <= qb.br().x + 4 &&
-                                    ob.br().y <= qb.br().y + 4;
+          const bool maybe_inside = ob.x >= qb.x - 4 && ob.y >= qb.y - 4 &&
+                                    ob.br().x <= qb.br().x + 4 && ob.br().y <= qb.br().y + 4;
           if (maybe_inside && quadInside(occluders->outlines[j], q, 4.0))
             bits &= static_cast<uint8_t>(~(1u << j));
           else
             near = true;
         }
-        if (!near || !((crosses[P.a] | crosses[P.b] | crosses[Q.a] | crosses[Q.b]) & bits)) continue;
+        if (!near || !((crosses[P.a] | crosses[P.b] | crosses[Q.a] | crosses[Q.b]) & bits))
+          continue;
         if (!sides(bits, false)) continue;
-        c.hidden_perimeter = static_cast<double>(hidden_total) / std::max(1, seen_total + hidden_total);
+        c.hidden_perimeter =
+            static_cast<double>(hidden_total) / std::max(1, seen_total + hidden_total);
         if (c.hidden_perimeter < o.min_hidden_perimeter) continue;
       }
       // Corner k joins side k-1 (ending at q[k]) and side k (starting at q[k]).
@@ -632,7 +644,8 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
         for (int u = 0; u < 16; ++u)
           for (int w = 0; w < 16; ++w) {
             const double fu = (u + 0.5) / 16, fw = (w + 0.5) / 16;
-            const cv::Point2d p = (1 - fw) * ((1 - fu) * q[0] + fu * q[1]) + fw * ((1 - fu) * q[3] + fu * q[2]);
+            const cv::Point2d p =
+                (1 - fw) * ((1 - fu) * q[0] + fu * q[1]) + fw * ((1 - fu) * q[3] + fu * q[2]);
             for (size_t j = 0; j < occluders->outlines.size(); ++j)
               if ((bits >> j & 1u) && insideQuad(occluders->outlines[j], p)) {
                 ++under;

@@ -30,7 +30,7 @@ struct FeatureOptions {
   double corner_reach_px = 20.0;
   int min_backed_corners = 3;
   int max_candidates = 20000;           // safety cap on the combinatorial expansion
-  // Outlines of books partly hidden by objects in front (findCandidates with a `hidden` mask):
+  // Outlines of books partly hidden by objects in front (findCandidates with Occluders):
   // every side must still be seen over at least min_visible_side of its length, at least
   // min_hidden_perimeter of the outline and min_hidden_area of its area must lie under the
   // occluders (less hidden, a book keeps most of every side and the plain search has judged it
@@ -39,7 +39,7 @@ struct FeatureOptions {
   double min_hidden_perimeter = 0.05;
   double min_hidden_area = 0.04;
   double max_hidden_area = 0.35;
-  int hidden_side_run_px = 20;     // a lateral border stopping in the open, seen over this
+  int hidden_side_run_px = 20;  // a lateral border stopping in the open, seen over this
   // The hidden side's seen stretch is examined from that corner over hidden_side_seen_px, or up
   // to the first hidden pixel, and must be at least hidden_side_min_seen_px long.
   int hidden_side_seen_px = 12;
@@ -60,8 +60,9 @@ struct Candidate {
   int foreground_px = 0;
   int background_px = 0;
   double area_px = 0;
-  // With a `hidden` mask: the fraction of the perimeter under it (its samples count neither as
-  // backed nor as unbacked: side_support is over the seen part), and of the area.
+  // With occluders: the fraction of the perimeter under them (its samples count neither as
+  // backed nor as unbacked: side_support is over the seen part), and of the area under their
+  // tops.
   double hidden_perimeter = 0;
   double hidden_area = 0;
 
@@ -133,9 +134,9 @@ class LineSupport {
 // short stretch of it is seen, by the corner where a lateral border of the book stops in the
 // open. At every such end of a line's edge run (LineSupport::freeRunEnds), the line through it
 // perpendicular to that border on the desk (in the image without the desk homography), moved
-// along the border onto the edge pixels of the seen stretch, is a hidden side when they back 70 %
-// of that stretch and it runs on into an occluder within hidden_side_reach_px. Lines of `existing` (within 2 degrees and 2 px at the
-// end) are not repeated.
+// along the border onto the edge pixels of the seen stretch, is a hidden side when they back
+// 70 % of that stretch and it runs on into an occluder within hidden_side_reach_px. Lines of
+// `existing` (within 2 degrees and 2 px at the end) are not repeated.
 std::vector<segmentation::Line> hiddenSideLines(const segmentation::Segmentation& s,
                                                 const LineSupport& support, const cv::Mat& labels,
                                                 const std::vector<segmentation::Line>& existing,
@@ -149,11 +150,13 @@ struct Occluders {
 
 // Candidates strongest-evidence first (mean support, then area). Duplicates are not removed here.
 // With `occluders`: only outlines that run partly under one (their sides on the segmentation's
-// lines and on hiddenSideLines), their support measured over what is
-// seen (the paper counts books occluded by less than 30 %; an occluder's border crosses their
-// sides, and the Hough line of a side stands on its seen stretches). A hidden corner counts as
-// backed. An occluder whose outline lies inside the outline (within 4 px) hides nothing of it: it
-// is a part of that cover, not in front of it.
+// lines and on hiddenSideLines; Candidate::lines then numbers the latter after s.lines), their
+// support measured over what is seen (the paper counts books occluded by less than 30 %; an
+// occluder's border crosses their sides, and the Hough line of a side stands on its seen
+// stretches). A corner is backed over its seen samples, or hidden. An occluder whose outline
+// lies inside the outline (within 4 px) hides nothing of it: it is a part of that cover, not in
+// front of it. Throws rovis::Error(kBadArgument) for labels of another size or type, or more
+// than 8 occluders.
 std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
                                       const FeatureOptions& options, bool* truncated = nullptr,
                                       const Occluders* occluders = nullptr);

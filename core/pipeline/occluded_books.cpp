@@ -12,8 +12,8 @@ features::Occluders occluders(const std::vector<StereoMatch>& books, const ViewR
                               const ImageRoi& roi, bool left, int grow_px, double max_drop_m) {
   features::Occluders occ;
   occ.labels = cv::Mat::zeros(roi.rect.size(), CV_8U);
-  const cv::Mat element =
-      cv::getStructuringElement(cv::MORPH_RECT, {2 * std::max(0, grow_px) + 1, 2 * std::max(0, grow_px) + 1});
+  const cv::Mat element = cv::getStructuringElement(
+      cv::MORPH_RECT, {2 * std::max(0, grow_px) + 1, 2 * std::max(0, grow_px) + 1});
   for (size_t j = 0; j < books.size() && j < 8; ++j) {
     const StereoMatch& m = books[j];
     std::vector<cv::Point2d> ideal;
@@ -59,8 +59,8 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   // The outlines of one view that run under the kept books, classified: a copy of the view
   // with only those as candidates and positives.
   auto search = [&](const ViewResult& view, bool left) {
-    const features::Occluders hidden = occluders(*kept, res->left, calib, desk, view.roi, left, grow,
-                                                 o.occluder_max_drop_m);
+    const features::Occluders hidden =
+        occluders(*kept, res->left, calib, desk, view.roi, left, grow, o.occluder_max_drop_m);
     ViewResult v = view;
     v.candidates = features::findCandidates(view.segmentation, o.features, nullptr, &hidden);
     v.positives.clear();
@@ -96,11 +96,13 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
       } else {
         // A seen part of this cover (an outline that stops at a printed band), clearly smaller
         // than the cover: the book with its side faces is not a part of anything.
-        ok = std::abs(*b.height - *m.height) < o.same_plane_m && area(bq) < o.max_part_area * area(q);
+        ok = std::abs(*b.height - *m.height) < o.same_plane_m &&
+             area(bq) < o.max_part_area * area(q);
         if (ok) parts.push_back(j);
       }
     }
-    for (const StereoMatch& f : found) ok = ok && smallerOverlap(f.leftCorners(l2), q) <= o.max_overlap;
+    for (const StereoMatch& f : found)
+      ok = ok && smallerOverlap(f.leftCorners(l2), q) <= o.max_overlap;
     if (!ok || !occluder) continue;
     for (const size_t j : parts) replaced[j] = true;
     found.push_back(m);
@@ -109,8 +111,10 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   // The new outlines join the views' lists; the matches index them there.
   const int offset_L = static_cast<int>(res->left.positives.size());
   const int offset_R = static_cast<int>(res->right.positives.size());
-  res->left.candidates.insert(res->left.candidates.end(), l2.candidates.begin(), l2.candidates.end());
-  res->right.candidates.insert(res->right.candidates.end(), r2.candidates.begin(), r2.candidates.end());
+  res->left.candidates.insert(res->left.candidates.end(), l2.candidates.begin(),
+                              l2.candidates.end());
+  res->right.candidates.insert(res->right.candidates.end(), r2.candidates.begin(),
+                               r2.candidates.end());
   res->left.positives.insert(res->left.positives.end(), l2.positives.begin(), l2.positives.end());
   res->right.positives.insert(res->right.positives.end(), r2.positives.begin(), r2.positives.end());
   std::vector<StereoMatch> out;

@@ -20,8 +20,8 @@ namespace rovis::pipeline {
 // `desk`, by at most max_drop_m), grown by grow_px, book j as bit j; their outlines in that view.
 // `left` selects the camera.
 features::Occluders occluders(const std::vector<StereoMatch>& books, const ViewResult& view_left,
-                     const camera::StereoCalibration& calib, const stereo::Plane& desk,
-                     const ImageRoi& roi, bool left, int grow_px, double max_drop_m);
+                              const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                              const ImageRoi& roi, bool left, int grow_px, double max_drop_m);
 
 // Adds the books that `kept` hides to `kept` (and their outlines to the views' candidates and
 // positives), removing the kept parts they replace. Needs the desk plane; does nothing without.

@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <regex>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -110,7 +108,9 @@ TEST_F(Cli, DemoWithOtherNoiseAndWithoutTheOcclusionSearch) {
   // The same scene with other sensor noise is another render: other poses (times removed).
   const CliRun other = run("demo --seed 58 --scenes 1 --noise-seed 7");
   ASSERT_EQ(other.code, 0) << other.err;
-  auto poses = [](const std::string& out) { return std::regex_replace(out, std::regex("[0-9.]+ ms"), ""); };
+  auto poses = [](const std::string& out) {
+    return std::regex_replace(out, std::regex("[0-9.]+ ms"), "");
+  };
   EXPECT_NE(poses(other.out), poses(with.out));
   EXPECT_EQ(poses(run("demo --seed 58 --scenes 1 --noise-seed 0").out), poses(with.out));
   expectCleanFailure("demo --scenes 1 --noise-seed -3", "noise-seed");

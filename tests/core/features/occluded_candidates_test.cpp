@@ -22,8 +22,8 @@ cv::Point2d local(cv::Point2d c, double deg, double u, double v) {
 }
 
 Quad localQuad(cv::Point2d c, double deg, double u0, double u1, double v0, double v1) {
-  return orderTopLeftClockwise({local(c, deg, u0, v0), local(c, deg, u1, v0), local(c, deg, u1, v1),
-                                local(c, deg, u0, v1)});
+  return orderTopLeftClockwise(
+      {local(c, deg, u0, v0), local(c, deg, u1, v0), local(c, deg, u1, v1), local(c, deg, u0, v1)});
 }
 
 // The occluder as the chain marks it: its outline filled, grown by 3 px, as bit 0.
@@ -75,11 +75,14 @@ TEST(OccludedCandidates, ABookWhoseHiddenSideHasNoHoughLine) {
   // With the object in front known, the end's seen stretch gives its line, the hidden corner
   // is where the lines meet.
   const Occluders occ = occludersOf({sc.cover}, sc.img.size());
-  const auto lines = hiddenSideLines(sc.s, [&] {
-    LineSupport l(sc.s, FeatureOptions{}.support_tolerance_px, FeatureOptions{}.alignment_tol_deg);
-    l.hide(occ.labels);
-    return l;
-  }(), occ.labels, sc.s.lines, {});
+  const auto lines = hiddenSideLines(sc.s,
+                                     [&] {
+                                       LineSupport l(sc.s, FeatureOptions{}.support_tolerance_px,
+                                                     FeatureOptions{}.alignment_tol_deg);
+                                       l.hide(occ.labels);
+                                       return l;
+                                     }(),
+                                     occ.labels, sc.s.lines, {});
   ASSERT_FALSE(lines.empty());
   const auto cands = findCandidates(sc.s, {}, nullptr, &occ);
   const Candidate* c = nearest(cands, sc.book, &d);
@@ -134,7 +137,8 @@ TEST(OccludedCandidates, AnOccluderInsideTheOutlineIsPartOfIt) {
 }
 
 TEST(OccludedCandidates, SeenCountsExcludeHiddenSamples) {
-  const cv::Mat img = test::renderQuads({400, 400}, 60, {{test::rotatedRect({200, 200}, 300, 200, 3), 190}});
+  const cv::Mat img =
+      test::renderQuads({400, 400}, 60, {{test::rotatedRect({200, 200}, 300, 200, 3), 190}});
   const Segmentation s = segmentation::segment(img, whole(img), {});
   ASSERT_FALSE(s.lines.empty());
   LineSupport sup(s, 1.5, 22.5);
@@ -148,7 +152,9 @@ TEST(OccludedCandidates, SeenCountsExcludeHiddenSamples) {
     if (std::abs(std::cos(s.lines[i].theta)) < 0.2) line = static_cast<int>(i);
   ASSERT_GE(line, 0);
   const Line& l = s.lines[line];
-  auto at = [&](double x) { return cv::Point2d(x, (l.rho - x * std::cos(l.theta)) / std::sin(l.theta)); };
+  auto at = [&](double x) {
+    return cv::Point2d(x, (l.rho - x * std::cos(l.theta)) / std::sin(l.theta));
+  };
   EXPECT_EQ(sup.crosses(line), 3);
   // Both occluders excused (the prefix-sum path): the seen part is columns 60-199.
   int h = 0;

@@ -19,14 +19,16 @@ ChainRun run(int seed, bool find_occluded) {
   ChainOptions o;
   o.find_occluded = find_occluded;
   ChainRun r{sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed), {}};
-  r.result = recognizeStereo(r.render.left, r.render.right, sim::rigCalibration(rig), std::nullopt, o);
+  r.result =
+      recognizeStereo(r.render.left, r.render.right, sim::rigCalibration(rig), std::nullopt, o);
   return r;
 }
 
 // The detection within 3 px of the book's left corners, or nullptr.
 const Book3D* detectionOf(const ChainRun& r, int book) {
   for (const auto& b : r.result.books)
-    if (maxCornerDistance(b.corners_left, r.render.truth.books.at(book).corners_left) < 3.0) return &b;
+    if (maxCornerDistance(b.corners_left, r.render.truth.books.at(book).corners_left) < 3.0)
+      return &b;
   return nullptr;
 }
 
@@ -77,7 +79,8 @@ TEST(OccludedBooks, OccludersMarkEachBoxAsItsBit) {
   ASSERT_EQ(occ.outlines.size(), 2u);
   ASSERT_EQ(occ.labels.size(), r.result.left.roi.rect.size());
   // The top's centre carries both bits; the box reaches below the top (its side faces).
-  const cv::Point2d c = cornerMean(r.render.truth.books.at(0).corners_left) - cv::Point2d(r.result.left.roi.rect.tl());
+  const cv::Point2d c = cornerMean(r.render.truth.books.at(0).corners_left) -
+                        cv::Point2d(r.result.left.roi.rect.tl());
   EXPECT_EQ(occ.labels.at<uchar>(cv::Point(c)), 3);
   const int top_px = static_cast<int>(area(r.render.truth.books.at(0).corners_left));
   EXPECT_GT(cv::countNonZero(occ.labels), top_px * 1.05);
