@@ -18,6 +18,8 @@ DE = {
         "Kein Buch ausgewählt. N: nächstes Buch, P: vorheriges Buch, Leertaste: Abtastmodus.",
     "Book %1 at (%2, %3, %4) mm, Psi %5 deg. Enter: fetch it, Esc: cancel.":
         "Buch %1 bei (%2, %3, %4) mm, Psi %5 Grad. Eingabe: holen, Esc: abbrechen.",
+    "Book %1 at (%2, %3, %4) mm, Psi %5 deg, lies under another book, which the arm must move first. Enter: fetch it, Esc: cancel.":
+        "Buch %1 bei (%2, %3, %4) mm, Psi %5 Grad, liegt unter einem anderen Buch, das der Arm zuerst wegnehmen muss. Eingabe: holen, Esc: abbrechen.",
     "Fetch this book": "Dieses Buch holen",
     "Previous book": "Vorheriges Buch",
     "Next book": "Nächstes Buch",

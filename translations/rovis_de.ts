@@ -35,6 +35,10 @@
         <translation>Kein Buch ausgewählt. N: nächstes Buch, P: vorheriges Buch, Leertaste: Abtastmodus.</translation>
     </message>
     <message>
+        <source>Book %1 at (%2, %3, %4) mm, Psi %5 deg, lies under another book, which the arm must move first. Enter: fetch it, Esc: cancel.</source>
+        <translation>Buch %1 bei (%2, %3, %4) mm, Psi %5 Grad, liegt unter einem anderen Buch, das der Arm zuerst wegnehmen muss. Eingabe: holen, Esc: abbrechen.</translation>
+    </message>
+    <message>
         <source>Book %1 at (%2, %3, %4) mm, Psi %5 deg. Enter: fetch it, Esc: cancel.</source>
         <translation>Buch %1 bei (%2, %3, %4) mm, Psi %5 Grad. Eingabe: holen, Esc: abbrechen.</translation>
     </message>

@@ -258,8 +258,14 @@ void FetchPanel::showSelection(const TrackedBook* book) {
     return;
   }
   const auto& o = book->book.frame.origin;
-  summary_->setText(tr("Book %1 at (%2, %3, %4) mm, Psi %5 deg. Enter: fetch it, Esc: cancel.")
-                        .arg(book->id)
+  // A book under another one: the arm has to move that one first, which the operator must know
+  // before confirming.
+  const QString text =
+      book->book.under_another
+          ? tr("Book %1 at (%2, %3, %4) mm, Psi %5 deg, lies under another book, which the arm "
+               "must move first. Enter: fetch it, Esc: cancel.")
+          : tr("Book %1 at (%2, %3, %4) mm, Psi %5 deg. Enter: fetch it, Esc: cancel.");
+  summary_->setText(text.arg(book->id)
                         .arg(o[0] * 1000, 0, 'f', 0)
                         .arg(o[1] * 1000, 0, 'f', 0)
                         .arg(o[2] * 1000, 0, 'f', 0)

@@ -32,10 +32,14 @@ std::string helpText() {
 void printStereo(const pipeline::StereoResult& r) {
   std::printf("%-3s %9s %9s %9s %8s %8s %8s %6s\n", "id", "x [m]", "y [m]", "z [m]", "phi",
               "theta", "psi", "conf");
-  for (const auto& b : r.books)
-    std::printf("%-3d %9.4f %9.4f %9.4f %8.2f %8.2f %8.2f %6.2f\n", b.id, b.frame.origin[0],
+  bool any_under = false;
+  for (const auto& b : r.books) {
+    std::printf("%-3d %9.4f %9.4f %9.4f %8.2f %8.2f %8.2f %6.2f%s\n", b.id, b.frame.origin[0],
                 b.frame.origin[1], b.frame.origin[2], b.frame.phi_deg, b.frame.theta_deg,
-                b.frame.psi_deg, b.confidence);
+                b.frame.psi_deg, b.confidence, b.under_another ? "  *" : "");
+    any_under = any_under || b.under_another;
+  }
+  if (any_under) std::printf("* lies under another book, which the arm must move first\n");
   std::printf("%zu book(s); lines %zu/%zu, candidates %zu/%zu (left/right)%s\n", r.books.size(),
               r.left.segmentation.lines.size(), r.right.segmentation.lines.size(),
               r.left.candidates.size(), r.right.candidates.size(),

@@ -51,7 +51,8 @@ nlohmann::json toJson(const StereoResult& r, const cv::Size& size, const ChainOp
         {"confidence", b.confidence},
         {"epipolar_px", b.epipolar_px},
         {"reprojection_px", b.reprojection_px},
-        {"ncc", b.ncc}};
+        {"ncc", b.ncc},
+        {"under_another", b.under_another}};
     jb["height_above_desk_m"] = b.height_above_desk_m ? nlohmann::json(*b.height_above_desk_m)
                                                       : nlohmann::json(nullptr);
     j["books"].push_back(jb);

@@ -134,6 +134,7 @@ TEST_F(Cli, DetectStereoWritesTheDocumentedJson) {
     EXPECT_EQ(b["corners_world"].size(), 4u);
     EXPECT_EQ(b["position"].size(), 3u);
     EXPECT_EQ(b["euler_deg"].size(), 3u);
+    EXPECT_TRUE(b["under_another"].is_boolean());
     for (const auto& t : truth["books"]) {
       double d = 0;
       for (int k = 0; k < 3; ++k) d += std::pow(b["position"][k].get<double>() - t["centre"][k].get<double>(), 2);

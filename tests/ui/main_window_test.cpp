@@ -12,6 +12,7 @@
 #include <QApplication>
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QLabel>
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QSettings>
@@ -143,6 +144,26 @@ TEST(MainWindow, ScanningModeStepsAndOneKeyConfirms) {
   EXPECT_EQ(x.requests[0].id, highlighted);
   EXPECT_FALSE(sel->scanning());
   key(Qt::Key_Escape);
+}
+
+// A book that another book lies on: the operator is told before confirming (the arm has to
+// move the upper one first).
+TEST(FetchPanel, SaysWhenTheBookLiesUnderAnother) {
+  FetchPanel panel;
+  TrackedBook book;
+  book.id = 3;
+  book.book.frame.origin = cv::Vec3d(0.6, -0.17, 0.05);
+  auto text = [&] {
+    QString all;
+    for (const QLabel* l : panel.findChildren<QLabel*>()) all += l->text();
+    return all;
+  };
+  panel.showSelection(&book);
+  EXPECT_TRUE(text().contains("Book 3")) << text().toStdString();
+  EXPECT_FALSE(text().contains("under another book")) << text().toStdString();
+  book.book.under_another = true;
+  panel.showSelection(&book);
+  EXPECT_TRUE(text().contains("under another book")) << text().toStdString();
 }
 
 TEST(MainWindow, SurfaceViewUpdatesAndAClickSetsTheThresholds) {

@@ -64,6 +64,41 @@ TEST(OccludedBooks, TheWholeBookReplacesItsSeenPart) {
   EXPECT_EQ(after.result.books.size(), before.result.books.size());
 }
 
+// The operator must know that a book lies under another before the arm fetches it.
+TEST(OccludedBooks, ABookUnderAnotherIsMarked) {
+  // Scene 58: book 2 lies on book 1; books 0, 3 and 4 lie on the desk on their own.
+  const ChainRun r = run(58, true);
+  ASSERT_TRUE(r.render.truth.books.at(2).stacked);
+  const Book3D* low = detectionOf(r, 1);
+  ASSERT_NE(low, nullptr);
+  EXPECT_TRUE(low->under_another);
+  for (const int alone : {0, 2, 3, 4}) {
+    const Book3D* b = detectionOf(r, alone);
+    ASSERT_NE(b, nullptr) << alone;
+    EXPECT_FALSE(b->under_another) << alone;
+  }
+}
+
+TEST(OccludedBooks, UnderAnotherFromFootprintsAndHeights) {
+  const stereo::Plane desk{{0, 0, 1}, 0.0};
+  auto book = [](double x, double y, double z) {
+    Book3D b;
+    b.corners_world = {cv::Vec3d(x, y, z), cv::Vec3d(x + 0.2, y, z), cv::Vec3d(x + 0.2, y + 0.15, z),
+                       cv::Vec3d(x, y + 0.15, z)};
+    return b;
+  };
+  std::vector<Book3D> books = {book(0, 0, 0.03), book(0.1, 0.05, 0.06), book(0.5, 0, 0.09)};
+  markBooksUnderOthers(&books, desk, 0.006);
+  EXPECT_TRUE(books[0].under_another);   // the second one lies across it
+  EXPECT_FALSE(books[1].under_another);  // the third is higher but beside it
+  EXPECT_FALSE(books[2].under_another);
+  // Side by side at nearly the same height: neither is under the other.
+  books = {book(0, 0, 0.03), book(0.1, 0.05, 0.034)};
+  markBooksUnderOthers(&books, desk, 0.006);
+  EXPECT_FALSE(books[0].under_another);
+  EXPECT_FALSE(books[1].under_another);
+}
+
 TEST(OccludedBooks, OccludersMarkEachBoxAsItsBit) {
   const ChainRun r = run(13, true);
   ASSERT_TRUE(r.result.desk_plane.has_value());
