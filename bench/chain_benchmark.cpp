@@ -29,7 +29,8 @@ const Pair& scenePair(int seed) {
 void BM_FullChainStereoPair(benchmark::State& state) {
   cv::setNumThreads(1);
   const Pair& p = scenePair(static_cast<int>(state.range(0)));
-  const rovis::pipeline::ChainOptions o;
+  rovis::pipeline::ChainOptions o;
+  o.find_occluded = state.range(1) != 0;  // the search for books under books (its cost)
   size_t books = 0;
   for (auto _ : state) {
     const auto res = rovis::pipeline::recognizeStereo(p.left, p.right, p.calib, std::nullopt, o);
@@ -38,7 +39,10 @@ void BM_FullChainStereoPair(benchmark::State& state) {
   }
   state.counters["books"] = static_cast<double>(books);
 }
-BENCHMARK(BM_FullChainStereoPair)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FullChainStereoPair)
+    ->ArgNames({"scene", "occlusion_search"})
+    ->ArgsProduct({{1, 2, 3}, {1, 0}})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_SimulatorRenderPair(benchmark::State& state) {
   cv::setNumThreads(1);
