@@ -128,4 +128,28 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   *kept = std::move(out);
 }
 
+void markBooksUnderOthers(std::vector<Book3D>* books, const stereo::Plane& desk,
+                          double same_plane_m, double min_overlap) {
+  // Footprints are compared in a basis of the desk plane, heights along its normal.
+  const cv::Vec3d n = desk.n / cv::norm(desk.n);
+  const cv::Vec3d u =
+      cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
+  const cv::Vec3d v = n.cross(u);
+  std::vector<Quad> footprint(books->size());
+  std::vector<double> height(books->size(), 0.0);
+  for (size_t i = 0; i < books->size(); ++i)
+    for (int k = 0; k < 4; ++k) {
+      const cv::Vec3d& X = (*books)[i].corners_world[k];
+      footprint[i][k] = cv::Point2d(u.dot(X), v.dot(X));
+      height[i] += desk.signedDistance(X) / 4;
+    }
+  for (size_t low = 0; low < books->size(); ++low) {
+    bool under = false;
+    for (size_t high = 0; high < books->size() && !under; ++high)
+      under = high != low && height[high] > height[low] + same_plane_m &&
+              smallerOverlap(footprint[high], footprint[low]) > min_overlap;
+    (*books)[low].under_another = under;
+  }
+}
+
 }  // namespace rovis::pipeline

@@ -29,4 +29,10 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
                       const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                       const ChainOptions& o);
 
+// Sets Book3D::under_another: book b lies under book a when a is more than same_plane_m higher
+// above `desk` and their tops, dropped onto the desk plane, overlap by more than min_overlap of
+// the smaller one.
+void markBooksUnderOthers(std::vector<Book3D>* books, const stereo::Plane& desk, double same_plane_m,
+                          double min_overlap = 0.02);
+
 }  // namespace rovis::pipeline

@@ -143,31 +143,6 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
   return res;
 }
 
-void markBooksUnderOthers(std::vector<Book3D>* books, const stereo::Plane& desk, double same_plane_m,
-                          double min_overlap) {
-  // A basis of the desk plane: footprints are compared there.
-  const cv::Vec3d n = desk.n / cv::norm(desk.n);
-  const cv::Vec3d u = cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
-  const cv::Vec3d v = n.cross(u);
-  auto footprint = [&](const Book3D& b) {
-    Quad q;
-    for (int i = 0; i < 4; ++i) q[i] = cv::Point2d(u.dot(b.corners_world[i]), v.dot(b.corners_world[i]));
-    return q;
-  };
-  auto height = [&](const Book3D& b) {
-    double h = 0;
-    for (const auto& X : b.corners_world) h += desk.signedDistance(X) / 4;
-    return h;
-  };
-  for (auto& low : *books) {
-    low.under_another = false;
-    for (const auto& high : *books)
-      if (&high != &low && height(high) > height(low) + same_plane_m &&
-          smallerOverlap(footprint(high), footprint(low)) > min_overlap)
-        low.under_another = true;
-  }
-}
-
 void appendPositives(ViewResult* v, const std::vector<features::Candidate>& candidates,
                      const ChainOptions& o) {
   const double roi_area = v->roi.area();

@@ -99,15 +99,10 @@ struct Book3D {
   double epipolar_px = 0, reprojection_px = 0, ncc = 0;
   std::optional<double> height_above_desk_m;  // mean corner height, when the desk plane is known
   // Another reported book lies on this one (higher, their tops overlapping seen from above the
-  // desk): the arm has to move that one first. Known only with the desk plane.
+  // desk): the arm has to move that one first. Known only with the desk plane
+  // (pipeline/occluded_books.h, markBooksUnderOthers).
   bool under_another = false;
 };
-
-// Sets Book3D::under_another: book b lies under book a when a is more than same_plane_m higher
-// above `desk` and their tops, dropped onto the desk plane, overlap by more than min_overlap of
-// the smaller one.
-void markBooksUnderOthers(std::vector<Book3D>* books, const stereo::Plane& desk, double same_plane_m,
-                          double min_overlap = 0.02);
 
 struct StereoResult {
   ViewResult left, right;
