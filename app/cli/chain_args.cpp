@@ -11,6 +11,7 @@ const std::set<std::string>& chainKeys() {
 
 std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-occlusion-search");
+  own.insert("no-cover-plane");
   return own;
 }
 
@@ -23,7 +24,9 @@ std::string chainUsage() {
          "  --working-width W      images of another width are resampled to W pixels for the\n"
          "                         chain, results mapped back (default 1024; 0 = never)\n"
          "  --no-occlusion-search  do not look again for books partly hidden under the books\n"
-         "                         found (ChainOptions::find_occluded)\n";
+         "                         found (ChainOptions::find_occluded)\n"
+         "  --no-cover-plane       depth from the corners alone, not refined over the cover\n"
+         "                         (ChainOptions::cover_plane)\n";
 }
 
 std::string defaultClassifierPath() {
@@ -36,6 +39,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.boundary.hough_threshold = a.integer("hough-threshold", o.boundary.hough_threshold, 0, 100);
   o.working_width_px = a.integer("working-width", o.working_width_px, 0, 8192);
   o.find_occluded = !a.has("no-occlusion-search");
+  o.cover_plane.enabled = !a.has("no-cover-plane");
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");
   if (cls == "paper") {

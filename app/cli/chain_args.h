@@ -10,7 +10,7 @@ namespace rovis::cli {
 
 // --canny-high T_H, --hough-threshold T_HG, --desk FILE, --classifier FILE|paper
 const std::set<std::string>& chainKeys();
-// The command's own flags and the chain's (--no-occlusion-search).
+// The command's own flags and the chain's (--no-occlusion-search, --no-cover-plane).
 std::set<std::string> chainFlags(std::set<std::string> own = {});
 std::string chainUsage();
 pipeline::ChainOptions chainOptions(const Args& args);

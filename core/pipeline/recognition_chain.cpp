@@ -18,6 +18,7 @@ void ChainOptions::check() const {
   classifier.check();
   stereo.check();
   desk.check();
+  cover_plane.check();
   if (!(roi_margin_px >= 0)) throw Error(ErrorCode::kBadArgument, "ROI margin must be >= 0");
   if (!(max_overlap > 0 && max_overlap <= 1))
     throw Error(ErrorCode::kBadArgument, "max overlap must be in (0, 1]");
@@ -169,6 +170,59 @@ void appendPositives(ViewResult* v, const std::vector<features::Candidate>& cand
 
 namespace {
 
+// Each chosen book's depth from its cover's plane (stereo/cover_plane.h). A chosen book lying
+// higher on this one hides part of its cover: those samples are left out. The corners move
+// only along their epipolar lines, so the book stays where it was in the left view.
+void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
+                  const cv::Mat& grey_L, const cv::Mat& grey_R,
+                  const camera::StereoCalibration& calib, const ChainOptions& o) {
+  const cv::Matx33d F = calib.fundamental();
+  std::vector<Quad> lefts;
+  for (const StereoMatch& m : *matches) lefts.push_back(m.leftCorners(res.left));
+  for (size_t i = 0; i < matches->size(); ++i) {
+    StereoMatch& m = (*matches)[i];
+    std::vector<Quad> hidden;
+    for (size_t k = 0; k < matches->size(); ++k) {
+      if (k == i) continue;
+      const auto& hk = (*matches)[k].height;
+      if (hk && m.height && *hk < *m.height + o.same_plane_m) continue;  // not above this one
+      hidden.push_back(lefts[k]);
+      if (!hk || !m.height || !res.desk_plane) continue;
+      // Its side faces down to this book's top hide it too: the box's faces, as quads.
+      const Corners3& top = (*matches)[k].book.corners_world;
+      std::vector<cv::Point2d> up, down;
+      for (const auto& X : top) {
+        up.push_back(camera::StereoCalibration::project(calib.P_L, X));
+        down.push_back(camera::StereoCalibration::project(
+            calib.P_L, X - res.desk_plane->n * (*hk - *m.height)));
+      }
+      up = calib.distortLeft(up);
+      down = calib.distortLeft(down);
+      hidden.push_back({down[0], down[1], down[2], down[3]});
+      for (int j = 0; j < 4; ++j)
+        hidden.push_back({up[j], up[(j + 1) % 4], down[(j + 1) % 4], down[j]});
+    }
+    const auto plane = stereo::refineCoverPlane(calib, grey_L, grey_R, m.book.left, m.book.right,
+                                                o.cover_plane, hidden);
+    if (!plane) continue;
+    auto book = stereo::triangulateBook(calib, F, m.book.left, plane->ideal_right, o.stereo);
+    if (!book) continue;
+    const std::vector<cv::Point2d> dr =
+        calib.distortRight(std::vector<cv::Point2d>(plane->ideal_right.begin(), plane->ideal_right.end()));
+    Quad image_right;
+    std::copy(dr.begin(), dr.end(), image_right.begin());
+    book->ncc = stereo::quadNcc(grey_L, lefts[i], grey_R, image_right, stereo::kCoverGrid);
+    book->frame = objectFrame(book->corners_world);
+    if (res.desk_plane) {
+      double h = 0;
+      for (const auto& X : book->corners_world) h += res.desk_plane->signedDistance(X) / 4;
+      m.height = h;
+    }
+    m.book = *book;
+    m.image_right = image_right;
+  }
+}
+
 StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
@@ -188,6 +242,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     kept_matches.push_back(matches[k]);
   kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
   addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
+  if (o.cover_plane.enabled) refineDepths(&kept_matches, res, grey_L, grey_R, calib, o);
   const auto& PL = res.left.positives;
   int id = 0;
   for (const StereoMatch& km : kept_matches) {

@@ -15,6 +15,7 @@
 #include "roi/marker_roi.h"
 #include "segmentation/boundary_segmentation.h"
 #include "stereo/book_stereo.h"
+#include "stereo/cover_plane.h"
 
 namespace rovis::pipeline {
 
@@ -69,6 +70,9 @@ struct ChainOptions {
   // How far a chosen book's side faces are taken to hide what lies below it: down to the desk,
   // but at most this (a book lying on another shows them only down to that one).
   double occluder_max_drop_m = 0.03;
+  // Each chosen book's depth from its whole cover (stereo/cover_plane.h): the right corners are
+  // the left ones carried over by the plane that correlates the covers best.
+  stereo::CoverPlaneOptions cover_plane;
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };

@@ -94,6 +94,23 @@ TEST_F(Cli, DemoPrintsPosesAndDiagnosis) {
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
 }
 
+TEST_F(Cli, DemoWithoutTheCoverPlane) {
+  // The same books, their depth from the corners alone: larger position errors.
+  const CliRun with = run("demo --seed 1 --scenes 6");
+  const CliRun without = run("demo --seed 1 --scenes 6 --no-cover-plane");
+  ASSERT_EQ(with.code, 0) << with.err;
+  ASSERT_EQ(without.code, 0) << without.err;
+  auto figure = [](const std::string& out, const std::string& key) {
+    const auto at = out.find(key);
+    return at == std::string::npos ? -1.0 : std::stod(out.substr(at + key.size()));
+  };
+  EXPECT_EQ(figure(with.out, "found "), figure(without.out, "found "));
+  const double e_with = figure(with.out, "mean position error ");
+  const double e_without = figure(without.out, "mean position error ");
+  ASSERT_GT(e_with, 0) << with.out;
+  EXPECT_LT(e_with, 0.6 * e_without) << with.out << without.out;
+}
+
 TEST_F(Cli, DemoWithOtherNoiseAndWithoutTheOcclusionSearch) {
   // Scene 58: a book under another one is found only by the search for books under books.
   const CliRun with = run("demo --seed 58 --scenes 1");

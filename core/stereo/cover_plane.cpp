@@ -1,0 +1,269 @@
+#include "stereo/cover_plane.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "camera/triangulation.h"
+#include "common/error.h"
+#include "common/sampling.h"
+#include "stereo/book_stereo.h"
+
+namespace rovis::stereo {
+
+void CoverPlaneOptions::check() const {
+  if (grid < 4 || grid > 256 || !(inset >= 0 && inset < 0.45) || !(scan_px >= 0) ||
+      !(scan_step_px > 0) || !(final_step_px > 0) || max_evaluations < 1 ||
+      !(max_shift_px > 0) || !(min_contrast >= 0) || !(hidden_margin_px >= 0) || !(smoothing_sigma_px >= 0 && smoothing_sigma_px <= 5) ||
+      !(min_visible > 0 && min_visible <= 1) || !std::isfinite(min_gain))
+    throw Error(ErrorCode::kBadArgument, "cover plane options out of range");
+}
+
+namespace {
+
+using Params = std::array<double, 3>;
+
+// A smoothed cut-out of an image, sampled in the image's coordinates. Sharp edges lock a
+// correlation's optimum towards whole pixels under bilinear interpolation; a little blur
+// removes that bias.
+struct Patch {
+  cv::Mat img;
+  cv::Point offset;
+  Patch(const cv::Mat& grey, const std::vector<cv::Point2d>& pts, double margin, double sigma) {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (const auto& p : pts) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    const double pad = margin + 3 * sigma + 2;
+    cv::Rect r(cv::Point(static_cast<int>(std::floor(x0 - pad)), static_cast<int>(std::floor(y0 - pad))),
+               cv::Point(static_cast<int>(std::ceil(x1 + pad)), static_cast<int>(std::ceil(y1 + pad))));
+    r &= cv::Rect(0, 0, grey.cols, grey.rows);
+    offset = r.tl();
+    if (r.empty()) return;
+    if (sigma > 0)
+      cv::GaussianBlur(grey(r), img, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+    else
+      img = grey(r);
+  }
+  double at(const cv::Point2d& p) const {
+    return img.empty() ? NAN : bilinear(img, 0, p.x - offset.x, p.y - offset.y);
+  }
+};
+
+// The cover's samples and the plane's parametrisation.
+class CoverFit {
+ public:
+  CoverFit(const camera::StereoCalibration& calib, const Patch& grey_R, const Quad& il,
+           const std::array<cv::Vec3d, 3>& X0, const cv::Vec3d& C_L)
+      : calib_(calib), grey_R_(grey_R), il_(il), C_L_(C_L) {
+    for (int i = 0; i < 3; ++i) {
+      ray_[i] = X0[i] - C_L;
+      // Right pixels per unit of ray parameter at the corner: a displacement of one pixel
+      // along the epipolar line is 1 / rate of it.
+      const cv::Point2d a = camera::StereoCalibration::project(calib.P_R, C_L + ray_[i]);
+      const cv::Point2d b = camera::StereoCalibration::project(calib.P_R, C_L + 1.001 * ray_[i]);
+      per_px_[i] = 0.001 / std::max(1e-9, cv::norm(b - a));
+    }
+  }
+
+  // Ideal right corners of the plane with parameters p; false when it is degenerate.
+  bool rightCorners(const Params& p, Quad* ir) const {
+    std::array<cv::Vec3d, 3> X;
+    for (int i = 0; i < 3; ++i) X[i] = C_L_ + (1.0 + p[i] * per_px_[i]) * ray_[i];
+    Plane pl;
+    pl.n = (X[1] - X[0]).cross(X[2] - X[0]);
+    const double nn = cv::norm(pl.n);
+    if (!(nn > 1e-12)) return false;
+    pl.n /= nn;
+    pl.d = pl.n.dot(X[0]);
+    const auto X3 = backProject(calib_.P_L, il_[3], pl);
+    if (!X3) return false;
+    for (int i = 0; i < 3; ++i) (*ir)[i] = camera::StereoCalibration::project(calib_.P_R, X[i]);
+    (*ir)[3] = camera::StereoCalibration::project(calib_.P_R, *X3);
+    return true;
+  }
+
+  void setLeftSamples(std::vector<cv::Point2d> ideal, std::vector<double> grey) {
+    ideal_L_ = std::move(ideal);
+    grey_L_ = std::move(grey);
+  }
+
+  // Correlation of the left samples with the right image through the plane with parameters p.
+  double score(const Params& p) {
+    ++evaluations;
+    Quad ir;
+    if (!rightCorners(p, &ir)) return -2.0;
+    std::vector<cv::Point2f> src, dst;
+    for (int i = 0; i < 4; ++i) {
+      src.emplace_back(static_cast<float>(il_[i].x), static_cast<float>(il_[i].y));
+      dst.emplace_back(static_cast<float>(ir[i].x), static_cast<float>(ir[i].y));
+    }
+    const cv::Matx33d H(cv::getPerspectiveTransform(src, dst));
+    std::vector<cv::Point2d> pr(ideal_L_.size());
+    for (size_t k = 0; k < ideal_L_.size(); ++k) {
+      const cv::Vec3d h = H * cv::Vec3d(ideal_L_[k].x, ideal_L_[k].y, 1.0);
+      pr[k] = {h[0] / h[2], h[1] / h[2]};
+    }
+    pr = calib_.distortRight(pr);
+    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+    int n = 0;
+    for (size_t k = 0; k < pr.size(); ++k) {
+      const double b = grey_R_.at(pr[k]);
+      if (!std::isfinite(b)) continue;
+      const double a = grey_L_[k];
+      sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
+      ++n;
+    }
+    if (n < static_cast<int>(pr.size()) / 2) return -2.0;  // mostly outside the right image
+    const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cab = sab - sa * sb / n;
+    if (!(va > 0) || !(vb > 0)) return -2.0;
+    return cab / std::sqrt(va * vb);
+  }
+
+  int evaluations = 0;
+
+ private:
+  const camera::StereoCalibration& calib_;
+  const Patch& grey_R_;
+  Quad il_;
+  cv::Vec3d C_L_;
+  std::array<cv::Vec3d, 3> ray_;
+  std::array<double, 3> per_px_;
+  std::vector<cv::Point2d> ideal_L_;
+  std::vector<double> grey_L_;
+};
+
+}  // namespace
+
+std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& calib,
+                                           const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                           const Quad& il, const Quad& ir,
+                                           const CoverPlaneOptions& o,
+                                           const std::vector<Quad>& hidden_left) {
+  o.check();
+  if (grey_L.type() != CV_8UC1 || grey_R.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadArgument, "refineCoverPlane needs 8-bit grey images");
+  // The corners' own plane, and their points on it along the left rays.
+  std::vector<cv::Vec3d> X;
+  for (int i = 0; i < 4; ++i) {
+    const camera::Triangulated t = camera::triangulate(calib.P_L, calib.P_R, il[i], ir[i]);
+    if (!t.in_front || !std::isfinite(t.X[0])) return std::nullopt;
+    X.push_back(t.X);
+  }
+  const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
+  const auto plane0 = fitPlane(X, C_L);
+  if (!plane0) return std::nullopt;
+  std::array<cv::Vec3d, 3> X0;
+  for (int i = 0; i < 3; ++i) {
+    const auto p = backProject(calib.P_L, il[i], *plane0);
+    if (!p) return std::nullopt;
+    X0[i] = *p;
+  }
+  std::vector<cv::Point2d> corners_R(ir.begin(), ir.end());
+  const Patch patch_R(grey_R, calib.distortRight(corners_R), o.max_shift_px + o.scan_px,
+                      o.smoothing_sigma_px);
+  CoverFit fit(calib, patch_R, il, X0, C_L);
+
+  // The cover's interior on a grid, in the left view.
+  std::vector<cv::Point2f> unit = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, dst;
+  for (const auto& p : il) dst.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  const cv::Matx33d G(cv::getPerspectiveTransform(unit, dst));
+  std::vector<cv::Point2d> ideal;
+  for (int i = 0; i < o.grid; ++i)
+    for (int j = 0; j < o.grid; ++j) {
+      const double u = o.inset + (1 - 2 * o.inset) * (j + 0.5) / o.grid;
+      const double v = o.inset + (1 - 2 * o.inset) * (i + 0.5) / o.grid;
+      const cv::Vec3d h = G * cv::Vec3d(u, v, 1.0);
+      ideal.emplace_back(h[0] / h[2], h[1] / h[2]);
+    }
+  const std::vector<cv::Point2d> delivered = calib.distortLeft(ideal);
+  const Patch patch_L(grey_L, delivered, 1.0, o.smoothing_sigma_px);
+  std::vector<cv::Point2d> kept;
+  std::vector<double> grey;
+  double s = 0, ss = 0;
+  for (size_t k = 0; k < ideal.size(); ++k) {
+    bool hidden = false;
+    for (const Quad& q : hidden_left) hidden = hidden || insideQuad(q, delivered[k], o.hidden_margin_px);
+    if (hidden) continue;
+    const double g = patch_L.at(delivered[k]);
+    if (!std::isfinite(g)) continue;
+    kept.push_back(ideal[k]);
+    grey.push_back(g);
+    s += g, ss += g * g;
+  }
+  const size_t n = kept.size();
+  if (n < o.min_visible * ideal.size()) return std::nullopt;
+  const double sd = std::sqrt(std::max(0.0, ss / n - (s / n) * (s / n)));
+  if (sd < o.min_contrast) return std::nullopt;
+  fit.setLeftSamples(std::move(kept), std::move(grey));
+
+  CoverPlane out;
+  Params best{0, 0, 0};
+  out.ncc_before = fit.score(best);
+  double best_score = out.ncc_before;
+  // Coarse scan of a common displacement (the book nearer or farther as a whole).
+  for (double t = -o.scan_px; t <= o.scan_px + 1e-9; t += o.scan_step_px) {
+    if (std::abs(t) < 1e-9) continue;
+    const Params p{t, t, t};
+    const double sc = fit.score(p);
+    if (sc > best_score) best_score = sc, best = p;
+  }
+  // Compass search on the three displacements.
+  double step = o.scan_step_px / 2;
+  while (step >= o.final_step_px && fit.evaluations + 6 <= o.max_evaluations) {
+    Params next = best;
+    double next_score = best_score;
+    for (int i = 0; i < 3; ++i)
+      for (const double sgn : {-1.0, 1.0}) {
+        Params p = best;
+        p[i] += sgn * step;
+        const double sc = fit.score(p);
+        if (sc > next_score) next_score = sc, next = p;
+      }
+    if (next_score > best_score)
+      best = next, best_score = next_score;
+    else
+      step /= 2;
+  }
+  // Newton steps on a quadratic model of the correlation around the best point: the compass
+  // search ends within its last step of the optimum, wherever its path happened to run.
+  for (int iter = 0; iter < 3 && fit.evaluations + 10 <= o.max_evaluations; ++iter) {
+    const double h = o.final_step_px;
+    auto at = [&](int i, double a, int j, double b) {
+      Params p = best;
+      p[i] += a;
+      p[j] += b;
+      return fit.score(p);
+    };
+    cv::Matx33d H;
+    cv::Vec3d g;
+    double fp[3], fm[3];
+    for (int i = 0; i < 3; ++i) {
+      fp[i] = at(i, h, i, 0), fm[i] = at(i, -h, i, 0);
+      g[i] = (fp[i] - fm[i]) / (2 * h);
+      H(i, i) = (fp[i] - 2 * best_score + fm[i]) / (h * h);
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j)
+        H(i, j) = H(j, i) = (at(i, h, j, h) - fp[i] - fp[j] + best_score) / (h * h);
+    cv::Matx33d Hn = -H;  // positive definite at a maximum
+    cv::Vec3d step;
+    if (!cv::solve(Hn, g, step, cv::DECOMP_CHOLESKY)) break;
+    if (cv::norm(step) > 4 * h) step *= 4 * h / cv::norm(step);
+    const Params p{best[0] + step[0], best[1] + step[1], best[2] + step[2]};
+    const double sc = fit.score(p);
+    if (!(sc > best_score)) break;
+    best = p, best_score = sc;
+    if (cv::norm(step) < 0.01 * h) break;
+  }
+  out.ncc_after = best_score;
+  out.evaluations = fit.evaluations;
+  if (!(out.ncc_after >= out.ncc_before + o.min_gain)) return std::nullopt;
+  if (!fit.rightCorners(best, &out.ideal_right)) return std::nullopt;
+  for (int i = 0; i < 4; ++i)
+    out.max_shift_px = std::max(out.max_shift_px, cv::norm(out.ideal_right[i] - ir[i]));
+  if (out.max_shift_px > o.max_shift_px) return std::nullopt;
+  return out;
+}
+
+}  // namespace rovis::stereo

@@ -1,0 +1,149 @@
+#include <gtest/gtest.h>
+
+#include "camera/triangulation.h"
+#include "common/error.h"
+#include "eval/scene_evaluation.h"
+#include "pipeline/recognition_chain.h"
+#include "segmentation/boundary_segmentation.h"
+#include "sim/desk_scene.h"
+#include "stereo/cover_plane.h"
+
+namespace rovis::stereo {
+namespace {
+
+struct Rendered {
+  camera::StereoCalibration calib;
+  sim::StereoRender render;
+  cv::Mat grey_L, grey_R;
+  const sim::BookTruth* book = nullptr;  // the first book in full view, nothing on it
+};
+
+Rendered renderScene(uint64_t seed) {
+  Rendered r;
+  const sim::RigOptions rig;
+  r.calib = sim::rigCalibration(rig);
+  r.render = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
+  r.grey_L = segmentation::toGrey(r.render.left);
+  r.grey_R = segmentation::toGrey(r.render.right);
+  for (const auto& b : r.render.truth.books)
+    if (!r.book && b.occluded_left < 0.001 && b.occluded_right < 0.001 &&
+        b.in_image_left > 0.999 && b.in_image_right > 0.999)
+      r.book = &b;
+  return r;
+}
+
+// The right pixel of world point X moved along the left camera's ray by `factor` of its range:
+// the same left pixel, another depth.
+cv::Point2d alongLeftRay(const camera::StereoCalibration& c, const cv::Vec3d& X, double factor) {
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(c.P_L);
+  return camera::StereoCalibration::project(c.P_R, C + factor * (X - C));
+}
+
+double maxDistance(const Quad& a, const Quad& b) {
+  double d = 0;
+  for (int i = 0; i < 4; ++i) d = std::max(d, cv::norm(a[i] - b[i]));
+  return d;
+}
+
+TEST(CoverPlane, RestoresTheDepthOfARightOutlineOffAlongTheEpipolarLines) {
+  for (const uint64_t seed : {3u, 4u, 5u}) {
+    const Rendered r = renderScene(seed);
+    ASSERT_NE(r.book, nullptr) << seed;
+    const auto& t = *r.book;
+    Quad ir;
+    for (int i = 0; i < 4; ++i) ir[i] = alongLeftRay(r.calib, t.corners_world[i], 1.025);
+    ASSERT_GT(maxDistance(ir, t.corners_right), 1.5) << seed;  // 2.5 cm at a range of 1 m
+    const auto p = refineCoverPlane(r.calib, r.grey_L, r.grey_R, t.corners_left, ir, {});
+    ASSERT_TRUE(p) << seed;
+    EXPECT_LT(maxDistance(p->ideal_right, t.corners_right), 0.5) << seed;
+    EXPECT_GT(p->ncc_after, p->ncc_before) << seed;
+    for (int i = 0; i < 4; ++i) {
+      const auto X = camera::triangulate(r.calib.P_L, r.calib.P_R, t.corners_left[i], p->ideal_right[i]).X;
+      EXPECT_LT(cv::norm(X - t.corners_world[i]), 0.005) << seed << " corner " << i;
+    }
+  }
+}
+
+TEST(CoverPlane, RestoresATiltFromOneCornerOff) {
+  const Rendered r = renderScene(3);
+  ASSERT_NE(r.book, nullptr);
+  const auto& t = *r.book;
+  Quad ir = t.corners_right;
+  ir[0] = alongLeftRay(r.calib, t.corners_world[0], 0.97);  // that corner nearer, the others right
+  const auto p = refineCoverPlane(r.calib, r.grey_L, r.grey_R, t.corners_left, ir, {});
+  ASSERT_TRUE(p);
+  EXPECT_LT(maxDistance(p->ideal_right, t.corners_right), 0.4);
+}
+
+TEST(CoverPlane, LeavesCornersAloneWhenTheCoverCannotTell) {
+  const Rendered r = renderScene(3);
+  ASSERT_NE(r.book, nullptr);
+  const auto& t = *r.book;
+  // A flat cover: nothing to correlate.
+  const cv::Mat flat(r.grey_L.size(), CV_8UC1, cv::Scalar(128));
+  EXPECT_FALSE(refineCoverPlane(r.calib, flat, flat, t.corners_left, t.corners_right, {}));
+  // The whole cover hidden by a book lying on it.
+  EXPECT_FALSE(refineCoverPlane(r.calib, r.grey_L, r.grey_R, t.corners_left, t.corners_right, {},
+                                {t.corners_left}));
+  // The plane that fits is farther from the given corners than allowed.
+  Quad ir;
+  for (int i = 0; i < 4; ++i) ir[i] = alongLeftRay(r.calib, t.corners_world[i], 1.025);
+  CoverPlaneOptions tight;
+  tight.max_shift_px = 1.0;
+  EXPECT_FALSE(refineCoverPlane(r.calib, r.grey_L, r.grey_R, t.corners_left, ir, tight));
+}
+
+TEST(CoverPlane, RejectsBadArguments) {
+  const Rendered r = renderScene(3);
+  ASSERT_NE(r.book, nullptr);
+  const auto& t = *r.book;
+  CoverPlaneOptions bad;
+  bad.grid = 2;
+  EXPECT_THROW(refineCoverPlane(r.calib, r.grey_L, r.grey_R, t.corners_left, t.corners_right, bad),
+               Error);
+  bad = {};
+  bad.inset = 0.5;
+  EXPECT_THROW(bad.check(), Error);
+  bad = {};
+  bad.max_shift_px = 0;
+  EXPECT_THROW(bad.check(), Error);
+  EXPECT_THROW(refineCoverPlane(r.calib, r.render.left, r.render.right, t.corners_left,
+                                t.corners_right, {}),
+               Error);  // colour images
+  pipeline::ChainOptions o;
+  o.cover_plane.min_visible = 0;
+  EXPECT_THROW(o.check(), Error);
+}
+
+// In the chain: the books' positions against the simulator's truth, with and without the
+// cover's plane (the left outlines, and so the books found, are the same).
+TEST(CoverPlane, MoreThanHalvesTheChainsPositionError) {
+  const sim::RigOptions rig;
+  const auto calib = sim::rigCalibration(rig);
+  pipeline::ChainOptions with, without;
+  without.cover_plane.enabled = false;
+  double sum_with = 0, sum_without = 0;
+  int n = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    const auto r = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
+    const auto a = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, with);
+    const auto b = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, without);
+    ASSERT_EQ(a.books.size(), b.books.size()) << seed;
+    for (size_t k = 0; k < a.books.size(); ++k) {
+      EXPECT_LT(maxCornerDistance(a.books[k].corners_left, b.books[k].corners_left), 1e-9);
+      for (const auto& t : r.truth.books) {
+        if (maxCornerDistance(a.books[k].corners_left, t.corners_left) > 8) continue;
+        sum_with += cv::norm(a.books[k].frame.origin - t.centre);
+        sum_without += cv::norm(b.books[k].frame.origin - t.centre);
+        ++n;
+      }
+    }
+  }
+  ASSERT_GE(n, 8);
+  EXPECT_LT(sum_with / n, 0.5 * sum_without / n)
+      << "mean position error " << 1000 * sum_with / n << " mm with the cover's plane, "
+      << 1000 * sum_without / n << " mm without";
+}
+
+}  // namespace
+}  // namespace rovis::stereo
