@@ -278,7 +278,7 @@ void whySection(std::ostringstream& md, const EvaluationRun& run) {
      << fmt(median(corner_far), 1) << " px from the truth (median), against "
      << fmt(median(corner_all), 1)
      << " px for all matched books: their outline is a few pixels off (within the 8 px that count "
-        "as found), and the disparity with it, so the error lies along the viewing ray. "
+        "as found), in the left view itself, where the cover's plane does not move the corners. "
      << psi_big << " matched book(s) have a Psi error above 4 degrees"
      << (psi_big > 0 ? " (worst corner " + fmt(median(psi_far), 1) + " px, median)" : "")
      << ".\n\nWhat was tried and what is open: `docs/paper-notes.md` (\"Open problems\", "
