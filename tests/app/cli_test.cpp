@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../support/chessboard.h"
+#include "../support/temp_dir.h"
 
 namespace {
 
@@ -34,12 +36,12 @@ std::string slurp(const fs::path& p) {
 class Cli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("rovis_cli_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    temp_ = std::make_unique<rovis::test::TempDir>("cli_test");
+    dir_ = temp_->path();
     const CliRun r = run("simulate --seed 3 --lux 500 --out " + (dir_ / "scene").string());
     ASSERT_EQ(r.code, 0) << r.err;
   }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void TearDownTestSuite() { temp_.reset(); }
 
   static CliRun run(const std::string& args) {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
@@ -63,9 +65,11 @@ class Cli : public ::testing::Test {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr: " << r.err;
   }
+  static std::unique_ptr<rovis::test::TempDir> temp_;
   static fs::path dir_;
 };
 
+std::unique_ptr<rovis::test::TempDir> Cli::temp_;
 fs::path Cli::dir_;
 
 TEST_F(Cli, SimulateWritesTheScene) {

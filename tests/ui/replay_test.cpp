@@ -16,6 +16,7 @@
 #include "ui/book_list.h"
 #include "ui/main_window.h"
 #include "ui/rig_session.h"
+#include "../support/temp_dir.h"
 
 namespace rovis::ui {
 namespace {
@@ -23,8 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Replay, RecordedPairsReachTheBookList) {
-  const fs::path dir = fs::temp_directory_path() / ("rovis_ui_replay_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const rovis::test::TempDir temp("ui_replay");
+  const fs::path& dir = temp.path();
   const sim::RigOptions rig;
   const sim::StereoRender r = sim::renderStereo(sim::generateScene(6), rig, {}, {}, 6);
   cv::imwrite((dir / "left_0001.png").string(), r.left);
@@ -52,7 +53,6 @@ TEST(Replay, RecordedPairsReachTheBookList) {
   EXPECT_EQ(session->runningThreads(), 0);
   window.reset();
   session.reset();
-  fs::remove_all(dir);
 
   SessionOptions bad = defaultSessionOptions();
   bad.replay_dir = (dir / "gone").string();

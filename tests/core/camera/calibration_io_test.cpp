@@ -8,6 +8,7 @@
 #include "camera/stereo_calibration.h"
 #include "camera/triangulation.h"
 #include "common/error.h"
+#include "../../support/temp_dir.h"
 
 namespace rovis::camera {
 namespace {
@@ -16,12 +17,7 @@ namespace fs = std::filesystem;
 
 class CalibrationIo : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("rovis_calib_io_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return temp_.file(name); }
   void write(const std::string& name, const std::string& text) const {
     std::ofstream(path(name)) << text;
   }
@@ -41,7 +37,7 @@ class CalibrationIo : public ::testing::Test {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   }
-  fs::path dir_;
+  const rovis::test::TempDir temp_{"calib_io"};
 };
 
 TEST_F(CalibrationIo, RoundTripYamlAndXml) {

@@ -15,6 +15,7 @@
 #include "camera/chessboard_calibration.h"
 #include "camera/triangulation.h"
 #include "common/error.h"
+#include "../../support/temp_dir.h"
 
 namespace rovis::camera {
 namespace {
@@ -110,8 +111,8 @@ TEST(ChessboardCalibration, BadInput) {
 }
 
 TEST(ChessboardCalibration, RigidTransformFile) {
-  const fs::path dir = fs::temp_directory_path() / ("rovis_T_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const rovis::test::TempDir temp("T");
+  const fs::path& dir = temp.path();
   cv::Matx44d T = cv::Matx44d::eye();
   T(0, 3) = 0.5;
   {
@@ -127,7 +128,6 @@ TEST(ChessboardCalibration, RigidTransformFile) {
   EXPECT_THROW(loadRigidTransform((dir / "none.yml").string(), "world_from_left"), Error);
   std::ofstream(dir / "junk.yml") << "{{{ not yaml";
   EXPECT_THROW(loadRigidTransform((dir / "junk.yml").string(), "world_from_left"), Error);
-  fs::remove_all(dir);
 }
 
 // OpenCV's stereo sample (13 pairs, 640x480, 9x6, 25 mm as in OpenCV's own run): all pairs

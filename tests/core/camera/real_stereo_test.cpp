@@ -16,6 +16,7 @@
 #include "camera/stereo_calibration.h"
 #include "camera/triangulation.h"
 #include "stereo/book_stereo.h"
+#include "../../support/temp_dir.h"
 
 namespace rovis::camera {
 namespace {
@@ -49,10 +50,10 @@ TEST(RealStereo, ChessboardReconstructionFromOpenCvSample) {
 
   // Into our file format and back.
   const StereoCalibration& c = cal.calib;
-  const std::string path = (fs::temp_directory_path() / ("rovis_real_" + std::to_string(::getpid()) + ".yml")).string();
+  const rovis::test::TempDir temp("real");
+  const std::string path = temp.file("rig.yml");
   saveCalibration(c, path);
   const StereoCalibration loaded = loadCalibration(path);
-  fs::remove(path);
 
   double worst_plane = 0, sum_side = 0, sum_sq_plane = 0, worst_vs_opencv = 0;
   int sides = 0, points = 0;

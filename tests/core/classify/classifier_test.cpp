@@ -5,6 +5,7 @@
 
 #include "classify/min_distance_classifier.h"
 #include "common/error.h"
+#include "../../support/temp_dir.h"
 
 namespace rovis::classify {
 namespace {
@@ -62,8 +63,8 @@ TEST(Classifier, TrainingGivesClassMeans) {
 
 TEST(Classifier, FileRoundTripAndBadFiles) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("rovis_cls_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const rovis::test::TempDir temp("cls");
+  const fs::path& dir = temp.path();
   ClassifierOptions o;
   o.a1 = 0.12;
   o.c2 = 4.5;
@@ -82,7 +83,6 @@ TEST(Classifier, FileRoundTripAndBadFiles) {
   }
   std::ofstream(dir / "same.yml") << "%YAML:1.0\n---\na1: 1.\nb1: 1.\nc1: 1.\na2: 1.\nb2: 1.\nc2: 1.\n";
   EXPECT_THROW(loadClassifier((dir / "same.yml").string()), Error);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "drivers/replay_stereo_camera.h"
 #include "pipeline/recognition_chain.h"
 #include "sim/desk_scene.h"
+#include "../../support/temp_dir.h"
 
 namespace rovis::drivers {
 namespace {
@@ -24,9 +25,6 @@ namespace fs = std::filesystem;
 class Replay : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("rovis_replay_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     const sim::RigOptions rig;
     for (int s : {2, 1}) {  // written out of order: replayed by name
       const sim::StereoRender r = sim::renderStereo(sim::generateScene(static_cast<uint64_t>(s)), rig, {}, {},
@@ -39,9 +37,9 @@ class Replay : public ::testing::Test {
     }
     camera::saveCalibration(sim::rigCalibration(rig), path("calib.yml"));
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& f) const { return (dir_ / f).string(); }
-  fs::path dir_;
+  std::string path(const std::string& f) const { return temp_.file(f); }
+  const rovis::test::TempDir temp_{"replay"};
+  const fs::path dir_ = temp_.path();
   std::map<int, cv::Mat> left_;
 };
 

@@ -15,6 +15,7 @@
 #include "common/error.h"
 #include "eval/evaluation_report.h"
 #include "segmentation/boundary_segmentation.h"
+#include "../../support/temp_dir.h"
 
 namespace rovis::eval {
 namespace {
@@ -310,10 +311,8 @@ TEST(EvaluationRunner, TinySweepEndToEnd) {
   EXPECT_THROW(runEvaluation(o, {}), Error);
   EXPECT_THROW(runEvaluation(o, {openLoopMethod(), openLoopMethod()}), Error);
 
-  const fs::path dir =
-      fs::temp_directory_path() / ("rovis_eval_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const rovis::test::TempDir temp("eval_test");
+  const fs::path& dir = temp.path();
   std::ofstream(dir / "report.md") << "old report\n";
   writeEvaluation(run, dir.string(), "rovis-cli evaluate --pairs 3 --test");
   for (const std::string& f : evaluationFiles()) EXPECT_TRUE(fs::exists(dir / f)) << f;
@@ -354,7 +353,6 @@ TEST(EvaluationRunner, TinySweepEndToEnd) {
     EXPECT_GT(img.cols, 600) << png;
     EXPECT_GT(img.rows, 400) << png;
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

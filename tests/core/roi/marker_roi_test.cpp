@@ -10,6 +10,7 @@
 #include "roi/desk_geometry.h"
 #include "roi/marker_roi.h"
 #include "sim/desk_scene.h"
+#include "../../support/temp_dir.h"
 
 namespace rovis::roi {
 namespace {
@@ -108,8 +109,8 @@ TEST(MarkerRoi, ExplicitRoiOverridesAndIsChecked) {
 
 TEST(DeskGeometry, FileRoundTripAndErrors) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("rovis_desk_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const rovis::test::TempDir temp("desk");
+  const fs::path& dir = temp.path();
   DeskGeometry g;
   g.marker_id = 3;
   g.marker_size_m = 0.1;
@@ -124,7 +125,6 @@ TEST(DeskGeometry, FileRoundTripAndErrors) {
   EXPECT_THROW(loadDeskGeometry((dir / "bad.yml").string()), Error);
   std::ofstream(dir / "junk.yml") << "{{{{ not yaml";
   EXPECT_THROW(loadDeskGeometry((dir / "junk.yml").string()), Error);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -8,16 +8,12 @@
 
 #include "common/error.h"
 #include "sim/desk_scene.h"
+#include "../../support/temp_dir.h"
 
 namespace rovis::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() / ("rovis_sim_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
 
 SceneTruth sampleTruth() {
   RigOptions rig;
@@ -45,10 +41,10 @@ ErrorCode codeOf(const std::string& path, std::string* message = nullptr) {
 TEST(SimTruthJson, RoundTrip) {
   const SceneTruth t = sampleTruth();
   ASSERT_FALSE(t.books.empty());
-  const std::string path = tempPath("truth.json");
+  const rovis::test::TempDir temp("sim");
+  const std::string path = temp.file("truth.json");
   writeTruthJson(t, path);
   const SceneTruth u = readTruthJson(path);
-  fs::remove(path);
   EXPECT_EQ(u.seed, t.seed);
   EXPECT_DOUBLE_EQ(u.lux, 123.5);
   EXPECT_DOUBLE_EQ(u.daylight_fraction, 0.25);
@@ -77,28 +73,27 @@ TEST(SimTruthJson, RoundTrip) {
 
 TEST(SimTruthJson, BadFilesThrowNamedErrors) {
   std::string msg;
-  const std::string missing = tempPath("does_not_exist.json");
+  const rovis::test::TempDir temp("sim");
+  const std::string missing = temp.file("does_not_exist.json");
   EXPECT_EQ(codeOf(missing, &msg), ErrorCode::kFileNotFound);
   EXPECT_NE(msg.find(missing), std::string::npos);
 
-  const std::string garbage = tempPath("garbage.json");
+  const std::string garbage = temp.file("garbage.json");
   std::ofstream(garbage) << "{ this is not json ]";
   EXPECT_EQ(codeOf(garbage, &msg), ErrorCode::kCorruptFile);
   EXPECT_NE(msg.find(garbage), std::string::npos);
-  fs::remove(garbage);
 
-  const std::string no_books = tempPath("no_books.json");
+  const std::string no_books = temp.file("no_books.json");
   std::ofstream(no_books) << R"({"seed": 1, "lux": 500, "daylight_fraction": 0,
       "marker_left": [[0,0],[1,0],[1,1],[0,1]], "marker_right": [[0,0],[1,0],[1,1],[0,1]],
       "marker_world": [[0,0,0],[1,0,0],[1,1,0],[0,1,0]]})";
   EXPECT_EQ(codeOf(no_books, &msg), ErrorCode::kCorruptFile);
   EXPECT_NE(msg.find("books"), std::string::npos);
   EXPECT_NE(msg.find(no_books), std::string::npos);
-  fs::remove(no_books);
 
   // A book with a wrong type and a truncated corner list.
   const SceneTruth t = sampleTruth();
-  const std::string path = tempPath("bad_book.json");
+  const std::string path = temp.file("bad_book.json");
   writeTruthJson(t, path);
   std::ifstream in(path);
   std::string text((std::istreambuf_iterator<char>(in)), {});
@@ -112,7 +107,6 @@ TEST(SimTruthJson, BadFilesThrowNamedErrors) {
   EXPECT_EQ(codeOf(path), ErrorCode::kCorruptFile);
   std::ofstream(path) << "";
   EXPECT_EQ(codeOf(path), ErrorCode::kCorruptFile);
-  fs::remove(path);
 
   EXPECT_THROW(writeTruthJson(t, "/nonexistent_dir_rovis/truth.json"), Error);
 }
