@@ -246,6 +246,38 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   return out;
 }
 
+namespace {
+
+// `outer` is `inner` with one side moved outwards: two corners within 2 px of inner's, the other
+// two on a side parallel (within 3 degrees) to inner's, and inner inside outer. Returns that
+// side of inner (from corner i to i + 1), or -1.
+int oneSideMovedOut(const Quad& inner, const Quad& outer) {
+  int shift = 0;
+  maxCornerDistance(inner, outer, &shift);  // the cyclic correspondence of the corners
+  auto at = [&](int i) { return outer[(i + shift) % 4]; };
+  int same = 0, moved = -1;
+  for (int i = 0; i < 4; ++i) {
+    if (cv::norm(inner[i] - at(i)) < 2.0) ++same;
+    if (cv::norm(inner[i] - at(i)) >= 2.0 && cv::norm(inner[(i + 1) % 4] - at(i + 1)) >= 2.0) moved = i;
+  }
+  if (same != 2 || moved < 0) return -1;
+  const cv::Point2d da = inner[(moved + 1) % 4] - inner[moved], db = at(moved + 1) - at(moved);
+  const double sin_angle = std::abs(da.x * db.y - da.y * db.x) / (cv::norm(da) * cv::norm(db));
+  return sin_angle < std::sin(3.0 * CV_PI / 180.0) && quadInside(inner, outer, 2.0) ? moved : -1;
+}
+
+// Whether the camera at C sees the face below side k of the top `top` (world): C lies outside
+// the vertical plane through that side, i.e. beyond it as seen from the top's centre.
+bool sideFaceFacesCamera(const Corners3& top, int k, const cv::Vec3d& C) {
+  const cv::Vec3d centre = 0.25 * (top[0] + top[1] + top[2] + top[3]);
+  const cv::Vec3d up = (top[1] - top[0]).cross(top[3] - top[0]);
+  cv::Vec3d out = (top[(k + 1) % 4] - top[k]).cross(up);
+  if (out.dot(top[k] - centre) < 0) out = -out;
+  return out.dot(C - top[k]) > 0;
+}
+
+}  // namespace
+
 std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult& lv,
                              const ViewResult& rv, const camera::StereoCalibration& calib,
                              const std::optional<stereo::Plane>& desk, const ChainOptions& o) {
@@ -304,6 +336,31 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         sideEvidence(static_cast<size_t>(b)) > sideEvidence(static_cast<size_t>(a)) + o.rank_tie_side_margin)
       std::swap(order[k], order[k + 1]);
   }
+  // Nested near-ties: an outline and the one that has one of its sides moved outwards, parallel
+  // (a printed band or frame line inside the cover, and the cover's border beyond it). Print
+  // lies on the cover, so beyond such a line there is still cover: within nested_tie_fraction of
+  // edge evidence, with side faces seen as well, and on a side facing away from the camera, the
+  // larger one first. On demo --scenes 100: 253 / 48 -> 256 / 45 found / false; seeds 101-200
+  // 246 / 52 -> 248 / 50; the same scenes with other noise (--noise-seed 1000, 2000)
+  // 249 / 56 -> 252 / 51 and 246 / 56 -> 250 / 51 (docs/paper-notes.md).
+  const cv::Vec3d camera_L = camera::StereoCalibration::cameraCentre(calib.P_L);
+  if (o.nested_tie_fraction > 0)
+    for (size_t k = 0; k + 1 < order.size(); ++k) {
+      const int a = order[k], b = order[k + 1];
+      const Quad& qa = m[a].leftCorners(lv);
+      const Quad& qb = m[b].leftCorners(lv);
+      if (!(rank(a) - rank(b) <= o.nested_tie_fraction * std::abs(rank(a))) ||
+          !(area(qa) > 0.8 * area(qb)) ||
+          sideEvidence(static_cast<size_t>(b)) < sideEvidence(static_cast<size_t>(a)) - 0.05)
+        continue;
+      const int side = oneSideMovedOut(qa, qb);
+      if (side < 0) continue;
+      // Beyond a side whose face the camera sees, the outer line can be that face's bottom
+      // ("top + side face"; a book lying on a book shows it ending on the lower one, where the
+      // desk-plane box model does not look): the side-face rules decide there.
+      if (sideFaceFacesCamera(m[a].book.corners_world, side, camera_L)) continue;
+      std::swap(order[k], order[k + 1]);
+    }
   std::vector<int> kept;
   for (int i : order) {
     if (dropped[i]) continue;

@@ -25,6 +25,7 @@ void ChainOptions::check() const {
   if (!(same_plane_m > 0) || !(min_height_above_desk_m >= 0) ||
       !(max_height_above_desk_m > min_height_above_desk_m) || !(max_tilt_deg > 0 && max_tilt_deg <= 90) || !(side_face_match_px > 0) ||
       !(rank_tie_fraction >= 0 && rank_tie_fraction < 1) || !(rank_tie_side_margin >= 0) ||
+      !(nested_tie_fraction >= 0 && nested_tie_fraction < 1) ||
       !(repair_max_shift_px >= 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
   if (!(working_width_px == 0 || (working_width_px >= 64 && working_width_px <= 8192)))

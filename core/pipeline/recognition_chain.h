@@ -55,6 +55,10 @@ struct ChainOptions {
   // (book_selection.cpp).
   double rank_tie_fraction = 0.03;
   double rank_tie_side_margin = 0.2;
+  // An outline and the one with a side moved outwards, parallel (a printed band inside a cover
+  // and the border beyond it), within this fraction of edge evidence: the larger one first
+  // (book_selection.cpp). 0 = off.
+  double nested_tie_fraction = 0.05;
   // Two overlapping books on different planes are a stack only if the upper one's side faces are
   // seen ending on the lower one's top over at least this fraction (see book_selection.cpp).
   double min_stack_evidence = 0.5;

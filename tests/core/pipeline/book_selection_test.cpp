@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/error.h"
+#include "eval/scene_evaluation.h"
 #include "pipeline/book_selection.h"
 #include "sim/desk_scene.h"
 
@@ -79,6 +81,26 @@ TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
   // Switched off.
   o.repair_max_shift_px = 0;
   EXPECT_FALSE(repairOneSide(bad, R, lv, rv, calib, F, desk, o).has_value());
+}
+
+// Scenes 34 and 49: a printed line parallel to a border inside the cover gave an outline that
+// tied with the cover's on edge evidence and was reported instead of the book. With the nested
+// near-tie rule the cover comes first.
+TEST(SelectBooks, TheCoverBeforeAnOutlineWithASideOnItsPrint) {
+  const sim::RigOptions rig;
+  const auto calib = sim::rigCalibration(rig);
+  ChainOptions with, without;
+  without.nested_tie_fraction = 0;
+  for (const uint64_t seed : {34u, 49u}) {
+    const auto r = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
+    const auto a = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, with).books);
+    const auto b = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, without).books);
+    EXPECT_EQ(a.found, b.found + 1) << seed;
+    EXPECT_EQ(a.false_detections, b.false_detections - 1) << seed;
+  }
+  ChainOptions bad;
+  bad.nested_tie_fraction = 1.0;
+  EXPECT_THROW(bad.check(), Error);
 }
 
 }  // namespace
