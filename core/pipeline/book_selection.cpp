@@ -350,11 +350,12 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
       const Quad& qa = m[a].leftCorners(lv);
       const Quad& qb = m[b].leftCorners(lv);
       if (!(rank(a) - rank(b) <= o.nested_tie_fraction * std::abs(rank(a))) ||
-          !(area(qa) > 0.8 * area(qb)) ||
+          !(area(qa) > 0.8 * area(qb)))
+        continue;
+      const int side = oneSideMovedOut(qa, qb);  // cheap; the side-face evidence is not
+      if (side < 0 ||
           sideEvidence(static_cast<size_t>(b)) < sideEvidence(static_cast<size_t>(a)) - 0.05)
         continue;
-      const int side = oneSideMovedOut(qa, qb);
-      if (side < 0) continue;
       // Beyond a side whose face the camera sees, the outer line can be that face's bottom
       // ("top + side face"; a book lying on a book shows it ending on the lower one, where the
       // desk-plane box model does not look): the side-face rules decide there.
