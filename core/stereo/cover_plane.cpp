@@ -25,6 +25,44 @@ namespace {
 
 using Params = std::array<double, 3>;
 
+// The right lens's distortion (ideal -> delivered pixels) over a rectangle, from a grid of exact
+// values every `step` pixels and bilinear interpolation in between: distortion is smooth, and
+// distorting every sample at every evaluation cost about 25 ms per book. Identity without a lens.
+class DistortionGrid {
+ public:
+  DistortionGrid(const camera::StereoCalibration& calib, const std::vector<cv::Point2d>& ideal,
+                 double margin, double step = 8.0)
+      : step_(step) {
+    const bool lens = calib.lens_R && !calib.lens_R->D.empty() && cv::countNonZero(calib.lens_R->D != 0) > 0;
+    if (!lens || ideal.empty()) return;
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (const auto& p : ideal) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    origin_ = {x0 - margin, y0 - margin};
+    cols_ = static_cast<int>(std::ceil((x1 - x0 + 2 * margin) / step)) + 2;
+    rows_ = static_cast<int>(std::ceil((y1 - y0 + 2 * margin) / step)) + 2;
+    std::vector<cv::Point2d> nodes;
+    for (int r = 0; r < rows_; ++r)
+      for (int c = 0; c < cols_; ++c) nodes.emplace_back(origin_.x + c * step, origin_.y + r * step);
+    delivered_ = calib.distortRight(nodes);
+  }
+  cv::Point2d operator()(const cv::Point2d& p) const {
+    if (delivered_.empty()) return p;
+    const double u = std::clamp((p.x - origin_.x) / step_, 0.0, cols_ - 1.000001);
+    const double v = std::clamp((p.y - origin_.y) / step_, 0.0, rows_ - 1.000001);
+    const int c = static_cast<int>(u), r = static_cast<int>(v);
+    const double fu = u - c, fv = v - r;
+    auto at = [&](int rr, int cc) { return delivered_[static_cast<size_t>(rr) * cols_ + cc]; };
+    return (1 - fv) * ((1 - fu) * at(r, c) + fu * at(r, c + 1)) +
+           fv * ((1 - fu) * at(r + 1, c) + fu * at(r + 1, c + 1));
+  }
+
+ private:
+  double step_;
+  cv::Point2d origin_;
+  int cols_ = 0, rows_ = 0;
+  std::vector<cv::Point2d> delivered_;
+};
+
 // A smoothed cut-out of an image, sampled in the image's coordinates. Sharp edges lock a
 // correlation's optimum towards whole pixels under bilinear interpolation; a little blur
 // removes that bias.
@@ -53,9 +91,10 @@ struct Patch {
 // The cover's samples and the plane's parametrisation.
 class CoverFit {
  public:
-  CoverFit(const camera::StereoCalibration& calib, const Patch& grey_R, const Quad& il,
-           const std::array<cv::Vec3d, 3>& X0, const cv::Vec3d& C_L)
-      : calib_(calib), grey_R_(grey_R), il_(il), C_L_(C_L) {
+  CoverFit(const camera::StereoCalibration& calib, const Patch& grey_R,
+           const DistortionGrid& distort_R, const Quad& il, const std::array<cv::Vec3d, 3>& X0,
+           const cv::Vec3d& C_L)
+      : calib_(calib), grey_R_(grey_R), distort_R_(distort_R), il_(il), C_L_(C_L) {
     for (int i = 0; i < 3; ++i) {
       ray_[i] = X0[i] - C_L;
       // Right pixels per unit of ray parameter at the corner: a displacement of one pixel
@@ -104,7 +143,7 @@ class CoverFit {
       const cv::Vec3d h = H * cv::Vec3d(ideal_L_[k].x, ideal_L_[k].y, 1.0);
       pr[k] = {h[0] / h[2], h[1] / h[2]};
     }
-    pr = calib_.distortRight(pr);
+    for (auto& p : pr) p = distort_R_(p);
     double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
     int n = 0;
     for (size_t k = 0; k < pr.size(); ++k) {
@@ -125,6 +164,7 @@ class CoverFit {
  private:
   const camera::StereoCalibration& calib_;
   const Patch& grey_R_;
+  const DistortionGrid& distort_R_;
   Quad il_;
   cv::Vec3d C_L_;
   std::array<cv::Vec3d, 3> ray_;
@@ -162,7 +202,8 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
   std::vector<cv::Point2d> corners_R(ir.begin(), ir.end());
   const Patch patch_R(grey_R, calib.distortRight(corners_R), o.max_shift_px + o.scan_px,
                       o.smoothing_sigma_px);
-  CoverFit fit(calib, patch_R, il, X0, C_L);
+  const DistortionGrid distort_R(calib, corners_R, o.max_shift_px + o.scan_px + 8.0);
+  CoverFit fit(calib, patch_R, distort_R, il, X0, C_L);
 
   // The cover's interior on a grid, in the left view.
   std::vector<cv::Point2f> unit = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, dst;

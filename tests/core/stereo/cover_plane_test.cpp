@@ -18,9 +18,10 @@ struct Rendered {
   const sim::BookTruth* book = nullptr;  // the first book in full view, nothing on it
 };
 
-Rendered renderScene(uint64_t seed) {
+Rendered renderScene(uint64_t seed, double k1 = 0.0) {
   Rendered r;
-  const sim::RigOptions rig;
+  sim::RigOptions rig;
+  rig.k1 = k1;
   r.calib = sim::rigCalibration(rig);
   r.render = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
   r.grey_L = segmentation::toGrey(r.render.left);
@@ -62,6 +63,28 @@ TEST(CoverPlane, RestoresTheDepthOfARightOutlineOffAlongTheEpipolarLines) {
       EXPECT_LT(cv::norm(X - t.corners_world[i]), 0.005) << seed << " corner " << i;
     }
   }
+}
+
+// The same through lenses with radial distortion: the refinement works on ideal pixels and
+// samples the delivered images through the lens model.
+TEST(CoverPlane, RestoresTheDepthThroughADistortingLens) {
+  const Rendered r = renderScene(3, -0.15);
+  ASSERT_NE(r.book, nullptr);
+  ASSERT_TRUE(r.calib.lens_R);
+  const auto& t = *r.book;
+  auto ideal = [](const std::vector<cv::Point2d>& v) {
+    Quad q;
+    std::copy(v.begin(), v.end(), q.begin());
+    return q;
+  };
+  const Quad il = ideal(r.calib.undistortLeft({t.corners_left.begin(), t.corners_left.end()}));
+  const Quad truth_r = ideal(r.calib.undistortRight({t.corners_right.begin(), t.corners_right.end()}));
+  Quad ir;
+  for (int i = 0; i < 4; ++i) ir[i] = alongLeftRay(r.calib, t.corners_world[i], 1.025);
+  ASSERT_GT(maxDistance(ir, truth_r), 1.5);
+  const auto p = refineCoverPlane(r.calib, r.grey_L, r.grey_R, il, ir, {});
+  ASSERT_TRUE(p);
+  EXPECT_LT(maxDistance(p->ideal_right, truth_r), 0.5);
 }
 
 TEST(CoverPlane, RestoresATiltFromOneCornerOff) {
