@@ -340,28 +340,42 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // (a printed band or frame line inside the cover, and the cover's border beyond it). Print
   // lies on the cover, so beyond such a line there is still cover: within nested_tie_fraction of
   // edge evidence, with side faces seen as well, and on a side facing away from the camera, the
-  // larger one first. On demo --scenes 100: 253 / 48 -> 256 / 45 found / false; seeds 101-200
-  // 246 / 52 -> 248 / 50; the same scenes with other noise (--noise-seed 1000, 2000)
-  // 249 / 56 -> 252 / 51 and 246 / 56 -> 250 / 51 (docs/paper-notes.md).
+  // larger one first. On demo --scenes 100: 253 / 48 -> 257 / 44 found / false; seeds 101-200
+  // 246 / 52 -> 251 / 46; the same scenes with other noise (--noise-seed 1000, 2000)
+  // 249 / 56 -> 254 / 48 and 246 / 56 -> 253 / 47 (docs/paper-notes.md).
   const cv::Vec3d camera_L = camera::StereoCalibration::cameraCentre(calib.P_L);
-  if (o.nested_tie_fraction > 0)
+  auto nests = [&](int a, int b) {  // b is a with a side moved out, by the rule above
+    const Quad& qa = m[a].leftCorners(lv);
+    const Quad& qb = m[b].leftCorners(lv);
+    if (!(rank(a) - rank(b) <= o.nested_tie_fraction * std::abs(rank(a))) ||
+        !(area(qa) > 0.8 * area(qb)))
+      return false;
+    const int side = oneSideMovedOut(qa, qb);  // cheap; the side-face evidence is not
+    if (side < 0 ||
+        sideEvidence(static_cast<size_t>(b)) < sideEvidence(static_cast<size_t>(a)) - 0.05)
+      return false;
+    // Beyond a side whose face the camera sees, the outer line can be that face's bottom
+    // ("top + side face"; a book lying on a book shows it ending on the lower one, where the
+    // desk-plane box model does not look): the side-face rules decide there.
+    return !sideFaceFacesCamera(m[a].book.corners_world, side, camera_L);
+  };
+  // Every outline within the tie window below it, not only its neighbour in the rank: other
+  // outlines of the same book often lie in between. Each outline moves up at most once.
+  if (o.nested_tie_fraction > 0) {
+    std::vector<bool> moved(n, false);
     for (size_t k = 0; k + 1 < order.size(); ++k) {
-      const int a = order[k], b = order[k + 1];
-      const Quad& qa = m[a].leftCorners(lv);
-      const Quad& qb = m[b].leftCorners(lv);
-      if (!(rank(a) - rank(b) <= o.nested_tie_fraction * std::abs(rank(a))) ||
-          !(area(qa) > 0.8 * area(qb)))
-        continue;
-      const int side = oneSideMovedOut(qa, qb);  // cheap; the side-face evidence is not
-      if (side < 0 ||
-          sideEvidence(static_cast<size_t>(b)) < sideEvidence(static_cast<size_t>(a)) - 0.05)
-        continue;
-      // Beyond a side whose face the camera sees, the outer line can be that face's bottom
-      // ("top + side face"; a book lying on a book shows it ending on the lower one, where the
-      // desk-plane box model does not look): the side-face rules decide there.
-      if (sideFaceFacesCamera(m[a].book.corners_world, side, camera_L)) continue;
-      std::swap(order[k], order[k + 1]);
+      const int a = order[k];
+      for (size_t l = k + 1; l < order.size(); ++l) {
+        const int b = order[l];
+        if (!(rank(a) - rank(b) <= o.nested_tie_fraction * std::abs(rank(a)))) break;
+        if (moved[b] || !nests(a, b)) continue;
+        std::rotate(order.begin() + static_cast<long>(k), order.begin() + static_cast<long>(l),
+                    order.begin() + static_cast<long>(l) + 1);  // b now at k, a at k + 1
+        moved[b] = true;
+        break;
+      }
     }
+  }
   std::vector<int> kept;
   for (int i : order) {
     if (dropped[i]) continue;
