@@ -10,8 +10,11 @@
 // where the left view's lines put them; only the depth along their rays changes.
 //
 // The plane has three parameters: the right-image displacement, along their epipolar lines, of
-// left corners 0, 1 and 2 lifted onto it (corner 3 follows from the plane). A coarse scan of a
-// common displacement is followed by a compass search on the three, in pixels.
+// left corners 0, 1 and 2 lifted onto it (corner 3 follows from the plane). Both views are
+// smoothed a little first (sharp edges lock a bilinear correlation's optimum to whole pixels);
+// a coarse scan of a common displacement is followed by a compass search on the three, in
+// pixels, and Newton steps on a quadratic model of the correlation (so that the result does
+// not depend on the search's path). docs/paper-notes.md, "Depth from the whole cover".
 #include <optional>
 #include <vector>
 
