@@ -45,9 +45,13 @@ void checkLens(const Lens& lens, const char* name) {
   if (!cv::checkRange(lens.D)) fail(std::string("D_") + name + " has non-finite entries");
 }
 
+bool distorts(const std::optional<Lens>& lens) {
+  return lens && !lens->D.empty() && cv::countNonZero(lens->D != 0) > 0;
+}
+
 std::vector<cv::Point2d> undistortWith(const std::optional<Lens>& lens,
                                        const std::vector<cv::Point2d>& px) {
-  if (!lens || lens->D.empty() || cv::countNonZero(lens->D != 0) == 0 || px.empty()) return px;
+  if (!distorts(lens) || px.empty()) return px;
   std::vector<cv::Point2d> out;
   cv::undistortPoints(px, out, cv::Mat(lens->K), lens->D, cv::noArray(), cv::Mat(lens->K));
   return out;
@@ -55,7 +59,7 @@ std::vector<cv::Point2d> undistortWith(const std::optional<Lens>& lens,
 
 std::vector<cv::Point2d> distortWith(const std::optional<Lens>& lens,
                                      const std::vector<cv::Point2d>& px) {
-  if (!lens || lens->D.empty() || cv::countNonZero(lens->D != 0) == 0 || px.empty()) return px;
+  if (!distorts(lens) || px.empty()) return px;
   const cv::Matx33d Kinv = lens->K.inv();
   std::vector<cv::Point3d> rays;
   for (const auto& p : px) {
@@ -144,6 +148,9 @@ std::vector<cv::Point2d> StereoCalibration::undistortRight(
     const std::vector<cv::Point2d>& px) const {
   return undistortWith(lens_R, px);
 }
+
+bool StereoCalibration::distortsLeft() const { return distorts(lens_L); }
+bool StereoCalibration::distortsRight() const { return distorts(lens_R); }
 
 std::vector<cv::Point2d> StereoCalibration::distortLeft(const std::vector<cv::Point2d>& px) const {
   return distortWith(lens_L, px);

@@ -38,6 +38,11 @@ struct StereoCalibration {
   std::vector<cv::Point2d> undistortLeft(const std::vector<cv::Point2d>& px) const;
   std::vector<cv::Point2d> undistortRight(const std::vector<cv::Point2d>& px) const;
 
+  // Whether the left (right) lens has non-zero distortion coefficients: the (un)distort
+  // functions are the identity otherwise.
+  bool distortsLeft() const;
+  bool distortsRight() const;
+
   // Ideal pixels of P -> delivered (distorted) pixels. Identity without a lens.
   std::vector<cv::Point2d> distortLeft(const std::vector<cv::Point2d>& px) const;
   std::vector<cv::Point2d> distortRight(const std::vector<cv::Point2d>& px) const;

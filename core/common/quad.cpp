@@ -18,14 +18,30 @@ double signedArea(const Quad& q) {
   return 0.5 * s;  // with y down, clockwise on screen gives a positive value
 }
 
-bool insideQuad(const Quad& q, const cv::Point2d& p, double margin) {
-  const double sgn = signedArea(q) >= 0 ? 1.0 : -1.0;
-  for (int k = 0; k < 4; ++k) {
-    const cv::Point2d e = q[(k + 1) % 4] - q[k], r = p - q[k];
+namespace {
+
+template <class Points>
+bool insideConvexPolygon(const Points& q, const cv::Point2d& p, double margin) {
+  const size_t n = q.size();
+  double area2 = 0;
+  for (size_t i = 0; i < n; ++i) area2 += q[i].x * q[(i + 1) % n].y - q[(i + 1) % n].x * q[i].y;
+  const double sgn = area2 >= 0 ? 1.0 : -1.0;
+  for (size_t k = 0; k < n; ++k) {
+    const cv::Point2d e = q[(k + 1) % n] - q[k], r = p - q[k];
     const double len = cv::norm(e);
     if (len <= 0 || sgn * (e.x * r.y - e.y * r.x) / len < -margin) return false;
   }
-  return true;
+  return n >= 3;
+}
+
+}  // namespace
+
+bool insideQuad(const Quad& q, const cv::Point2d& p, double margin) {
+  return insideConvexPolygon(q, p, margin);
+}
+
+bool insideConvex(const std::vector<cv::Point2d>& polygon, const cv::Point2d& p, double margin) {
+  return insideConvexPolygon(polygon, p, margin);
 }
 
 bool quadInside(const Quad& inner, const Quad& outer, double margin) {

@@ -2,6 +2,7 @@
 // A book's outline in an image: four corners, first the top-left one, then clockwise as seen on
 // screen (image y grows downwards), as the paper's convention "the first corner is top-left".
 #include <array>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -24,8 +25,15 @@ inline double area(const Quad& q) { return std::abs(signedArea(q)); }
 
 bool isConvex(const Quad& q);
 
+// A quad as the point lists the calibration's (un)distort functions take, and back (v has 4).
+inline std::vector<cv::Point2d> toVec(const Quad& q) { return {q.begin(), q.end()}; }
+inline Quad toQuad(const std::vector<cv::Point2d>& v) { return {v[0], v[1], v[2], v[3]}; }
+
 // Whether p lies inside the convex quad q (either orientation) or within `margin` of it.
 bool insideQuad(const Quad& q, const cv::Point2d& p, double margin = 0.0);
+
+// The same for a convex polygon of any number of corners (false for fewer than 3).
+bool insideConvex(const std::vector<cv::Point2d>& polygon, const cv::Point2d& p, double margin = 0.0);
 
 // Whether every corner of `inner` does (insideQuad).
 bool quadInside(const Quad& inner, const Quad& outer, double margin = 0.0);

@@ -10,9 +10,6 @@
 namespace rovis::pipeline {
 namespace {
 
-std::vector<cv::Point2d> toVec(const Quad& q) { return {q.begin(), q.end()}; }
-Quad toQuad(const std::vector<cv::Point2d>& v) { return {v[0], v[1], v[2], v[3]}; }
-
 // Fraction of the segment a-b (delivered pixels, inner 80 %, 1 px steps) with an edge pixel of
 // the view within support_tolerance_px whose gradient lies across the segment (alignment_tol_deg),
 // as the features count a side's support.

@@ -7,6 +7,28 @@
 
 namespace rovis::pipeline {
 
+std::vector<cv::Point2d> boxPoints(const StereoMatch& m, const ViewResult& view_left,
+                                   const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                                   bool left, double max_drop_m) {
+  std::vector<cv::Point2d> ideal;
+  for (const cv::Vec3d& X : m.book.corners_world) {
+    // A book on the desk shows its side faces down to the desk; one lying on another only
+    // down to that one, which is not known here.
+    const double h = std::min(desk.signedDistance(X), max_drop_m);
+    for (const cv::Vec3d& P : {X, cv::Vec3d(X - h * desk.n)})
+      ideal.push_back(camera::StereoCalibration::project(left ? calib.P_L : calib.P_R, P));
+  }
+  std::vector<cv::Point2d> px = left ? calib.distortLeft(ideal) : calib.distortRight(ideal);
+  // The reported outline too: a lifted or merged top differs from the triangulated corners
+  // only by sub-pixels, but a book without stereo corners would otherwise leave no mark.
+  const Quad& q = left ? m.leftCorners(view_left) : m.image_right;
+  px.insert(px.end(), q.begin(), q.end());
+  px.erase(std::remove_if(px.begin(), px.end(),
+                          [](const cv::Point2d& p) { return !std::isfinite(p.x) || !std::isfinite(p.y); }),
+           px.end());
+  return px;
+}
+
 features::Occluders occluders(const std::vector<StereoMatch>& books, const ViewResult& view_left,
                               const camera::StereoCalibration& calib, const stereo::Plane& desk,
                               const ImageRoi& roi, bool left, int grow_px, double max_drop_m) {
@@ -16,25 +38,10 @@ features::Occluders occluders(const std::vector<StereoMatch>& books, const ViewR
       cv::MORPH_RECT, {2 * std::max(0, grow_px) + 1, 2 * std::max(0, grow_px) + 1});
   for (size_t j = 0; j < books.size() && j < 8; ++j) {
     const StereoMatch& m = books[j];
-    std::vector<cv::Point2d> ideal;
-    for (const cv::Vec3d& X : m.book.corners_world) {
-      // A book on the desk shows its side faces down to the desk; one lying on another only
-      // down to that one, which is not known here.
-      const double h = std::min(desk.signedDistance(X), max_drop_m);
-      for (const cv::Vec3d& P : {X, cv::Vec3d(X - h * desk.n)})
-        ideal.push_back(camera::StereoCalibration::project(left ? calib.P_L : calib.P_R, P));
-    }
-    std::vector<cv::Point2d> px = left ? calib.distortLeft(ideal) : calib.distortRight(ideal);
-    // The reported outline too: a lifted or merged top differs from the triangulated corners
-    // only by sub-pixels, but a book without stereo corners would otherwise leave no mark.
-    const Quad& q = left ? m.leftCorners(view_left) : m.image_right;
-    px.insert(px.end(), q.begin(), q.end());
+    occ.outlines.push_back(left ? m.leftCorners(view_left) : m.image_right);
     std::vector<cv::Point> pts;
-    for (const auto& p : px) {
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    for (const auto& p : boxPoints(m, view_left, calib, desk, left, max_drop_m))
       pts.emplace_back(cvRound(p.x) - roi.rect.x, cvRound(p.y) - roi.rect.y);
-    }
-    occ.outlines.push_back(q);
     if (pts.size() < 3) continue;
     std::vector<cv::Point> hull;
     cv::convexHull(pts, hull);

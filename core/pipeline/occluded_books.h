@@ -16,6 +16,13 @@
 
 namespace rovis::pipeline {
 
+// What chosen book `m` covers in one view (`left` selects the camera), as the delivered pixels
+// whose convex hull it is: its top's corners, the top dropped towards `desk` by at most
+// max_drop_m (its side faces), and its reported outline.
+std::vector<cv::Point2d> boxPoints(const StereoMatch& m, const ViewResult& view_left,
+                                   const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                                   bool left, double max_drop_m);
+
 // The pixels of `roi` covered by the boxes of the first 8 `books` (top face and its drop towards
 // `desk`, by at most max_drop_m), grown by grow_px, book j as bit j; their outlines in that view.
 // `left` selects the camera.

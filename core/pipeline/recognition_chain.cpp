@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <opencv2/imgproc.hpp>
+
 #include "camera/triangulation.h"
 #include "common/error.h"
 #include "pipeline/book_selection.h"
@@ -172,47 +174,39 @@ void appendPositives(ViewResult* v, const std::vector<features::Candidate>& cand
 namespace {
 
 // Each chosen book's depth from its cover's plane (stereo/cover_plane.h). A chosen book lying
-// higher on this one hides part of its cover: those samples are left out. The corners move
-// only along their epipolar lines, so the book stays where it was in the left view.
+// higher on this one hides part of its cover, with its side faces down to this one's top
+// (boxPoints): those samples are left out. The corners move only along their epipolar lines, so
+// the book stays where it was in the left view. What hides what is taken from the matches as
+// selected, before any of them is refined.
 void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
                   const cv::Mat& grey_L, const cv::Mat& grey_R,
                   const camera::StereoCalibration& calib, const ChainOptions& o) {
   const cv::Matx33d F = calib.fundamental();
-  std::vector<Quad> lefts;
-  for (const StereoMatch& m : *matches) lefts.push_back(m.leftCorners(res.left));
-  for (size_t i = 0; i < matches->size(); ++i) {
-    StereoMatch& m = (*matches)[i];
-    std::vector<Quad> hidden;
-    for (size_t k = 0; k < matches->size(); ++k) {
+  const std::vector<StereoMatch> selected = *matches;
+  for (size_t i = 0; i < selected.size(); ++i) {
+    const StereoMatch& s = selected[i];
+    std::vector<std::vector<cv::Point2d>> hidden;
+    for (size_t k = 0; k < selected.size(); ++k) {
       if (k == i) continue;
-      const auto& hk = (*matches)[k].height;
-      if (hk && m.height && *hk < *m.height + o.same_plane_m) continue;  // not above this one
-      hidden.push_back(lefts[k]);
-      if (!hk || !m.height || !res.desk_plane) continue;
-      // Its side faces down to this book's top hide it too: the box's faces, as quads.
-      const Corners3& top = (*matches)[k].book.corners_world;
-      std::vector<cv::Point2d> up, down;
-      for (const auto& X : top) {
-        up.push_back(camera::StereoCalibration::project(calib.P_L, X));
-        down.push_back(camera::StereoCalibration::project(
-            calib.P_L, X - res.desk_plane->n * (*hk - *m.height)));
-      }
-      up = calib.distortLeft(up);
-      down = calib.distortLeft(down);
-      hidden.push_back({down[0], down[1], down[2], down[3]});
-      for (int j = 0; j < 4; ++j)
-        hidden.push_back({up[j], up[(j + 1) % 4], down[(j + 1) % 4], down[j]});
+      const auto& hk = selected[k].height;
+      if (hk && s.height && *hk < *s.height + o.same_plane_m) continue;  // not above this one
+      std::vector<cv::Point2d> pts = toVec(selected[k].leftCorners(res.left));
+      if (hk && s.height && res.desk_plane)
+        pts = boxPoints(selected[k], res.left, calib, *res.desk_plane, true, *hk - *s.height);
+      if (pts.size() < 3) continue;
+      std::vector<cv::Point2f> hull, in(pts.begin(), pts.end());
+      cv::convexHull(in, hull);
+      hidden.emplace_back(hull.begin(), hull.end());
     }
-    const auto plane = stereo::refineCoverPlane(calib, grey_L, grey_R, m.book.left, m.book.right,
+    const auto plane = stereo::refineCoverPlane(calib, grey_L, grey_R, s.book.left, s.book.right,
                                                 o.cover_plane, hidden);
     if (!plane) continue;
-    auto book = stereo::triangulateBook(calib, F, m.book.left, plane->ideal_right, o.stereo);
+    auto book = stereo::triangulateBook(calib, F, s.book.left, plane->ideal_right, o.stereo);
     if (!book) continue;
-    const std::vector<cv::Point2d> dr =
-        calib.distortRight(std::vector<cv::Point2d>(plane->ideal_right.begin(), plane->ideal_right.end()));
-    Quad image_right;
-    std::copy(dr.begin(), dr.end(), image_right.begin());
-    book->ncc = stereo::quadNcc(grey_L, lefts[i], grey_R, image_right, stereo::kCoverGrid);
+    StereoMatch& m = (*matches)[i];
+    m.image_right = toQuad(calib.distortRight(toVec(plane->ideal_right)));
+    book->ncc = stereo::quadNcc(grey_L, s.leftCorners(res.left), grey_R, m.image_right,
+                                stereo::kCoverGrid);
     book->frame = objectFrame(book->corners_world);
     if (res.desk_plane) {
       double h = 0;
@@ -220,7 +214,6 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
       m.height = h;
     }
     m.book = *book;
-    m.image_right = image_right;
   }
 }
 

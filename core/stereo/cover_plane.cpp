@@ -25,21 +25,27 @@ namespace {
 
 using Params = std::array<double, 3>;
 
+// Bounding box of points (at least one).
+cv::Rect2d bounds(const std::vector<cv::Point2d>& pts) {
+  double x0 = pts[0].x, y0 = pts[0].y, x1 = x0, y1 = y0;
+  for (const auto& p : pts) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
 // The right lens's distortion (ideal -> delivered pixels) over a rectangle, from a grid of exact
 // values every `step` pixels and bilinear interpolation in between: distortion is smooth, and
-// distorting every sample at every evaluation cost about 25 ms per book. Identity without a lens.
+// distorting every sample at every evaluation cost about 4 ms per book (150 evaluations of 900
+// samples through cv::projectPoints, k1 = -0.15). Identity without a lens.
 class DistortionGrid {
  public:
   DistortionGrid(const camera::StereoCalibration& calib, const std::vector<cv::Point2d>& ideal,
                  double margin, double step = 8.0)
       : step_(step) {
-    const bool lens = calib.lens_R && !calib.lens_R->D.empty() && cv::countNonZero(calib.lens_R->D != 0) > 0;
-    if (!lens || ideal.empty()) return;
-    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-    for (const auto& p : ideal) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
-    origin_ = {x0 - margin, y0 - margin};
-    cols_ = static_cast<int>(std::ceil((x1 - x0 + 2 * margin) / step)) + 2;
-    rows_ = static_cast<int>(std::ceil((y1 - y0 + 2 * margin) / step)) + 2;
+    if (!calib.distortsRight() || ideal.empty()) return;
+    const cv::Rect2d b = bounds(ideal);
+    origin_ = {b.x - margin, b.y - margin};
+    cols_ = static_cast<int>(std::ceil((b.width + 2 * margin) / step)) + 2;
+    rows_ = static_cast<int>(std::ceil((b.height + 2 * margin) / step)) + 2;
     std::vector<cv::Point2d> nodes;
     for (int r = 0; r < rows_; ++r)
       for (int c = 0; c < cols_; ++c) nodes.emplace_back(origin_.x + c * step, origin_.y + r * step);
@@ -70,11 +76,10 @@ struct Patch {
   cv::Mat img;
   cv::Point offset;
   Patch(const cv::Mat& grey, const std::vector<cv::Point2d>& pts, double margin, double sigma) {
-    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-    for (const auto& p : pts) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    const cv::Rect2d b = bounds(pts);
     const double pad = margin + 3 * sigma + 2;
-    cv::Rect r(cv::Point(static_cast<int>(std::floor(x0 - pad)), static_cast<int>(std::floor(y0 - pad))),
-               cv::Point(static_cast<int>(std::ceil(x1 + pad)), static_cast<int>(std::ceil(y1 + pad))));
+    cv::Rect r(cv::Point(static_cast<int>(std::floor(b.x - pad)), static_cast<int>(std::floor(b.y - pad))),
+               cv::Point(static_cast<int>(std::ceil(b.br().x + pad)), static_cast<int>(std::ceil(b.br().y + pad))));
     r &= cv::Rect(0, 0, grey.cols, grey.rows);
     offset = r.tl();
     if (r.empty()) return;
@@ -179,7 +184,7 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
                                            const cv::Mat& grey_L, const cv::Mat& grey_R,
                                            const Quad& il, const Quad& ir,
                                            const CoverPlaneOptions& o,
-                                           const std::vector<Quad>& hidden_left) {
+                                           const std::vector<std::vector<cv::Point2d>>& hidden_left) {
   o.check();
   if (grey_L.type() != CV_8UC1 || grey_R.type() != CV_8UC1)
     throw Error(ErrorCode::kBadArgument, "refineCoverPlane needs 8-bit grey images");
@@ -224,7 +229,8 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
   double s = 0, ss = 0;
   for (size_t k = 0; k < ideal.size(); ++k) {
     bool hidden = false;
-    for (const Quad& q : hidden_left) hidden = hidden || insideQuad(q, delivered[k], o.hidden_margin_px);
+    for (const auto& poly : hidden_left)
+      hidden = hidden || insideConvex(poly, delivered[k], o.hidden_margin_px);
     if (hidden) continue;
     const double g = patch_L.at(delivered[k]);
     if (!std::isfinite(g)) continue;

@@ -52,7 +52,7 @@ struct CoverPlane {
 };
 
 // The plane of the cover whose corners are `ideal_left` / `ideal_right` (corresponding, ideal
-// pixels of calib), from the delivered grey images. Left samples inside any quad of
+// pixels of calib), from the delivered grey images. Left samples inside any convex polygon of
 // `hidden_left` (delivered left pixels: books lying on this one) are left out. nullopt when the
 // cover is too flat, too few samples remain, the correlation does not improve by min_gain, or a
 // corner would move more than max_shift_px: the corners' own depth stands then.
@@ -60,6 +60,6 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
                                            const cv::Mat& grey_L, const cv::Mat& grey_R,
                                            const Quad& ideal_left, const Quad& ideal_right,
                                            const CoverPlaneOptions& options,
-                                           const std::vector<Quad>& hidden_left = {});
+                                           const std::vector<std::vector<cv::Point2d>>& hidden_left = {});
 
 }  // namespace rovis::stereo

@@ -107,7 +107,7 @@ TEST(CoverPlane, LeavesCornersAloneWhenTheCoverCannotTell) {
   EXPECT_FALSE(refineCoverPlane(r.calib, flat, flat, t.corners_left, t.corners_right, {}));
   // The whole cover hidden by a book lying on it.
   EXPECT_FALSE(refineCoverPlane(r.calib, r.grey_L, r.grey_R, t.corners_left, t.corners_right, {},
-                                {t.corners_left}));
+                                {toVec(t.corners_left)}));
   // The plane that fits is farther from the given corners than allowed.
   Quad ir;
   for (int i = 0; i < 4; ++i) ir[i] = alongLeftRay(r.calib, t.corners_world[i], 1.025);
