@@ -15,6 +15,9 @@ struct ImageRoi {
   // such plane to the image up to a similarity: right angles and parallels measured through it
   // are true angles on the book, not perspective-distorted ones.
   std::optional<cv::Matx33d> image_from_desk;
+  // The image's content area (roi/image_frame.h): smoothing does not reach across it. Empty =
+  // the whole image.
+  cv::Rect content;
 
   double area() const {
     return mask.empty() ? static_cast<double>(rect.area()) : cv::countNonZero(mask);

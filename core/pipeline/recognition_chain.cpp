@@ -21,6 +21,7 @@ void ChainOptions::check() const {
   stereo.check();
   desk.check();
   cover_plane.check();
+  frame.check();
   if (!(roi_margin_px >= 0)) throw Error(ErrorCode::kBadArgument, "ROI margin must be >= 0");
   if (!(max_overlap > 0 && max_overlap <= 1))
     throw Error(ErrorCode::kBadArgument, "max overlap must be in (0, 1]");
@@ -34,16 +35,37 @@ void ChainOptions::check() const {
     throw Error(ErrorCode::kBadArgument, "working width must be 0 or in [64, 8192] pixels");
 }
 
+namespace {
+
+// The ROI without the image's dark frame; throws rovis::Error(kNotFound) when little is left.
+ImageRoi inContent(ImageRoi r, const cv::Rect& content, const cv::Size& image) {
+  r.content = content;
+  if (content == cv::Rect(cv::Point(0, 0), image)) return r;
+  const cv::Rect inside = r.rect & content;
+  const bool masked = !r.mask.empty();
+  if (inside.width >= 16 && inside.height >= 16) {
+    if (masked) r.mask = r.mask(inside - r.rect.tl()).clone();
+    r.rect = inside;
+    if (!masked || cv::countNonZero(r.mask) >= 256) return r;
+  }
+  throw Error(ErrorCode::kNotFound, "the region of interest lies in the image's dark frame");
+}
+
+}  // namespace
+
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
                  const ChainOptions& o, std::optional<roi::MarkerDetection>* marker) {
   *marker = roi::detectMarker(grey, o.desk.marker_id);
-  if (explicit_roi) return roi::explicitRoi(*explicit_roi, grey.size());
-  if (!*marker && o.whole_image_without_marker) return roi::explicitRoi({0, 0, grey.cols, grey.rows}, grey.size());
-  if (!*marker)
-    throw Error(ErrorCode::kNotFound,
-                "desk marker (ArUco 4x4 id " + std::to_string(o.desk.marker_id) +
-                    ") not in view: turn the camera towards the desk or give an explicit ROI");
-  return roi::deskRoi(**marker, o.desk, grey.size(), o.roi_margin_px);
+  auto found = [&]() -> ImageRoi {
+    if (explicit_roi) return roi::explicitRoi(*explicit_roi, grey.size());
+    if (!*marker && o.whole_image_without_marker) return roi::explicitRoi({0, 0, grey.cols, grey.rows}, grey.size());
+    if (!*marker)
+      throw Error(ErrorCode::kNotFound,
+                  "desk marker (ArUco 4x4 id " + std::to_string(o.desk.marker_id) +
+                      ") not in view: turn the camera towards the desk or give an explicit ROI");
+    return roi::deskRoi(**marker, o.desk, grey.size(), o.roi_margin_px);
+  };
+  return inContent(found(), roi::contentArea(grey, o.frame), grey.size());
 }
 
 namespace {

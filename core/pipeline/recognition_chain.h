@@ -12,6 +12,7 @@
 #include "classify/min_distance_classifier.h"
 #include "features/book_candidates.h"
 #include "roi/desk_geometry.h"
+#include "roi/image_frame.h"
 #include "roi/marker_roi.h"
 #include "segmentation/boundary_segmentation.h"
 #include "stereo/book_stereo.h"
@@ -32,6 +33,9 @@ struct ChainOptions {
   // Without an explicit ROI and with the desk marker out of view: the whole image is the ROI
   // (one photograph to examine) instead of an error (a stereo pair needs the desk plane).
   bool whole_image_without_marker = false;
+  // A dark frame round the image (sensor readout, letter-boxing, rectification) is cut from the
+  // ROI, whichever way the ROI was found (roi/image_frame.h).
+  roi::FrameOptions frame;
   double roi_margin_px = 12.0;     // the desk polygon from the marker is grown by this
   // Two outlines overlapping by more than this fraction of the smaller one describe one object
   // (inner cover frames, duplicates) unless stereo puts them on different planes.
@@ -120,6 +124,7 @@ struct StereoResult {
 
 // ROI from an explicit rectangle or, without one, from the desk marker (throws
 // rovis::Error(kNotFound) when the marker is not in view, unless whole_image_without_marker).
+// Either way without the image's dark frame (options.frame; kNotFound when the ROI lies in it).
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
                  const ChainOptions& options, std::optional<roi::MarkerDetection>* marker);
 

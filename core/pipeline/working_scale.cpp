@@ -103,6 +103,7 @@ ImageRoi WorkingScale::toWorking(const ImageRoi& roi) const {
   out.rect = toWorking(roi.rect) & cv::Rect(0, 0, working_.width, working_.height);
   out.mask = resampleMask(roi.mask, roi.rect, out.rect, A_inv_);
   if (roi.image_from_desk) out.image_from_desk = A_ * *roi.image_from_desk;
+  if (!roi.content.empty()) out.content = toWorking(roi.content) & cv::Rect(0, 0, working_.width, working_.height);
   return out;
 }
 
@@ -112,6 +113,7 @@ ImageRoi WorkingScale::toDelivered(const ImageRoi& roi) const {
   out.rect = toDelivered(roi.rect);
   out.mask = resampleMask(roi.mask, roi.rect, out.rect, A_);
   if (roi.image_from_desk) out.image_from_desk = A_inv_ * *roi.image_from_desk;
+  if (!roi.content.empty()) out.content = toDelivered(roi.content);
   return out;
 }
 

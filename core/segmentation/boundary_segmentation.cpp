@@ -77,8 +77,11 @@ cv::Mat toWorking(const cv::Mat& image) {
 cv::Mat smoothRoi(const cv::Mat& grey, const ImageRoi& roi, double sigma) {
   // Blur a slightly larger window so the ROI border sees real neighbours, not replicated pixels.
   const int pad = static_cast<int>(std::ceil(3 * sigma)) + 2;
-  const cv::Rect outer = (roi.rect + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
-                         cv::Rect(0, 0, grey.cols, grey.rows);
+  // Not into a dark frame round the image (roi.content), whose border would blur in as an edge.
+  const cv::Rect image(0, 0, grey.cols, grey.rows);
+  const cv::Rect outer = ((roi.rect + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
+                          (roi.content.empty() ? image : roi.content & image)) |
+                         (roi.rect & image);
   cv::Mat window = grey(outer), blurred;
   if (sigma > 0)
     cv::GaussianBlur(window, blurred, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);

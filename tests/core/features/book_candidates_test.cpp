@@ -10,7 +10,7 @@ namespace {
 using segmentation::Line;
 using segmentation::Segmentation;
 
-ImageRoi whole(const cv::Mat& m) { return {cv::Rect(0, 0, m.cols, m.rows), {}, {}}; }
+ImageRoi whole(const cv::Mat& m) { return {cv::Rect(0, 0, m.cols, m.rows), {}, {}, {}}; }
 
 TEST(BookCandidates, OneRectangleGivesOneCandidateWithItsCorners) {
   const Quad q = test::rotatedRect({320, 240}, 240, 160, 25);
@@ -29,7 +29,7 @@ TEST(BookCandidates, OneRectangleGivesOneCandidateWithItsCorners) {
 // across it (as the border of a filled shape has), so that every side is fully supported.
 Segmentation handMade(const std::vector<Line>& lines) {
   Segmentation s;
-  s.roi = {cv::Rect(0, 0, 400, 400), {}, {}};
+  s.roi = {cv::Rect(0, 0, 400, 400), {}, {}, {}};
   s.edges = cv::Mat::zeros(400, 400, CV_8U);
   s.dx = cv::Mat::zeros(400, 400, CV_16S);
   s.dy = cv::Mat::zeros(400, 400, CV_16S);
@@ -129,7 +129,7 @@ TEST(BookCandidates, AnglesOnTheDeskPlane) {
   }
   img_rect = orderTopLeftClockwise(img_rect);
   const cv::Mat img = test::renderQuads({800, 600}, 60, {{img_rect, 190}});
-  segmentation::Segmentation s = segmentation::segment(img, {cv::Rect(0, 0, 800, 600), {}, {}}, {});
+  segmentation::Segmentation s = segmentation::segment(img, {cv::Rect(0, 0, 800, 600), {}, {}, {}}, {});
   // The image angle at a corner is well off 90 degrees.
   const cv::Point2d u = img_rect[1] - img_rect[0], v = img_rect[3] - img_rect[0];
   const double ang = std::acos(u.dot(v) / (cv::norm(u) * cv::norm(v))) * 180 / CV_PI;

@@ -13,7 +13,7 @@ namespace {
 using segmentation::Line;
 using segmentation::Segmentation;
 
-ImageRoi whole(const cv::Mat& m) { return {cv::Rect(0, 0, m.cols, m.rows), {}, {}}; }
+ImageRoi whole(const cv::Mat& m) { return {cv::Rect(0, 0, m.cols, m.rows), {}, {}, {}}; }
 
 // A point of the book's own frame (u along its length, v across), centre c, turned by deg.
 cv::Point2d local(cv::Point2d c, double deg, double u, double v) {

@@ -9,7 +9,7 @@
 namespace rovis::segmentation {
 namespace {
 
-ImageRoi whole(const cv::Mat& m) { return {cv::Rect(0, 0, m.cols, m.rows), {}, {}}; }
+ImageRoi whole(const cv::Mat& m) { return {cv::Rect(0, 0, m.cols, m.rows), {}, {}, {}}; }
 
 TEST(BoundarySegmentation, FindsTheFourSidesOfARotatedRectangle) {
   const Quad q = test::rotatedRect({320, 240}, 260, 170, 20);
@@ -97,7 +97,7 @@ TEST(BoundarySegmentation, MinimumLineEvidence) {
 TEST(BoundarySegmentation, MaskAndRoiOffset) {
   const Quad q = test::rotatedRect({400, 300}, 200, 120, 0);
   const cv::Mat img = test::renderQuads({640, 480}, 50, {{q, 200}});
-  ImageRoi roi{cv::Rect(250, 200, 300, 200), {}, {}};
+  ImageRoi roi{cv::Rect(250, 200, 300, 200), {}, {}, {}};
   const Segmentation s = segment(img, roi, {});
   ASSERT_EQ(s.lines.size(), 4u);
   // Lines are reported in full-image coordinates.
@@ -114,7 +114,7 @@ TEST(BoundarySegmentation, MaskAndRoiOffset) {
 TEST(BoundarySegmentation, BadInput) {
   const cv::Mat img(100, 100, CV_8U, cv::Scalar(0));
   EXPECT_THROW(segment(cv::Mat(), whole(img), {}), Error);
-  EXPECT_THROW(segment(img, {cv::Rect(50, 50, 100, 100), {}, {}}, {}), Error);
+  EXPECT_THROW(segment(img, {cv::Rect(50, 50, 100, 100), {}, {}, {}}, {}), Error);
   EXPECT_THROW(segment(cv::Mat(100, 100, CV_32F), whole(img), {}), Error);
   BoundaryOptions o;
   o.low_ratio = 0;
@@ -149,7 +149,7 @@ TEST(BoundarySegmentation, IsoluminantColourEdgesAreFound) {
   cv::cvtColor(cv::Mat(1, 1, CV_8UC3, lavender), grey_b, cv::COLOR_BGR2GRAY);
   ASSERT_LT(std::abs(grey_a.at<uchar>(0) - grey_b.at<uchar>(0)), 12);
   cv::rectangle(img, cv::Rect(80, 60, 160, 120), lavender, cv::FILLED);
-  const ImageRoi roi{cv::Rect(0, 0, 320, 240), {}, {}};
+  const ImageRoi roi{cv::Rect(0, 0, 320, 240), {}, {}, {}};
   EXPECT_EQ(segment(img, roi, {}).lines.size(), 4u);
   cv::Mat grey;
   cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
