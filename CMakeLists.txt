@@ -18,7 +18,7 @@ option(ROVIS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ROVIS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
 # Only the OpenCV modules the core needs: highgui (built against Qt5 on Debian) is never linked.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)

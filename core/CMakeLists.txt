@@ -27,4 +27,4 @@ rovis_stage(stereo DEPS rovis_camera rovis_features)
 rovis_stage(pipeline DEPS rovis_roi rovis_segmentation rovis_features rovis_classify rovis_stereo
                           opencv_imgcodecs nlohmann_json::nlohmann_json)
 rovis_stage(eval DEPS rovis_pipeline rovis_sim rovis_control)
-rovis_stage(drivers DEPS rovis_sim rovis_camera)
+rovis_stage(drivers DEPS rovis_sim rovis_camera opencv_videoio)

@@ -57,7 +57,7 @@ MainWindow::MainWindow(RigSession* session, QWidget* parent)
   retranslate();
   updateLayers();
   restoreSettings();
-  if (session_->replaying()) {  // no simulated rig to drive
+  if (!session_->simulated()) {  // no simulated rig to drive
     dock_rig_->hide();
     reseed_->setEnabled(false);
   }
@@ -396,7 +396,7 @@ void MainWindow::retranslate() {
 void MainWindow::saveSettings() const {
   QSettings s;
   s.setValue("window/geometry", saveGeometry());
-  if (!session_->replaying()) s.setValue("window/state", saveState());  // keeps the rig's dock
+  if (session_->simulated()) s.setValue("window/state", saveState());  // keeps the rig's dock
   s.setValue("thresholds/canny_high", thresholds_->cannyHigh());
   s.setValue("thresholds/hough", thresholds_->hough());
   s.setValue("thresholds/closed_loop", thresholds_->closedLoop());

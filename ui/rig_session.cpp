@@ -44,8 +44,13 @@ RigSession::RigSession(const SessionOptions& options, QObject* parent)
   auto box = std::make_shared<FrameMailbox>();
   live_box_ = std::make_shared<FrameMailbox>();
   std::unique_ptr<drivers::StereoCamera> device;
-  if (o_.replay_dir.empty()) device = std::make_unique<drivers::SimStereoCamera>(o_.camera, head);
-  else device = std::make_unique<drivers::ReplayStereoCamera>(o_.replay_dir, o_.replay);
+  if (o_.capture)
+    device = std::make_unique<drivers::CaptureStereoCamera>(*o_.capture,
+                                                            camera::loadCalibration(o_.capture_calibration));
+  else if (!o_.replay_dir.empty())
+    device = std::make_unique<drivers::ReplayStereoCamera>(o_.replay_dir, o_.replay);
+  else
+    device = std::make_unique<drivers::SimStereoCamera>(o_.camera, head);
   auto* camera = new CameraWorker(std::move(device), box, live_box_, o_.camera_interval_ms);
   auto* pan_tilt = new PanTiltWorker(head, o_.search);
   auto* chain = new ChainWorker(box, o_.chain);
@@ -95,7 +100,7 @@ RigSession::RigSession(const SessionOptions& options, QObject* parent)
   connect(this, &RigSession::toHeadAutoSearch, pan_tilt, &PanTiltWorker::setAutoSearch, q);
   connect(this, &RigSession::toSurface, surface, &SurfaceWorker::compute, q);
   emit toChainClosedLoop(closed_loop_);
-  if (replaying()) emit toHeadAutoSearch(false);  // the head does not move a recording
+  if (!simulated()) emit toHeadAutoSearch(false);  // the head does not move a recording or this camera
 }
 
 RigSession::~RigSession() { shutdown(); }

@@ -11,6 +11,7 @@
 #include <QObject>
 #include <QThread>
 
+#include "drivers/capture_stereo_camera.h"
 #include "drivers/marker_search.h"
 #include "drivers/replay_stereo_camera.h"
 #include "drivers/sim_stereo_camera.h"
@@ -31,6 +32,10 @@ struct SessionOptions {
   // the head then does not move the camera, and the marker search is off.
   std::string replay_dir;
   drivers::ReplayOptions replay;
+  // Set: a live stereo camera instead (drivers/capture_stereo_camera.h) with the calibration in
+  // capture_calibration; like a recording, the head does not move it.
+  std::optional<drivers::CaptureOptions> capture;
+  std::string capture_calibration;
   int camera_interval_ms = 50;             // camera frame period (20 fps)
   drivers::PanTiltLimits head;
   double head_pan_deg = 0, head_tilt_deg = -50;  // start pose
@@ -63,10 +68,13 @@ class RateMeter {
 class RigSession : public QObject {
   Q_OBJECT
  public:
-  // Throws rovis::Error when the replay folder cannot be used (see ReplayStereoCamera).
+  // Throws rovis::Error when the replay folder or the live camera cannot be used (see
+  // ReplayStereoCamera, CaptureStereoCamera, loadCalibration).
   explicit RigSession(const SessionOptions& options = defaultSessionOptions(),
                       QObject* parent = nullptr);
-  bool replaying() const { return !o_.replay_dir.empty(); }
+  // The simulated rig (the default device), not a recording or a live camera: only it has a
+  // light, scenes and a head that moves the camera.
+  bool simulated() const { return o_.replay_dir.empty() && !o_.capture; }
   ~RigSession() override;
 
   void start();

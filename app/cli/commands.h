@@ -12,5 +12,6 @@ int runEvaluate(const std::vector<std::string>& args);
 int runTrainClassifier(const std::vector<std::string>& args);
 int runSurface(const std::vector<std::string>& args);
 int runCalibrate(const std::vector<std::string>& args);
+int runCapture(const std::vector<std::string>& args);
 
 }  // namespace rovis::cli

@@ -20,6 +20,7 @@ const char* kUsage =
     "  train-classifier  learn the classifier's class means from labelled simulated scenes\n"
     "  surface           the segmentation quality y(T_H, T_HG) of one image as CSV and heat map\n"
     "  calibrate         stereo calibration from chessboard pairs, written as detect --calib reads it\n"
+    "  capture           record stereo pairs from a live camera (for calibrate, detect, rovis --replay)\n"
     "'rovis-cli <command> --help' lists a command's options.\n";
 
 }  // namespace
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
     if (cmd == "train-classifier") return rovis::cli::runTrainClassifier(args);
     if (cmd == "surface") return rovis::cli::runSurface(args);
     if (cmd == "calibrate") return rovis::cli::runCalibrate(args);
+    if (cmd == "capture") return rovis::cli::runCapture(args);
     std::cerr << "rovis-cli: unknown command '" << cmd << "'\n" << kUsage;
     return 2;
   } catch (const rovis::Error& e) {

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName("rovis-desk");
 
   QCommandLineParser p;
-  p.setApplicationDescription("ROVIS desk operator application (simulated stereo rig, or a recorded one)");
+  p.setApplicationDescription("ROVIS desk operator application (simulated stereo rig, a recorded one, or a live stereo camera)");
   p.addHelpOption();
   QCommandLineOption seed("seed", "scene seed (default 6: four books)", "N", "6");
   QCommandLineOption lux("lux", "illuminance of the simulated desk (default 500)", "LUX", "500");
@@ -40,7 +40,13 @@ int main(int argc, char** argv) {
   QCommandLineOption replay("replay", "replay recorded stereo pairs DIR/leftNAME, DIR/rightNAME with DIR/calib.yml instead of the simulated rig", "DIR");
   QCommandLineOption replay_calib("replay-calib", "calibration of the replayed pairs (default DIR/calib.yml)", "FILE");
   QCommandLineOption replay_interval("replay-interval", "time between replayed pairs (default 50)", "MS", "50");
-  for (const auto& o : {seed, lux, closed, contrast, lang, shot, after, select, fps, fresh, replay, replay_calib, replay_interval})
+  QCommandLineOption cam("camera", "a live stereo camera: the left lens' source (device index, /dev/videoN, file or URL), or one source delivering both images side by side", "SRC");
+  QCommandLineOption cam_right("camera-right", "the right lens' source (without it --camera is side by side)", "SRC");
+  QCommandLineOption cam_calib("camera-calib", "calibration of the live camera (required with --camera)", "FILE");
+  QCommandLineOption cam_size("camera-size", "image size per lens to ask the device for", "WxH");
+  QCommandLineOption cam_fourcc("camera-fourcc", "pixel format to ask the device for, e.g. MJPG", "CODE");
+  for (const auto& o : {seed, lux, closed, contrast, lang, shot, after, select, fps, fresh, replay, replay_calib, replay_interval,
+                        cam, cam_right, cam_calib, cam_size, cam_fourcc})
     p.addOption(o);
   p.process(app);
 
@@ -62,6 +68,35 @@ int main(int argc, char** argv) {
       return 2;
     }
     o.camera_interval_ms = ms;
+  }
+  if (p.isSet(cam) && p.isSet(replay)) {
+    std::fprintf(stderr, "rovis: --camera and --replay exclude each other\n");
+    return 2;
+  }
+  if (!p.isSet(cam) && (p.isSet(cam_right) || p.isSet(cam_calib) || p.isSet(cam_size) || p.isSet(cam_fourcc))) {
+    std::fprintf(stderr, "rovis: --camera-right, --camera-calib, --camera-size and --camera-fourcc need --camera\n");
+    return 2;
+  }
+  if (p.isSet(cam)) {
+    if (!p.isSet(cam_calib)) {
+      std::fprintf(stderr, "rovis: --camera needs --camera-calib FILE (rovis-cli calibrate makes one)\n");
+      return 2;
+    }
+    rovis::drivers::CaptureOptions c;
+    c.left = p.value(cam).toStdString();
+    c.right = p.value(cam_right).toStdString();
+    c.fourcc = p.value(cam_fourcc).toStdString();
+    if (p.isSet(cam_size)) {
+      const QStringList wh = p.value(cam_size).toLower().split('x');
+      bool okw = false, okh = false;
+      if (wh.size() == 2) c.request_size = {wh[0].toInt(&okw), wh[1].toInt(&okh)};
+      if (!okw || !okh || c.request_size.width < 16 || c.request_size.height < 16) {
+        std::fprintf(stderr, "rovis: --camera-size must be WxH, e.g. 1280x720\n");
+        return 2;
+      }
+    }
+    o.capture = c;
+    o.capture_calibration = p.value(cam_calib).toStdString();
   }
   rovis::ui::applyTheme(app, false);
   std::unique_ptr<rovis::ui::RigSession> session_ptr;

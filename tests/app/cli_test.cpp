@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "../support/chessboard.h"
 #include "../support/temp_dir.h"
@@ -454,3 +455,68 @@ TEST_F(Cli, ExistingJsonIsNotLostOnFailure) {
 }
 
 }  // namespace
+
+namespace {
+
+// Frames of `img` into an MJPEG AVI (OpenCV's own writer), what a camera would deliver.
+void writeVideo(const std::string& path, const cv::Mat& img, int frames) {
+  cv::VideoWriter w(path, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, img.size());
+  ASSERT_TRUE(w.isOpened()) << path;
+  for (int i = 0; i < frames; ++i) w.write(img);
+}
+
+}  // namespace
+
+TEST_F(Cli, CaptureRecordsPairsThatDetectAndReplayRead) {
+  writeVideo(tmp("cap_l.avi"), cv::imread(scene("left.png")), 3);
+  writeVideo(tmp("cap_r.avi"), cv::imread(scene("right.png")), 3);
+  const std::string out = tmp("captured");
+  const std::string cam = "capture --camera " + tmp("cap_l.avi") + " --camera-right " + tmp("cap_r.avi");
+  CliRun r = run(cam + " --calib " + scene("calib.yml") + " --count 2 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("1024x768"), std::string::npos) << r.out;
+  for (const char* f : {"left0001.png", "right0001.png", "left0002.png", "right0002.png", "calib.yml"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "left0003.png"));
+  // The recorded pair is a pair detect finds the books in.
+  r = run("detect --calib " + out + "/calib.yml --left " + out + "/left0002.png --right " + out + "/right0002.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("book(s)"), std::string::npos);
+  EXPECT_EQ(r.out.find("0 book(s)"), std::string::npos) << r.out;
+  // More pairs into the same folder go on after the last; nothing is replaced.
+  const auto before = fs::last_write_time(fs::path(out) / "left0001.png");
+  r = run(cam + " --calib " + scene("calib.yml") + " --count 1 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "left0003.png"));
+  EXPECT_EQ(fs::last_write_time(fs::path(out) / "left0001.png"), before);
+  // A side-by-side source, without a calibration (chessboard pairs for calibrate).
+  cv::Mat both;
+  cv::hconcat(cv::imread(scene("left.png")), cv::imread(scene("right.png")), both);
+  writeVideo(tmp("cap_sbs.avi"), both, 1);
+  r = run("capture --camera " + tmp("cap_sbs.avi") + " --out " + tmp("captured_sbs"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(cv::imread(tmp("captured_sbs") + "/right0001.png").size(), cv::Size(1024, 768));
+  EXPECT_FALSE(fs::exists(tmp("captured_sbs") + "/calib.yml"));
+}
+
+TEST_F(Cli, CaptureFaultsFailWithOneLineAndKeepThePairs) {
+  writeVideo(tmp("short_l.avi"), cv::imread(scene("left.png")), 2);
+  writeVideo(tmp("short_r.avi"), cv::imread(scene("right.png")), 2);
+  const std::string cam = "capture --camera " + tmp("short_l.avi") + " --camera-right " + tmp("short_r.avi");
+  // The source ends after two pairs: the fault is named, the two pairs stay.
+  const CliRun r = run(cam + " --count 5 --out " + tmp("short"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("delivered no frame"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(tmp("short") + "/right0002.png"));
+  expectCleanFailure("capture --camera " + tmp("no_such.avi") + " --out " + tmp("c1"), "cannot open");
+  cv::Mat small;
+  cv::resize(cv::imread(scene("left.png")), small, {640, 480});
+  writeVideo(tmp("small.avi"), small, 1);
+  expectCleanFailure("capture --camera " + tmp("small.avi") + " --camera-right " + tmp("small.avi") +
+                         " --calib " + scene("calib.yml") + " --out " + tmp("c2"),
+                     "calibration is for 1024x768");
+  expectCleanFailure("capture --camera " + tmp("small.avi") + " --out " + tmp("c3") + " --count 0", "--count");
+  expectCleanFailure("capture --camera " + tmp("small.avi") + " --out " + tmp("c4") + " --fourcc MJ", "FOURCC");
+  expectCleanFailure("capture --out " + tmp("c5"), "--camera");
+}

@@ -36,7 +36,7 @@ TEST(Replay, RecordedPairsReachTheBookList) {
   o.replay_dir = dir.string();
   o.surface_period_ms = 100000;
   auto session = std::make_unique<RigSession>(o);
-  EXPECT_TRUE(session->replaying());
+  EXPECT_FALSE(session->simulated());
   auto window = std::make_unique<MainWindow>(session.get());
   window->resize(1600, 1000);
   window->show();
