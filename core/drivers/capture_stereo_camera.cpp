@@ -90,7 +90,15 @@ StereoFrame CaptureStereoCamera::read() {
     } catch (const cv::Exception&) {
       ok = false;
     }
-    if (!ok && o_.reopen && !cap->isOpened()) {  // a device that went away and came back
+    // A device that went away and came back (a USB camera re-enumerated, a stream that
+    // broke), not a file at its end: files know their frame count, devices report none.
+    bool finite = false;
+    try {
+      finite = cap->isOpened() && cap->get(cv::CAP_PROP_FRAME_COUNT) > 0;
+    } catch (const cv::Exception&) {
+      finite = false;
+    }
+    if (!ok && o_.reopen && !finite) {
       try {
         cap = open(source(left), {});
         ok = cap->grab();
