@@ -288,6 +288,7 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
       }
       // Corner k joins side k-1 (ending at q[k]) and side k (starting at q[k]).
       int corners_ok = 0;
+      std::array<bool, 4> backed_corner{};
       for (int k = 0; k < 4; ++k) {
         const int prev = (k + 3) % 4;
         const cv::Point2d& at = q[k];
@@ -305,12 +306,21 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
         const SideCount b = reach(side_line[prev], at + prev_dir * (rp / cv::norm(prev_dir)));
         if (2 * a.backed >= a.samples && 2 * b.backed >= b.samples) {
           ++corners_ok;
+          backed_corner[k] = true;
         } else if (occluded) {
           cv::Point px(cvRound(at.x) - s.roi.rect.x, cvRound(at.y) - s.roi.rect.y);
           if (px.inside(cv::Rect({}, hidden.size())) && (hidden.at<uchar>(px) & bits)) ++corners_ok;
         }
       }
-      if (corners_ok < o.min_backed_corners) continue;
+      int side_face = -1;  // side k joins corners k and k + 1
+      if (corners_ok < o.min_backed_corners && o.side_face_outlines && !occluded && corners_ok == 2)
+        for (int k = 0; k < 4; ++k)
+          if (!backed_corner[k] && !backed_corner[(k + 1) % 4] &&
+              c.side_support[k] >= o.side_face_min_support &&
+              c.side_support[(k + 1) % 4] >= o.side_face_min_support &&
+              c.side_support[(k + 3) % 4] >= o.side_face_min_support)
+            side_face = k;
+      if (corners_ok < o.min_backed_corners && side_face < 0) continue;
       if (occluded) {
         // Share of the area under the occluders' tops (their side faces are only estimated),
         // sampled on a 16 x 16 grid of the quad's bilinear parametrisation (a few per cent is
@@ -341,6 +351,7 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
           side_line[k] = l[(6 - k) % 4];
           c.side_support[k] = sup[(6 - k) % 4];
         }
+        if (side_face >= 0) side_face = (6 - side_face) % 4;
       }
       const int shift = topLeftShift(q);
       for (int k = 0; k < 4; ++k) {
@@ -349,6 +360,7 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
       }
       const std::array<double, 4> sup = c.side_support;
       for (int k = 0; k < 4; ++k) c.side_support[k] = sup[(k + shift) % 4];
+      if (side_face >= 0) c.side_face_side = (side_face - shift + 4) % 4;
       c.foreground_px = static_cast<int>(std::lround(fg));
       c.background_px = static_cast<int>(std::lround(bg));
       c.area_px = area(c.corners);
@@ -361,6 +373,7 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
   }
 done:
   std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
+    if ((a.side_face_side >= 0) != (b.side_face_side >= 0)) return b.side_face_side >= 0;
     if (a.meanSupport() != b.meanSupport()) return a.meanSupport() > b.meanSupport();
     return a.area_px > b.area_px;
   });

@@ -30,6 +30,16 @@ struct FeatureOptions {
   // space; a book hidden by less than 30 % keeps at least three corners.
   double corner_reach_px = 20.0;
   int min_backed_corners = 3;
+  // "Top + side face": a box whose top has no contrast against one side face (a dark spine
+  // under a dark cover, pages under a light one) shows the top's other three sides and the
+  // face's bottom edge on the desk, and its vertical edges cut the two corners at that bottom
+  // edge, so only two corners are backed. Such an outline (no occluders) is kept when the two
+  // unbacked corners are the ends of one side and that side and both lateral ones are backed
+  // over side_face_min_support; it is marked (Candidate::side_face_side) and comes after every
+  // other candidate. The stereo stage keeps it only where the box model lifts it to the top
+  // (pipeline/side_faces.h, liftSideFaces); alone it is no book.
+  bool side_face_outlines = true;
+  double side_face_min_support = 0.8;
   int max_candidates = 20000;           // safety cap on the combinatorial expansion
   // Outlines of books partly hidden by objects in front (findCandidates with Occluders):
   // every side must still be seen over at least min_visible_side of its length, at least
@@ -66,6 +76,9 @@ struct Candidate {
   // tops.
   double hidden_perimeter = 0;
   double hidden_area = 0;
+  // >= 0: an outline with only the two corners of this side unbacked ("top + side face",
+  // FeatureOptions::side_face_outlines); -1 for every other.
+  int side_face_side = -1;
 
   double minSupport() const;
   double meanSupport() const;
@@ -92,7 +105,8 @@ struct Occluders {
   std::vector<Quad> outlines;  // occluder j's outline, full-image pixels (at most 8)
 };
 
-// Candidates strongest-evidence first (mean support, then area). Duplicates are not removed here.
+// Candidates strongest-evidence first (mean support, then area), "top + side face" outlines
+// after all others. Duplicates are not removed here.
 // With `occluders`: only outlines that run partly under one (their sides on the segmentation's
 // lines and on hiddenSideLines; Candidate::lines then numbers the latter after s.lines), their
 // support measured over what is seen (the paper counts books occluded by less than 30 %; an

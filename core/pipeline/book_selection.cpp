@@ -191,6 +191,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   // it would invent a book).
   const size_t matched = out.size();
   for (Pending& p : pending) {
+    if (PL[p.left].candidate.side_face_side >= 0) continue;  // the lift below or nothing
     bool in_matched = false;
     for (size_t k = 0; k < matched && !in_matched; ++k) in_matched = inside(static_cast<int>(p.left), out[k].left);
     if (in_matched) continue;
@@ -211,7 +212,14 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     }
     if (best.left >= 0 && physical(&best)) out.push_back(best);
   }
-  if (!desk) return out;
+  // An outline with the corners of one side unbacked (features::FeatureOptions::
+  // side_face_outlines) is a book only as "top + side face" lifted to its top.
+  auto side_face_only = [&](const StereoMatch& m) { return PL[m.left].candidate.side_face_side >= 0; };
+  if (!desk) {
+    out.erase(std::remove_if(out.begin(), out.end(), side_face_only), out.end());
+    return out;
+  }
+  std::vector<char> lifted_top(out.size(), 0);
   // Only outermost outlines can be "top + side face": one inside another plausible book is part
   // of a cover (its sides on printed lines), and lifting it would invent a book. Outlines that
   // failed the stereo or desk checks (the desk's own border, a sheet) do not count as outer.
@@ -228,8 +236,9 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     // face bottom is not seen, both hypotheses apply, and only the first has evidence of its
     // own (extendToSideFaces; scenes 1-100 248 / 52 -> 249 / 51 found / false, seeds 101-200
     // 241 / 57 -> 243 / 55, 60 lx 65 / 38 -> 65 / 37).
-    std::optional<LiftedTop> lifted =
-        extendToSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
+    std::optional<LiftedTop> lifted;
+    if (!side_face_only(m))
+      lifted = extendToSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
     if (!lifted) lifted = liftSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
     if (!lifted) continue;
     const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
@@ -238,9 +247,13 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       m.book = *book;
       m.image_right = dr;
       m.outline_left = dl;
+      lifted_top[static_cast<size_t>(&m - out.data())] = 1;
     }
   }
-  return out;
+  std::vector<StereoMatch> kept;
+  for (size_t k = 0; k < out.size(); ++k)
+    if (!side_face_only(out[k]) || lifted_top[k]) kept.push_back(std::move(out[k]));
+  return kept;
 }
 
 namespace {

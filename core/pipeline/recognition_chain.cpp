@@ -96,7 +96,8 @@ ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::Ma
   auto rank = [&](int i) { return v.positives[i].candidate.evidence(); };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
   for (int i : order) {
-    bool keep = true;
+    // "Top + side face" outlines are books only where stereo lifts them to the top.
+    bool keep = v.positives[i].candidate.side_face_side < 0;
     for (const auto& b : v.books)
       if (smallerOverlap(b.corners, v.positives[i].corners) > o.max_overlap) keep = false;
     if (keep) v.books.push_back(v.positives[i]);

@@ -143,3 +143,45 @@ TEST(BookCandidates, AnglesOnTheDeskPlane) {
 
 }  // namespace
 }  // namespace rovis::features
+
+namespace rovis::features {
+namespace {
+
+// "Top + side face" of a box whose top has no contrast against the face below it (one colour):
+// the top's other three sides, the face's bottom 12 px lower and offset by 8 px, and the short
+// vertical edges between them that no Hough line follows.
+TEST(BookCandidates, TopPlusSideFaceWithTwoCutCornersIsMarked) {
+  const Quad top = {cv::Point2d(100, 100), {300, 100}, {300, 200}, {100, 200}};
+  const Quad face = {cv::Point2d(100, 200), {300, 200}, {308, 212}, {108, 212}};
+  const cv::Mat img = test::renderQuads({400, 320}, 60, {{top, 190}, {face, 190}});
+  const Segmentation s = segmentation::segment(img, whole(img), {});
+  const Quad outline = {cv::Point2d(100, 100), {300, 100}, {300, 212}, {100, 212}};
+  auto nearest = [&](const std::vector<Candidate>& cands) {
+    const Candidate* best = nullptr;
+    for (const auto& c : cands)
+      if (!best || maxCornerDistance(c.corners, outline) < maxCornerDistance(best->corners, outline)) best = &c;
+    return best;
+  };
+  FeatureOptions o;
+  const auto cands = findCandidates(s, o);
+  const Candidate* c = nearest(cands);
+  ASSERT_NE(c, nullptr);
+  EXPECT_LT(maxCornerDistance(c->corners, outline), 2.0);
+  EXPECT_EQ(c->side_face_side, 2);  // the bottom side: corners 2 and 3 are cut
+  for (const auto& other : cands) {
+    if (other.side_face_side < 0) {
+      EXPECT_GT(maxCornerDistance(other.corners, outline), 2.0);
+    }
+  }
+  o.side_face_outlines = false;
+  const Candidate* off = nearest(findCandidates(s, o));
+  EXPECT_TRUE(off == nullptr || maxCornerDistance(off->corners, outline) > 2.0);
+  // A rectangle with every corner backed is no "top + side face".
+  const cv::Mat plain = test::renderQuads({400, 320}, 60, {{outline, 190}});
+  const auto pc = findCandidates(segmentation::segment(plain, whole(plain), {}), FeatureOptions{});
+  ASSERT_FALSE(pc.empty());
+  EXPECT_EQ(pc[0].side_face_side, -1);
+}
+
+}  // namespace
+}  // namespace rovis::features

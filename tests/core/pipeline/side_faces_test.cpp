@@ -50,3 +50,33 @@ TEST(SideFaces, ExtendsACoverPartToTheSeenFaceBottom) {
 
 }  // namespace
 }  // namespace rovis::pipeline
+
+namespace rovis::pipeline {
+namespace {
+
+// Scene 14, book 2: a dark green cover over a near-black spine. The top's border against the
+// spine has no contrast; its only outline is "top + spine" (the spine's bottom on the desk), and
+// the box's vertical edges cut both of that side's corners. Found as that outline, lifted to the
+// top (features::FeatureOptions::side_face_outlines), and not without it.
+TEST(SideFaces, ADarkSpineUnderADarkCoverIsFoundAsTopPlusSideFace) {
+  const sim::RigOptions rig;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(14), rig, {}, {}, 14);
+  const sim::BookTruth& book = r.truth.books.at(2);
+  auto nearest = [&](const ChainOptions& o) {
+    double best = 1e9;
+    for (const auto& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
+      best = std::min(best, maxCornerDistance(b.corners_left, book.corners_left));
+    return best;
+  };
+  EXPECT_LT(nearest(ChainOptions{}), 3.0);
+  ChainOptions off;
+  off.features.side_face_outlines = false;
+  EXPECT_GT(nearest(off), 8.0);
+  // Alone (2D), such an outline is no book.
+  for (const auto& b : recognizeView(r.left, std::nullopt, ChainOptions{}).books)
+    EXPECT_LT(b.candidate.side_face_side, 0);
+}
+
+}  // namespace
+}  // namespace rovis::pipeline
