@@ -67,9 +67,9 @@ CaptureStereoCamera::CaptureStereoCamera(const CaptureOptions& o,
   o_.check();
   if (calib_) calib_->check();
   const cv::Size lens = o_.request_size.width > 0 ? o_.request_size : calib_ ? calib_->image_size : cv::Size();
-  const cv::Size req = lens.width > 0 && sideBySide() ? cv::Size(2 * lens.width, lens.height) : lens;
-  left_ = open(o_.left, req);
-  if (!sideBySide()) right_ = open(o_.right, req);
+  request_ = lens.width > 0 && sideBySide() ? cv::Size(2 * lens.width, lens.height) : lens;
+  left_ = open(o_.left, request_);
+  if (!sideBySide()) right_ = open(o_.right, request_);
   StereoFrame f = read();  // throws kDevice / kBadImage
   size_ = f.left.size();
   if (calib_ && size_ != calib_->image_size)
@@ -100,7 +100,7 @@ StereoFrame CaptureStereoCamera::read() {
     }
     if (!ok && o_.reopen && !finite) {
       try {
-        cap = open(source(left), {});
+        cap = open(source(left), request_);
         ok = cap->grab();
       } catch (const Error&) {
         ok = false;

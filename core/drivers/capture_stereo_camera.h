@@ -65,6 +65,7 @@ class CaptureStereoCamera : public StereoCamera {
   Clock clock_;
   std::unique_ptr<cv::VideoCapture> left_, right_;
   cv::Size size_;
+  cv::Size request_;  // asked of each source (0 x 0: its default)
   uint64_t sequence_ = 0;
   std::optional<StereoFrame> first_;  // read by the constructor, delivered by the first grab()
 };
