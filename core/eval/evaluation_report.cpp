@@ -213,14 +213,15 @@ void whySection(std::ostringstream& md, const EvaluationRun& run) {
   for (auto& c : count) c.fill(0);
   std::array<int, kBandCount + 1> missed{};
   std::vector<double> corner_all, corner_far, psi_far;
-  int far = 0, matched = 0, psi_big = 0;
+  int far = 0, matched = 0, psi_big = 0, far_hidden = 0, psi_hidden = 0;
   for (const BookRow& b : run.books) {
     if (b.method != kClosedLoopName) continue;
     if (b.matched) {
       ++matched;
       corner_all.push_back(b.corner_px);
-      if (b.position_error_m > 0.015) ++far, corner_far.push_back(b.corner_px);
-      if (b.psi_error_deg > 4.0) ++psi_big, psi_far.push_back(b.corner_px);
+      const bool hidden = b.occluded >= 0.3;
+      if (b.position_error_m > 0.015) ++far, far_hidden += hidden, corner_far.push_back(b.corner_px);
+      if (b.psi_error_deg > 4.0) ++psi_big, psi_hidden += hidden, psi_far.push_back(b.corner_px);
     }
     if (!b.required || b.matched) continue;
     const int band = bandOf(b.lux);
@@ -230,7 +231,7 @@ void whySection(std::ostringstream& md, const EvaluationRun& run) {
       if (b.loss == stages[k]) ++count[k][band], ++count[k][kBandCount];
   }
   md << "\n## Why the closed loop misses its targets\n\n";
-  if (missed[kBandCount] == 0 && far == 0) {
+  if (missed[kBandCount] == 0 && far == 0 && psi_big == 0) {
     md << "Nothing missed and no large errors in this run.\n";
     return;
   }
@@ -273,15 +274,25 @@ void whySection(std::ostringstream& md, const EvaluationRun& run) {
     for (const auto& [name, n] : kinds) md << "| " << name << " | " << n << " |\n";
     md << "\n";
   }
-  md << "Large errors: " << far << " of the " << matched
-     << " matched books are more than 15 mm off; their worst left corner lies "
-     << fmt(median(corner_far), 1) << " px from the truth (median), against "
-     << fmt(median(corner_all), 1)
-     << " px for all matched books: their outline is a few pixels off (within the 8 px that count "
-        "as found), in the left view itself, where the cover's plane does not move the corners. "
-     << psi_big << " matched book(s) have a Psi error above 4 degrees"
-     << (psi_big > 0 ? " (worst corner " + fmt(median(psi_far), 1) + " px, median)" : "")
-     << ".\n\nWhat was tried and what is open: `docs/paper-notes.md` (\"Open problems\", "
+  // The books with large errors: how far their left outline is off, and how many are hidden by
+  // 30 % or more (matched, so in the errors, though the found rate does not require them).
+  auto group = [&](int n, const std::vector<double>& corners, int hidden, const std::string& what) {
+    std::string t = std::to_string(n) + " of the " + std::to_string(matched) + " matched books " + what;
+    if (n == 0) return t;
+    t += " (worst left corner " + fmt(median(corners), 1) + " px from the truth, median, against " +
+         fmt(median(corner_all), 1) + " px for all matched books";
+    if (hidden > 0) t += "; " + std::to_string(hidden) + " of them hidden by 30 % or more";
+    return t + ")";
+  };
+  md << "Large errors: " << group(far, corner_far, far_hidden, "are more than 15 mm off") << "; "
+     << group(psi_big, psi_far, psi_hidden, "have a Psi error above 4 degrees") << ".";
+  if (far > 0 && median(corner_far) > 2.0)
+    md << " The first are outlines a few pixels off in the left view itself (within the 8 px that "
+          "count as found), where the cover's plane does not move the corners.";
+  if (far_hidden + psi_hidden > 0)
+    md << " A book hidden by 30 % or more shows less of its cover to the plane fit, and what hides "
+          "it is left out of the fit's samples only when it is a chosen book.";
+  md << "\n\nWhat was tried and what is open: `docs/paper-notes.md` (\"Open problems\", "
         "\"Closed loop\").\n";
 }
 

@@ -102,6 +102,29 @@ TEST(EvaluationStats, SummaryPerMethodAndBand) {
   EXPECT_EQ(b.errors.psi.n, 1);
 }
 
+// The report's account of the closed loop's large errors: counts, corner offsets, and the books
+// hidden by 30 % or more among them; no figures for an empty group.
+TEST(EvaluationReport, LargeErrorsAreCountedWithTheirCauses) {
+  EvaluationRun run;
+  run.methods = {kClosedLoopName};
+  run.pairs = {pair(kClosedLoopName, 100, 3, 3, 3, 0, 10)};
+  run.books = {book(kClosedLoopName, 100, {0.001, 0, 0}, 0.2), book(kClosedLoopName, 100, {0.003, 0, 0}, 5.0),
+               book(kClosedLoopName, 100, {0.002, 0, 0}, 0.1)};
+  run.books[0].corner_px = 0.5;
+  run.books[1].corner_px = 0.7;
+  run.books[1].occluded = 0.32;
+  run.books[2].corner_px = 0.9;
+  const std::string md = reportMarkdown(run, summarize(run), "x");
+  EXPECT_NE(md.find("0 of the 3 matched books are more than 15 mm off;"), std::string::npos) << md;
+  EXPECT_NE(md.find("1 of the 3 matched books have a Psi error above 4 degrees (worst left corner "
+                    "0.7 px from the truth, median, against 0.7 px for all matched books; 1 of them "
+                    "hidden by 30 % or more)"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("shows less of its cover to the plane fit"), std::string::npos);
+  EXPECT_EQ(md.find("where the cover's plane does not move the corners"), std::string::npos);
+}
+
 TEST(EvaluationBands, EdgesBelongToTheUpperBand) {
   const auto& b = illuminationBands();
   EXPECT_STREQ(b[0].name, "dark");
