@@ -82,6 +82,10 @@ DE = {
     "Desk marker out of view: searching with the head":
         "Schreibtischmarker nicht sichtbar: Suche mit dem Kopf",
     "Desk marker found": "Schreibtischmarker gefunden",
+    "Live camera: %1 (both images side by side)": "Live-Kamera: %1 (beide Bilder nebeneinander)",
+    "Live camera: %1 and %2": "Live-Kamera: %1 und %2",
+    "Replaying the recorded pairs in %1": "Wiedergabe der aufgenommenen Paare in %1",
+    "Simulated rig": "Simulierter Aufbau",
     "Quality surface: %1": "Gütefläche: %1",
     "New scene %1": "Neue Szene %1",
     "Click to set the thresholds there": "Klicken setzt die Schwellen auf diesen Punkt",

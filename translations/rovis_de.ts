@@ -146,7 +146,7 @@
     </message>
     <message>
         <source>Simulated rig</source>
-        <translation>Simulierter Kamerakopf</translation>
+        <translation>Simulierter Aufbau</translation>
     </message>
     <message>
         <source>Thresholds</source>
@@ -301,6 +301,22 @@
     <message>
         <source>Desk marker found</source>
         <translation>Schreibtischmarker gefunden</translation>
+    </message>
+    <message>
+        <source>Live camera: %1 (both images side by side)</source>
+        <translation>Live-Kamera: %1 (beide Bilder nebeneinander)</translation>
+    </message>
+    <message>
+        <source>Live camera: %1 and %2</source>
+        <translation>Live-Kamera: %1 und %2</translation>
+    </message>
+    <message>
+        <source>Replaying the recorded pairs in %1</source>
+        <translation>Wiedergabe der aufgenommenen Paare in %1</translation>
+    </message>
+    <message>
+        <source>Simulated rig</source>
+        <translation>Simulierter Aufbau</translation>
     </message>
     <message>
         <source>Quality surface: %1</source>

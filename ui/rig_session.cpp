@@ -108,6 +108,16 @@ RigSession::~RigSession() { shutdown(); }
 void RigSession::start() {
   if (started_ || stopped_) return;
   started_ = true;
+  // Which device the images come from, first in the log.
+  if (o_.capture)
+    emit message(o_.capture->right.empty()
+                     ? tr("Live camera: %1 (both images side by side)").arg(QString::fromStdString(o_.capture->left))
+                     : tr("Live camera: %1 and %2").arg(QString::fromStdString(o_.capture->left),
+                                                        QString::fromStdString(o_.capture->right)));
+  else if (!o_.replay_dir.empty())
+    emit message(tr("Replaying the recorded pairs in %1").arg(QString::fromStdString(o_.replay_dir)));
+  else
+    emit message(tr("Simulated rig"));
   // The chain gets the higher priority: frames queue up behind it, not behind the camera.
   chain_thread_.start(QThread::HighPriority);
   surface_thread_.start(QThread::LowPriority);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <QDockWidget>
+#include <QPlainTextEdit>
 #include <QElapsedTimer>
 #include <QTest>
 #include <opencv2/videoio.hpp>
@@ -49,6 +50,8 @@ TEST(Capture, LivePairsReachTheBookList) {
   t.start();
   while (window->bookList()->rowCount() < 3 && t.elapsed() < 30000) QTest::qWait(20);
   EXPECT_GE(window->bookList()->rowCount(), 3);  // scene 6 holds four books
+  EXPECT_TRUE(window->logView()->toPlainText().contains("Live camera: " + QString::fromStdString(c.left) + " and "))
+      << window->logView()->toPlainText().toStdString();
   const auto* rig_dock = window->findChild<QDockWidget*>("dockRig");
   ASSERT_NE(rig_dock, nullptr);
   EXPECT_TRUE(rig_dock->isHidden());
