@@ -21,7 +21,7 @@ std::string chainUsage() {
          "  --desk FILE            desk geometry relative to the marker (YAML/XML)\n"
          "  --classifier FILE      class means (YAML/XML), or 'paper' for the paper's Eq. 6;\n"
          "                         default: resources/book_classifier.yml if present\n"
-         "                         (none is shipped), else the paper's\n"
+         "                         (none is shipped), else the paper's Eq. 6\n"
          "  --working-width W      images of another width are resampled to W pixels for the\n"
          "                         chain, results mapped back (default 1024; 0 = never)\n"
          "  --no-occlusion-search  do not look again for books partly hidden under the books\n"
