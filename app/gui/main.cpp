@@ -9,6 +9,7 @@
 #include <QFileInfo>
 #include <QSettings>
 #include <QTimer>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "common/error.h"
 #include "ui/book_selection.h"
@@ -100,12 +101,16 @@ int main(int argc, char** argv) {
   }
   rovis::ui::applyTheme(app, false);
   std::unique_ptr<rovis::ui::RigSession> session_ptr;
+  // OpenCV's video back-ends report a source that does not open in several lines of their own;
+  // the error below names it in one. Their later messages (a device timing out) are kept.
+  const auto cv_log = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
     session_ptr = std::make_unique<rovis::ui::RigSession>(o);
   } catch (const rovis::Error& e) {
     std::fprintf(stderr, "rovis: %s\n", e.what());
     return 1;
   }
+  cv::utils::logging::setLogLevel(cv_log);
   rovis::ui::RigSession& session = *session_ptr;
   rovis::ui::MainWindow window(&session);
   if (p.isSet(closed)) window.setClosedLoop(true);  // over the saved setting
