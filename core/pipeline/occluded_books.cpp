@@ -144,12 +144,13 @@ void markBooksUnderOthers(std::vector<Book3D>* books, const stereo::Plane& desk,
   const cv::Vec3d v = n.cross(u);
   std::vector<Quad> footprint(books->size());
   std::vector<double> height(books->size(), 0.0);
-  for (size_t i = 0; i < books->size(); ++i)
+  for (size_t i = 0; i < books->size(); ++i) {
     for (int k = 0; k < 4; ++k) {
       const cv::Vec3d& X = (*books)[i].corners_world[k];
       footprint[i][k] = cv::Point2d(u.dot(X), v.dot(X));
-      height[i] += desk.signedDistance(X) / 4;
     }
+    height[i] = stereo::meanHeight(desk, (*books)[i].corners_world);
+  }
   for (size_t low = 0; low < books->size(); ++low) {
     bool under = false;
     for (size_t high = 0; high < books->size() && !under; ++high)

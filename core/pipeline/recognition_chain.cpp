@@ -231,11 +231,7 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
     book->ncc = stereo::quadNcc(grey_L, s.leftCorners(res.left), grey_R, m.image_right,
                                 stereo::kCoverGrid);
     book->frame = objectFrame(book->corners_world);
-    if (res.desk_plane) {
-      double h = 0;
-      for (const auto& X : book->corners_world) h += res.desk_plane->signedDistance(X) / 4;
-      m.height = h;
-    }
+    if (res.desk_plane) m.height = stereo::meanHeight(*res.desk_plane, book->corners_world);
     m.book = *book;
   }
 }

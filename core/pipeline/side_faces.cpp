@@ -65,8 +65,7 @@ std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
   if (!sideVisible(P, k, camera::StereoCalibration::cameraCentre(calib.P_L), desk)) return {0, 0};
   // A corner's height is the weak part of its triangulation (it slides along the left ray); the
   // top is flat, so each corner is put on the top's mean plane along its left ray.
-  double h = 0;
-  for (const auto& X : P) h += 0.25 * desk.signedDistance(X);
+  const double h = stereo::meanHeight(desk, P);
   const cv::Point2d pa = camera::StereoCalibration::project(calib.P_L, P[k]);
   const cv::Point2d pb = camera::StereoCalibration::project(calib.P_L, P[(k + 1) % 4]);
   const stereo::Plane top{desk.n, desk.d + h};
@@ -201,8 +200,7 @@ std::optional<LiftedTop> extendToSideFaces(const Corners3& P, const Quad& ideal_
                                            const camera::StereoCalibration& calib,
                                            const stereo::Plane& desk, const SideFaceOptions& so) {
   const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
-  double h = 0;
-  for (const auto& X : P) h += 0.25 * desk.signedDistance(X);
+  const double h = stereo::meanHeight(desk, P);
   const stereo::Plane top{desk.n, desk.d + h};
   // The top's corners on its mean plane along the left rays (as sideBottom puts them).
   Corners3 A;

@@ -30,6 +30,14 @@ struct Plane {
   double signedDistance(const cv::Vec3d& X) const { return n.dot(X) - d; }
 };
 
+// Mean signed distance of a book's four corners from `plane` (its height above the desk), summed
+// in corner order: every stage that compares heights gets the same number.
+inline double meanHeight(const Plane& plane, const Corners3& X) {
+  double h = 0;
+  for (const cv::Vec3d& P : X) h += plane.signedDistance(P) / 4;
+  return h;
+}
+
 // Where the ray of ideal pixel x of camera P meets `plane`; nullopt when it runs parallel to it.
 std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const Plane& plane);
 
