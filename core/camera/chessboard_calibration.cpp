@@ -1,6 +1,8 @@
 #include "camera/chessboard_calibration.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -66,6 +68,43 @@ void checkRigid(const cv::Matx44d& T, const std::string& what) {
 
 }  // namespace
 
+namespace {
+
+// The inner-corner count of the board the images hold, when it is not the one asked for (the
+// most common mistake of a calibration session): tried on the left images of the first two
+// pairs where the asked board was not found, boards of 4 to 12 by 3 to 11 inner corners, largest
+// first, so that a part of a larger board is never reported for it. Square boards are left out
+// (their orientation is ambiguous, ChessboardOptions::check). Only on failure: about half a
+// second per image.
+std::optional<cv::Size> boardInImages(const std::vector<ChessboardPair>& pairs,
+                                      const std::vector<std::string>& skipped, cv::Size asked) {
+  std::vector<cv::Size> sizes;
+  for (int w = 4; w <= 12; ++w)
+    for (int h = 3; h < w; ++h) sizes.emplace_back(w, h);
+  std::stable_sort(sizes.begin(), sizes.end(), [](const cv::Size& a, const cv::Size& b) { return a.area() > b.area(); });
+  int tried = 0;
+  for (const ChessboardPair& p : pairs) {
+    if (tried == 2) break;
+    if (std::find(skipped.begin(), skipped.end(), p.name) == skipped.end()) continue;
+    ++tried;
+    const cv::Mat g = grey(p.left);
+    for (const cv::Size& s : sizes) {
+      if (s == asked || s == cv::Size(asked.height, asked.width)) continue;
+      std::vector<cv::Point2f> c;
+      try {
+        if (cv::findChessboardCorners(g, s, c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE |
+                                                   cv::CALIB_CB_FAST_CHECK))
+          return s;
+      } catch (const cv::Exception&) {
+        // a size OpenCV does not take: not this board
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pairs,
                                           const ChessboardOptions& o,
                                           const std::optional<cv::Matx44d>& world_from_left) {
@@ -98,11 +137,16 @@ ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pai
     right.push_back(cr);
     out.used.push_back(p.name);
   }
-  if (object.size() < 3)
+  if (object.size() < 3) {
+    std::string hint;
+    if (const auto held = boardInImages(pairs, out.skipped, o.inner_corners))
+      hint = " (the images hold a board of " + std::to_string(held->width) + "x" + std::to_string(held->height) +
+             " inner corners)";
     throw Error(ErrorCode::kBadArgument,
                 "the " + std::to_string(o.inner_corners.width) + "x" + std::to_string(o.inner_corners.height) +
                     " chessboard was found in both images of only " + std::to_string(object.size()) + " of " +
-                    std::to_string(pairs.size()) + " pairs; at least 3 are needed");
+                    std::to_string(pairs.size()) + " pairs; at least 3 are needed" + hint);
+  }
 
   const int flags = o.fix_aspect_ratio ? cv::CALIB_FIX_ASPECT_RATIO : 0;
   cv::Mat K1, D1, K2, D2, R, T, E, F;

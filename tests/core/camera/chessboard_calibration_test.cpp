@@ -84,6 +84,25 @@ TEST(ChessboardCalibration, BadInput) {
     EXPECT_EQ(e.code(), ErrorCode::kBadArgument);
     EXPECT_NE(std::string(e.what()).find("only 2 of 3"), std::string::npos) << e.what();
   }
+  // The wrong board size asked for: the error says which board the images hold.
+  ChessboardOptions wrong = o;
+  wrong.inner_corners = {7, 5};
+  try {
+    calibrateChessboard(rig.pairs, wrong);
+    FAIL() << "calibrated with the wrong board";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kBadArgument);
+    EXPECT_NE(std::string(e.what()).find("the images hold a board of 9x6 inner corners"), std::string::npos)
+        << e.what();
+  }
+  // No board at all: no hint.
+  const std::vector<ChessboardPair> blanks = {{"a", blank, blank}, {"b", blank, blank}, {"c", blank, blank}};
+  try {
+    calibrateChessboard(blanks, o);
+    FAIL() << "calibrated from blank images";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find("the images hold"), std::string::npos) << e.what();
+  }
   std::vector<ChessboardPair> sizes = rig.pairs;
   cv::resize(sizes[3].left, sizes[3].left, {320, 240});
   EXPECT_THROW(calibrateChessboard(sizes, o), Error);
