@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -63,6 +64,16 @@ int runCalibrate(const std::vector<std::string>& argv) {
   std::printf("reprojection RMS: left %.3f px, right %.3f px, stereo %.3f px\n", c.rms_left_px,
               c.rms_right_px, c.rms_stereo_px);
   std::printf("mean epipolar error %.3f px, baseline %.4f m\n", c.mean_epipolar_px, c.baseline_m);
+  // Per pair, with the ones far above the rest marked: the pairs to look at or to leave out.
+  std::vector<double> worst;
+  for (const auto& e : c.per_pair) worst.push_back(std::max(e.left_px, e.right_px));
+  std::vector<double> sorted = worst;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+  for (size_t i = 0; i < c.per_pair.size(); ++i)
+    std::printf("pair %s: reprojection RMS left %.3f px, right %.3f px%s\n", c.per_pair[i].name.c_str(),
+                c.per_pair[i].left_px, c.per_pair[i].right_px,
+                worst[i] > 2 * median && worst[i] > 0.3 ? "  <- more than twice the median: check this pair" : "");
   const cv::Matx33d& KL = c.calib.lens_L->K;
   const cv::Matx33d& KR = c.calib.lens_R->K;
   std::printf("left:  fx %.2f fy %.2f cx %.2f cy %.2f\nright: fx %.2f fy %.2f cx %.2f cy %.2f\n", KL(0, 0),

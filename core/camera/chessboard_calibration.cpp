@@ -151,13 +151,25 @@ ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pai
   const int flags = o.fix_aspect_ratio ? cv::CALIB_FIX_ASPECT_RATIO : 0;
   cv::Mat K1, D1, K2, D2, R, T, E, F;
   if (o.fix_aspect_ratio) K1 = cv::Mat::eye(3, 3, CV_64F), K2 = cv::Mat::eye(3, 3, CV_64F);
-  out.rms_left_px = cv::calibrateCamera(object, left, size, K1, D1, cv::noArray(), cv::noArray(), flags);
-  out.rms_right_px = cv::calibrateCamera(object, right, size, K2, D2, cv::noArray(), cv::noArray(), flags);
+  std::vector<cv::Mat> rv_L, tv_L, rv_R, tv_R;
+  out.rms_left_px = cv::calibrateCamera(object, left, size, K1, D1, rv_L, tv_L, flags);
+  out.rms_right_px = cv::calibrateCamera(object, right, size, K2, D2, rv_R, tv_R, flags);
   out.rms_stereo_px = cv::stereoCalibrate(object, left, right, K1, D1, K2, D2, size, R, T, E, F,
                                           cv::CALIB_FIX_INTRINSIC);
   if (!finite(K1) || !finite(K2) || !finite(D1) || !finite(D2) || !finite(R) || !finite(T) ||
       !std::isfinite(out.rms_stereo_px))
     throw Error(ErrorCode::kBadCalibration, "the calibration did not converge (non-finite result)");
+  auto viewRms = [&](const std::vector<cv::Point2f>& seen, const cv::Mat& rv, const cv::Mat& tv,
+                     const cv::Mat& K, const cv::Mat& D) {
+    std::vector<cv::Point2f> proj;
+    cv::projectPoints(board, rv, tv, K, D, proj);
+    double ss = 0;
+    for (size_t k = 0; k < proj.size(); ++k) ss += cv::norm(proj[k] - seen[k]) * cv::norm(proj[k] - seen[k]);
+    return std::sqrt(ss / static_cast<double>(proj.size()));
+  };
+  for (size_t i = 0; i < object.size(); ++i)
+    out.per_pair.push_back({out.used[i], viewRms(left[i], rv_L[i], tv_L[i], K1, D1),
+                            viewRms(right[i], rv_R[i], tv_R[i], K2, D2)});
 
   // Left camera from world: the identity (world = left camera) or the inverse of its pose.
   cv::Matx44d left_from_world = cv::Matx44d::eye();

@@ -32,6 +32,13 @@ struct ChessboardCalibration {
   double rms_stereo_px = 0;                  // stereoCalibrate's
   double mean_epipolar_px = 0;  // mean distance of a corner to its partner's epipolar line
   double baseline_m = 0;        // distance of the camera centres
+  // Reprojection RMS of each used pair (in the order of `used`), left and right camera: the pair
+  // far above the others is the one to look at (a blurred or bent board, a wrong detection).
+  struct PairError {
+    std::string name;
+    double left_px = 0, right_px = 0;
+  };
+  std::vector<PairError> per_pair;
   std::vector<std::string> used;     // pairs with the board found in both images
   std::vector<std::string> skipped;  // pairs without it in one of them
 };

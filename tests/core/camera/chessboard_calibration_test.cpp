@@ -70,6 +70,27 @@ TEST(ChessboardCalibration, RecoversASyntheticRig) {
   EXPECT_LT(cv::norm(t.X - Xw), 0.006);
 }
 
+// Each used pair's reprojection RMS: small on exact renders, and together the overall RMS
+// calibrateCamera reports (every view has the same number of corners).
+TEST(ChessboardCalibration, PerPairErrorsMakeUpTheOverallOne) {
+  const SyntheticRig rig;
+  ChessboardOptions o;
+  o.square_m = kSquare;
+  const ChessboardCalibration c = calibrateChessboard(rig.pairs, o);
+  ASSERT_EQ(c.per_pair.size(), c.used.size());
+  double ss_l = 0, ss_r = 0;
+  for (size_t i = 0; i < c.per_pair.size(); ++i) {
+    EXPECT_EQ(c.per_pair[i].name, c.used[i]);
+    EXPECT_LT(c.per_pair[i].left_px, 0.3);
+    EXPECT_LT(c.per_pair[i].right_px, 0.3);
+    ss_l += c.per_pair[i].left_px * c.per_pair[i].left_px;
+    ss_r += c.per_pair[i].right_px * c.per_pair[i].right_px;
+  }
+  const double n = static_cast<double>(c.per_pair.size());
+  EXPECT_NEAR(std::sqrt(ss_l / n), c.rms_left_px, 1e-6);
+  EXPECT_NEAR(std::sqrt(ss_r / n), c.rms_right_px, 1e-6);
+}
+
 TEST(ChessboardCalibration, BadInput) {
   const SyntheticRig rig;
   ChessboardOptions o;
