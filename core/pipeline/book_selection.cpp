@@ -218,7 +218,6 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     out.erase(std::remove_if(out.begin(), out.end(), side_face_only), out.end());
     return out;
   }
-  std::vector<char> lifted_top(out.size(), 0);
   // Only outermost outlines can be "top + side face": one inside another plausible book is part
   // of a cover (its sides on printed lines), and lifting it would invent a book. Outlines that
   // failed the stereo or desk checks (the desk's own border, a sheet) do not count as outer.
@@ -246,13 +245,13 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       m.book = *book;
       m.image_right = dr;
       m.outline_left = dl;
-      lifted_top[static_cast<size_t>(&m - out.data())] = 1;
     }
   }
-  std::vector<StereoMatch> kept;
-  for (size_t k = 0; k < out.size(); ++k)
-    if (!side_face_only(out[k]) || lifted_top[k]) kept.push_back(std::move(out[k]));
-  return kept;
+  // Lifted is what set outline_left here: these outlines skip the one-side repair above.
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](const StereoMatch& m) { return side_face_only(m) && !m.outline_left; }),
+            out.end());
+  return out;
 }
 
 namespace {

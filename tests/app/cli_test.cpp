@@ -13,10 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "../support/chessboard.h"
 #include "../support/temp_dir.h"
+#include "../support/video.h"
 
 namespace {
 
@@ -458,11 +458,9 @@ TEST_F(Cli, ExistingJsonIsNotLostOnFailure) {
 
 namespace {
 
-// Frames of `img` into an MJPEG AVI (OpenCV's own writer), what a camera would deliver.
+// Frames of `img` into an MJPEG AVI, what a camera would deliver.
 void writeVideo(const std::string& path, const cv::Mat& img, int frames) {
-  cv::VideoWriter w(path, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, img.size());
-  ASSERT_TRUE(w.isOpened()) << path;
-  for (int i = 0; i < frames; ++i) w.write(img);
+  ASSERT_TRUE(rovis::test::writeMjpeg(path, img, frames)) << path;
 }
 
 }  // namespace

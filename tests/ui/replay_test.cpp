@@ -1,12 +1,14 @@
-// The operator window on a recorded rig (drivers/replay_stereo_camera.h): the recorded pairs
-// reach the book list, the simulated rig's controls are hidden, and a folder that cannot be
-// replayed is a clear error before any window opens. Runs after the main window suite.
+// The operator window on a recorded rig (drivers/replay_stereo_camera.h) and on a live stereo
+// camera (drivers/capture_stereo_camera.h, fed here by two video files): the pairs reach the book
+// list, the simulated rig's controls are hidden, and a folder that cannot be replayed or a camera
+// that does not open is a clear error before any window opens. Runs after the main window suite.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QPlainTextEdit>
 #include <QTest>
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,11 +19,37 @@
 #include "ui/main_window.h"
 #include "ui/rig_session.h"
 #include "../support/temp_dir.h"
+#include "../support/video.h"
 
 namespace rovis::ui {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A rig the head does not move (a recording, a live camera) with scene 6 in view: at least three
+// of its four books reach the book list, the simulated rig's panel is hidden, every thread ends
+// with the window, and the log holds `log` (unless empty).
+void expectBooksOnAStaticRig(const SessionOptions& o, const QString& log) {
+  auto session = std::make_unique<RigSession>(o);
+  EXPECT_FALSE(session->simulated());
+  auto window = std::make_unique<MainWindow>(session.get());
+  window->resize(1600, 1000);
+  window->show();
+  (void)QTest::qWaitForWindowExposed(window.get());
+  session->start();
+  QElapsedTimer t;
+  t.start();
+  while (window->bookList()->rowCount() < 3 && t.elapsed() < 30000) QTest::qWait(20);
+  EXPECT_GE(window->bookList()->rowCount(), 3);  // scene 6 holds four books
+  if (!log.isEmpty()) {
+    EXPECT_TRUE(window->logView()->toPlainText().contains(log)) << window->logView()->toPlainText().toStdString();
+  }
+  const auto* rig_dock = window->findChild<QDockWidget*>("dockRig");
+  ASSERT_NE(rig_dock, nullptr);
+  EXPECT_TRUE(rig_dock->isHidden());
+  window->close();
+  EXPECT_EQ(session->runningThreads(), 0);
+}
 
 TEST(Replay, RecordedPairsReachTheBookList) {
   const rovis::test::TempDir temp("ui_replay");
@@ -35,28 +63,36 @@ TEST(Replay, RecordedPairsReachTheBookList) {
   SessionOptions o = defaultSessionOptions();
   o.replay_dir = dir.string();
   o.surface_period_ms = 100000;
-  auto session = std::make_unique<RigSession>(o);
-  EXPECT_FALSE(session->simulated());
-  auto window = std::make_unique<MainWindow>(session.get());
-  window->resize(1600, 1000);
-  window->show();
-  (void)QTest::qWaitForWindowExposed(window.get());
-  session->start();
-  QElapsedTimer t;
-  t.start();
-  while (window->bookList()->rowCount() < 3 && t.elapsed() < 30000) QTest::qWait(20);
-  EXPECT_GE(window->bookList()->rowCount(), 3);  // scene 6 holds four books
-  const auto* rig_dock = window->findChild<QDockWidget*>("dockRig");
-  ASSERT_NE(rig_dock, nullptr);
-  EXPECT_TRUE(rig_dock->isHidden());
-  window->close();
-  EXPECT_EQ(session->runningThreads(), 0);
-  window.reset();
-  session.reset();
+  expectBooksOnAStaticRig(o, QString());
 
   SessionOptions bad = defaultSessionOptions();
   bad.replay_dir = (dir / "gone").string();
   EXPECT_THROW(RigSession s(bad), Error);
+}
+
+TEST(Capture, LivePairsReachTheBookList) {
+  const rovis::test::TempDir dir("ui_capture");
+  const sim::RigOptions rig;
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(6), rig, {}, {}, 6);
+  ASSERT_TRUE(rovis::test::writeMjpeg(dir.file("l.avi"), r.left, 40));
+  ASSERT_TRUE(rovis::test::writeMjpeg(dir.file("r.avi"), r.right, 40));
+  camera::saveCalibration(sim::rigCalibration(rig), dir.file("calib.yml"));
+
+  SessionOptions o = defaultSessionOptions();
+  drivers::CaptureOptions c;
+  c.left = dir.file("l.avi");
+  c.right = dir.file("r.avi");
+  o.capture = c;
+  o.capture_calibration = dir.file("calib.yml");
+  o.surface_period_ms = 100000;
+  expectBooksOnAStaticRig(o, "Live camera: " + QString::fromStdString(c.left) + " and ");
+
+  SessionOptions bad = o;
+  bad.capture->left = dir.file("gone.avi");
+  EXPECT_THROW(RigSession s(bad), Error);
+  SessionOptions no_calib = o;
+  no_calib.capture_calibration = dir.file("gone.yml");
+  EXPECT_THROW(RigSession s(no_calib), Error);
 }
 
 }  // namespace

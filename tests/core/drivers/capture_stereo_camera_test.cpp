@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <fstream>
 
@@ -13,15 +12,13 @@
 #include "pipeline/recognition_chain.h"
 #include "sim/desk_scene.h"
 #include "../../support/temp_dir.h"
+#include "../../support/video.h"
 
 namespace rovis::drivers {
 namespace {
 
 void writeVideo(const std::string& path, const std::vector<cv::Mat>& frames) {
-  cv::VideoWriter w(path, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
-                    frames.at(0).size());
-  ASSERT_TRUE(w.isOpened()) << path;
-  for (const auto& f : frames) w.write(f);
+  ASSERT_TRUE(test::writeMjpeg(path, frames)) << path;
 }
 
 double meanAbsDiff(const cv::Mat& a, const cv::Mat& b) {
@@ -47,6 +44,16 @@ Recording simulated(int pairs) {
   return r;
 }
 
+// The recording as two files in `dir`, left.avi and right.avi, and the options that open them.
+CaptureOptions twoFiles(const test::TempDir& dir, const Recording& rec) {
+  CaptureOptions o;
+  o.left = dir.file("left.avi");
+  o.right = dir.file("right.avi");
+  writeVideo(o.left, rec.left);
+  writeVideo(o.right, rec.right);
+  return o;
+}
+
 // A clock that moves by hand.
 Clock fakeClock(double* t) {
   return [t] { return *t += 0.01; };
@@ -55,15 +62,9 @@ Clock fakeClock(double* t) {
 TEST(CaptureStereoCamera, TwoSourcesDeliverThePairsInOrder) {
   test::TempDir dir("capture_two");
   const Recording rec = simulated(3);
-  const std::string l = dir.file("left.avi"), r = dir.file("right.avi");
-  writeVideo(l, rec.left);
-  writeVideo(r, rec.right);
   const auto calib = sim::rigCalibration({});
   double t = 0;
-  CaptureOptions o;
-  o.left = l;
-  o.right = r;
-  CaptureStereoCamera cam(o, calib, fakeClock(&t));
+  CaptureStereoCamera cam(twoFiles(dir, rec), calib, fakeClock(&t));
   EXPECT_FALSE(cam.sideBySide());
   EXPECT_EQ(cam.imageSize(), calib.image_size);
   double last = -1;
@@ -93,13 +94,7 @@ TEST(CaptureStereoCamera, TwoSourcesDeliverThePairsInOrder) {
 TEST(CaptureStereoCamera, TheChainFindsTheBooksInCapturedPairs) {
   test::TempDir dir("capture_chain");
   const Recording rec = simulated(2);
-  const std::string l = dir.file("l.avi"), r = dir.file("r.avi");
-  writeVideo(l, rec.left);
-  writeVideo(r, rec.right);
-  CaptureOptions o;
-  o.left = l;
-  o.right = r;
-  CaptureStereoCamera cam(o, sim::rigCalibration({}));
+  CaptureStereoCamera cam(twoFiles(dir, rec), sim::rigCalibration({}));
   int found = 0, required = 0;
   for (int i = 0; i < 2; ++i) {
     const StereoFrame f = cam.grab();
