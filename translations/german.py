@@ -42,6 +42,7 @@ DE = {
     "Dropped frames: %1": "Verworfene Bilder: %1",
     "Marker: in view": "Marker: sichtbar",
     "Marker: searching": "Marker: wird gesucht",
+    "Marker: not in view, desk measured in stereo": "Marker: nicht sichtbar, Tisch aus Stereo vermessen",
     "Marker: not in view": "Marker: nicht sichtbar",
     'No translation for language "%1"': "Keine Übersetzung für die Sprache „%1“",
     "ROVIS desk: book recognition for the robot arm":

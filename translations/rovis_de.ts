@@ -117,6 +117,10 @@
         <translation>Marker: sichtbar</translation>
     </message>
     <message>
+        <source>Marker: not in view, desk measured in stereo</source>
+        <translation>Marker: nicht sichtbar, Tisch aus Stereo vermessen</translation>
+    </message>
+    <message>
         <source>Marker: searching</source>
         <translation>Marker: wird gesucht</translation>
     </message>

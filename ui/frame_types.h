@@ -30,6 +30,7 @@ struct ProcessedFrame {
   drivers::StereoFrame frame;
   std::shared_ptr<const pipeline::StereoResult> result;  // null when the chain failed
   bool marker_seen = false;
+  bool desk_from_stereo = false;  // no marker, the desk measured in the stereo pair
   std::string error;               // why there is no result (marker not in view, ...)
   int canny_high = 0, hough = 0;   // thresholds the chain ran with
   ControllerInfo controller;

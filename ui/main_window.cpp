@@ -119,6 +119,7 @@ void MainWindow::createViews() {
   status_chain_ = new QLabel(this);
   status_dropped_ = new QLabel(this);
   status_marker_ = new QLabel(this);
+  status_marker_->setObjectName("statusMarker");
   for (QLabel* l : {status_rate_, status_chain_, status_dropped_, status_marker_})
     statusBar()->addPermanentWidget(l);
   rig_->setLux(session_->lux());
@@ -322,9 +323,10 @@ void MainWindow::updateStatus() {
                             .arg(session_->chainFps(), 0, 'f', 1));
   status_chain_->setText(tr("Processing: %1 ms").arg(f.process_ms, 0, 'f', 0));
   status_dropped_->setText(tr("Dropped frames: %1").arg(f.dropped_frames));
-  status_marker_->setText(f.marker_seen ? tr("Marker: in view")
-                                        : (session_->searching() ? tr("Marker: searching")
-                                                                 : tr("Marker: not in view")));
+  status_marker_->setText(f.marker_seen        ? tr("Marker: in view")
+                          : f.desk_from_stereo ? tr("Marker: not in view, desk measured in stereo")
+                          : session_->searching() ? tr("Marker: searching")
+                                                  : tr("Marker: not in view"));
 }
 
 void MainWindow::log(const QString& line) {

@@ -55,7 +55,17 @@ void ChainWorker::processNewest() {
   pipeline::ChainOptions o = options_;
   try {
     if (closed_loop_) {
-      const pipeline::WorkingView w = pipeline::workingView(out.frame.left, std::nullopt, o);
+      // The marker in the left view gives the controller its ROI; without it, the desk
+      // measured in the stereo pair does (as the chain below finds it).
+      const pipeline::WorkingView w = [&] {
+        try {
+          return pipeline::workingView(out.frame.left, std::nullopt, o);
+        } catch (const Error& e) {
+          if (e.code() != ErrorCode::kNotFound) throw;
+          return pipeline::stereoWorkingView(out.frame.left, out.frame.right,
+                                             out.frame.calibration, std::nullopt, o);
+        }
+      }();
       control::ControllerOptions co = controller_;
       co.warm_reference_y = warm_start_ ? last_y_ : -1.0;  // steady scene: local search only
       const control::ControllerResult c = control::tuneThresholds(
@@ -70,6 +80,8 @@ void ChainWorker::processNewest() {
     out.result = std::make_shared<const pipeline::StereoResult>(pipeline::recognizeStereo(
         out.frame.left, out.frame.right, out.frame.calibration, std::nullopt, o));
     out.marker_seen = out.result->left.marker.has_value();
+    // The desk found without the marker ends a search as well: the ROI is there.
+    out.desk_from_stereo = out.result->desk_source == pipeline::DeskSource::kStereo;
   } catch (const Error& e) {
     out.error = e.what();
     out.marker_seen = e.code() != ErrorCode::kNotFound;
@@ -81,7 +93,7 @@ void ChainWorker::processNewest() {
   out.process_ms = msSince(t0);
   out.dropped_frames = box_->dropped();
   out.processed_frames = ++processed_;
-  emit markerObservation(out.marker_seen);
+  emit markerObservation(out.marker_seen || out.desk_from_stereo);
   emit processed(out);
 }
 

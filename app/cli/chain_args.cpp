@@ -12,6 +12,7 @@ const std::set<std::string>& chainKeys() {
 std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-occlusion-search");
   own.insert("no-cover-plane");
+  own.insert("no-stereo-desk");
   return own;
 }
 
@@ -27,7 +28,10 @@ std::string chainUsage() {
          "  --no-occlusion-search  do not look again for books partly hidden under the books\n"
          "                         found (ChainOptions::find_occluded)\n"
          "  --no-cover-plane       depth from the corners alone, not refined over the cover\n"
-         "                         (ChainOptions::cover_plane)\n";
+         "                         (ChainOptions::cover_plane)\n"
+         "  --no-stereo-desk       without the marker in both views, fail (or, with --roi, run\n"
+         "                         without a desk plane) instead of measuring the desk in the\n"
+         "                         stereo pair (ChainOptions::stereo_desk)\n";
 }
 
 std::string defaultClassifierPath() {
@@ -41,6 +45,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.working_width_px = a.integer("working-width", o.working_width_px, 0, 8192);
   o.find_occluded = !a.has("no-occlusion-search");
   o.cover_plane.enabled = !a.has("no-cover-plane");
+  o.stereo_desk.enabled = !a.has("no-stereo-desk");
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");
   if (cls == "paper") {

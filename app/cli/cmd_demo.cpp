@@ -31,6 +31,7 @@ std::string helpText() {
          "  --extra-blur S    blur both images with a Gaussian of S px first, [0, 10] (default 0)\n"
          "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
          "                 a book counts as found within 8 px per 1024 px of width)\n"
+         "  --no-marker    desks without the marker (the chain measures the desk in stereo)\n"
          "  --diagnose     say for every book that was not found at which stage it was lost,\n"
          "                 and what every false detection is\n" +
          chainUsage();
@@ -45,7 +46,7 @@ int runDemo(const std::vector<std::string>& argv) {
   std::set<std::string> keys = chainKeys();
   keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "jpeg-quality", "extra-blur",
                "noise-seed"});
-  const Args a(argv, keys, chainFlags({"diagnose"}));
+  const Args a(argv, keys, chainFlags({"diagnose", "no-marker"}));
   std::map<std::string, int> losses, false_kinds;
   const pipeline::ChainOptions o = chainOptions(a);
   const int first = a.integer("seed", 1, 0, 2000000000);
@@ -74,8 +75,11 @@ int runDemo(const std::vector<std::string>& argv) {
 
   int required = 0, found = 0, detections = 0, falses = 0, matched = 0, failed = 0;
   double sum_pos = 0, sum_psi = 0, sum_ms = 0;
+  int stereo_desks = 0;  // scenes whose desk was measured in stereo (no marker in both views)
+  double sum_tilt = 0, max_tilt = 0, sum_dz = 0, max_dz = 0;
   for (int s = first; s < first + n; ++s) {
-    const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
+    sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
+    scene.desk.draw_marker = !a.has("no-marker");
     sim::StereoRender r = sim::renderStereo(
         scene, rig, light, {}, static_cast<uint64_t>(s) + static_cast<uint64_t>(noise_offset));
     degrade(&r.left);
@@ -126,6 +130,22 @@ int runDemo(const std::vector<std::string>& argv) {
         std::printf("\n");
       }
     }
+    if (res.stereo_desk) {
+      // The simulated desk top is the plane Z = top_z: the measured plane's tilt from it, and its
+      // height above it at the desk's centre.
+      const roi::StereoDesk& d = *res.stereo_desk;
+      const double tilt = std::acos(std::min(1.0, std::abs(d.n[2]))) * 180 / CV_PI;
+      const double cx = 0.5 * (scene.desk.x_near + scene.desk.x_far);
+      const double cy = 0.5 * (scene.desk.y_left + scene.desk.y_right);
+      const double dz = (d.d - d.n[0] * cx - d.n[1] * cy) / d.n[2] - scene.desk.top_z;
+      std::printf("  desk measured in stereo: %.2f deg from level, %+.1f mm at its centre\n", tilt,
+                  1000 * dz);
+      ++stereo_desks;
+      sum_tilt += tilt;
+      max_tilt = std::max(max_tilt, tilt);
+      sum_dz += std::abs(dz);
+      max_dz = std::max(max_dz, std::abs(dz));
+    }
     required += sc.required;
     found += sc.found;
     detections += sc.detections;
@@ -138,6 +158,11 @@ int runDemo(const std::vector<std::string>& argv) {
               detections, matched ? 1000 * sum_pos / matched : 0.0, matched ? sum_psi / matched : 0.0,
               n > failed ? sum_ms / (n - failed) : 0.0);
   if (failed) std::printf("the chain failed on %d of the %d scenes\n", failed, n);
+  if (stereo_desks)
+    std::printf("desk measured in stereo in %d scene(s): %.2f deg from level on average (at most "
+                "%.2f), %.1f mm off in height at its centre (at most %.1f)\n",
+                stereo_desks, sum_tilt / stereo_desks, max_tilt, 1000 * sum_dz / stereo_desks,
+                1000 * max_dz);
   if (a.has("diagnose")) {
     std::printf("where the books that had to be found went:\n");
     for (const auto& [name, count] : losses) std::printf("  %-30s %d\n", name.c_str(), count);

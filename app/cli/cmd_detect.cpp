@@ -44,6 +44,10 @@ void printStereo(const pipeline::StereoResult& r) {
               r.left.segmentation.lines.size(), r.right.segmentation.lines.size(),
               r.left.candidates.size(), r.right.candidates.size(),
               r.desk_plane ? "" : "; desk plane unknown (marker not seen in both views)");
+  if (r.stereo_desk)
+    std::printf("desk marker not in both views: desk plane measured in the stereo pair (%d of %d "
+                "points on it, %.1f mm RMS)\n",
+                r.stereo_desk->plane_points, r.stereo_desk->matched_points, r.stereo_desk->rms_m * 1000);
 }
 
 void printView(const pipeline::ViewResult& v) {

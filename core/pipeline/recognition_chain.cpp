@@ -51,21 +51,75 @@ ImageRoi inContent(ImageRoi r, const cv::Rect& content, const cv::Size& image) {
   throw Error(ErrorCode::kNotFound, "the region of interest lies in the image's dark frame");
 }
 
+
+std::string markerMissing(const ChainOptions& o) {
+  return "desk marker (ArUco 4x4 id " + std::to_string(o.desk.marker_id) + ") not in view";
+}
+
+ImageRoi roiFor(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
+                const std::optional<roi::MarkerDetection>& marker, const ChainOptions& o) {
+  auto found = [&]() -> ImageRoi {
+    if (explicit_roi) return roi::explicitRoi(*explicit_roi, grey.size());
+    if (!marker && o.whole_image_without_marker) return roi::explicitRoi({0, 0, grey.cols, grey.rows}, grey.size());
+    if (!marker)
+      throw Error(ErrorCode::kNotFound,
+                  markerMissing(o) + ": turn the camera towards the desk or give an explicit ROI");
+    return roi::deskRoi(*marker, o.desk, grey.size(), o.roi_margin_px);
+  };
+  return inContent(found(), roi::contentArea(grey, o.frame), grey.size());
+}
+
 }  // namespace
+
+const char* deskSourceName(DeskSource s) {
+  switch (s) {
+    case DeskSource::kMarker: return "marker";
+    case DeskSource::kStereo: return "stereo";
+    case DeskSource::kNone: break;
+  }
+  return "none";
+}
 
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
                  const ChainOptions& o, std::optional<roi::MarkerDetection>* marker) {
   *marker = roi::detectMarker(grey, o.desk.marker_id);
-  auto found = [&]() -> ImageRoi {
-    if (explicit_roi) return roi::explicitRoi(*explicit_roi, grey.size());
-    if (!*marker && o.whole_image_without_marker) return roi::explicitRoi({0, 0, grey.cols, grey.rows}, grey.size());
-    if (!*marker)
+  return roiFor(grey, explicit_roi, *marker, o);
+}
+
+StereoRois findStereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
+                          const camera::StereoCalibration& calib,
+                          const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
+  StereoRois r;
+  r.marker_left = roi::detectMarker(grey_L, o.desk.marker_id);
+  r.marker_right = roi::detectMarker(grey_R, o.desk.marker_id);
+  if ((r.marker_left && r.marker_right) || !o.stereo_desk.enabled) {
+    r.left = roiFor(grey_L, explicit_roi, r.marker_left, o);
+    r.right = roiFor(grey_R, explicit_roi, r.marker_right, o);
+    r.source = r.marker_left && r.marker_right ? DeskSource::kMarker : DeskSource::kNone;
+    return r;
+  }
+  try {
+    r.stereo_desk = roi::deskFromStereo(grey_L, grey_R, calib, o.stereo_desk);
+  } catch (const Error& e) {
+    if (e.code() != ErrorCode::kNotFound) throw;
+    if (!explicit_roi)
       throw Error(ErrorCode::kNotFound,
-                  "desk marker (ArUco 4x4 id " + std::to_string(o.desk.marker_id) +
-                      ") not in view: turn the camera towards the desk or give an explicit ROI");
-    return roi::deskRoi(**marker, o.desk, grey.size(), o.roi_margin_px);
-  };
-  return inContent(found(), roi::contentArea(grey, o.frame), grey.size());
+                  markerMissing(o) + (r.marker_left || r.marker_right ? " in both views" : "") +
+                      ", and no desk in the stereo pair (" + e.what() +
+                      "): turn the camera towards the desk or give an explicit ROI");
+    r.left = roiFor(grey_L, explicit_roi, r.marker_left, o);
+    r.right = roiFor(grey_R, explicit_roi, r.marker_right, o);
+    return r;
+  }
+  r.source = DeskSource::kStereo;
+  for (const bool left : {true, false}) {
+    const cv::Mat& grey = left ? grey_L : grey_R;
+    ImageRoi roi = explicit_roi ? roi::explicitRoi(*explicit_roi, grey.size())
+                                : roi::stereoDeskRoi(*r.stereo_desk, calib, left, o.roi_margin_px);
+    roi.image_from_desk = r.stereo_desk->imageFromPlane(left ? calib.P_L : calib.P_R);
+    (left ? r.left : r.right) = inContent(std::move(roi), roi::contentArea(grey, o.frame), grey.size());
+  }
+  return r;
 }
 
 namespace {
@@ -116,6 +170,24 @@ WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& exp
   std::optional<cv::Rect> roi = explicit_roi;
   if (roi) roi = workingRoi(w.scale, *roi);
   w.roi = findRoi(segmentation::toGrey(w.image), roi, o, &w.marker);
+  return w;
+}
+
+WorkingView stereoWorkingView(const cv::Mat& left, const cv::Mat& right,
+                              const camera::StereoCalibration& calib,
+                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
+  o.check();
+  calib.check();
+  if (left.empty() || right.empty() || left.size() != right.size() || left.size() != calib.image_size)
+    throw Error(ErrorCode::kBadImage, "stereo images must both have the calibration's size");
+  WorkingView w{WorkingScale(left.size(), o.working_width_px), {}, {}, {}};
+  w.image = w.scale.image(left);
+  std::optional<cv::Rect> roi = explicit_roi;
+  if (roi) roi = workingRoi(w.scale, *roi);
+  StereoRois r = findStereoRois(segmentation::toGrey(w.image), segmentation::toGrey(w.scale.image(right)),
+                                w.scale.toWorking(calib), roi, o);
+  w.roi = std::move(r.left);
+  w.marker = std::move(r.marker_left);
   return w;
 }
 
@@ -241,12 +313,15 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
   StereoResult res;
   const cv::Mat grey_L = segmentation::toGrey(left), grey_R = segmentation::toGrey(right);
-  std::optional<roi::MarkerDetection> marker_L, marker_R;
-  ImageRoi roi_L = findRoi(grey_L, explicit_roi, o, &marker_L);
-  ImageRoi roi_R = findRoi(grey_R, explicit_roi, o, &marker_R);
-  res.left = recognizeIn(left, std::move(roi_L), std::move(marker_L), o);
-  res.right = recognizeIn(right, std::move(roi_R), std::move(marker_R), o);
-  res.desk_plane = deskPlane(res.left, res.right, calib);
+  StereoRois rois = findStereoRois(grey_L, grey_R, calib, explicit_roi, o);
+  res.left = recognizeIn(left, std::move(rois.left), std::move(rois.marker_left), o);
+  res.right = recognizeIn(right, std::move(rois.right), std::move(rois.marker_right), o);
+  res.desk_source = rois.source;
+  res.stereo_desk = std::move(rois.stereo_desk);
+  if (res.stereo_desk)
+    res.desk_plane = stereo::Plane{res.stereo_desk->n, res.stereo_desk->d};
+  else
+    res.desk_plane = deskPlane(res.left, res.right, calib);
 
   const std::vector<StereoMatch> matches =
       matchOutlines(res.left, res.right, grey_L, grey_R, calib, res.desk_plane, o);

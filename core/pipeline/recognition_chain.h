@@ -14,6 +14,7 @@
 #include "roi/desk_geometry.h"
 #include "roi/image_frame.h"
 #include "roi/marker_roi.h"
+#include "roi/stereo_desk.h"
 #include "segmentation/boundary_segmentation.h"
 #include "stereo/book_stereo.h"
 #include "stereo/cover_plane.h"
@@ -37,6 +38,11 @@ struct ChainOptions {
   // ROI, whichever way the ROI was found (roi/image_frame.h).
   roi::FrameOptions frame;
   double roi_margin_px = 12.0;     // the desk polygon from the marker is grown by this
+  // A stereo pair whose marker is not in both views: the desk plane, its homography and the
+  // desk's extent are measured in the pair itself (roi/stereo_desk.h); with an explicit ROI only
+  // the plane and the homography. enabled = false: such a pair fails as the paper's chain does
+  // (kNotFound: the marker is needed), or runs without a desk plane with an explicit ROI.
+  roi::StereoDeskOptions stereo_desk;
   // Two outlines overlapping by more than this fraction of the smaller one describe one object
   // (inner cover frames, duplicates) unless stereo puts them on different planes.
   double max_overlap = 0.5;
@@ -116,9 +122,19 @@ struct Book3D {
   bool under_another = false;
 };
 
+// Where a stereo pair's desk plane and ROIs came from.
+enum class DeskSource {
+  kNone,    // an explicit ROI without the marker: no desk plane
+  kMarker,  // the desk marker in both views (the paper's way)
+  kStereo,  // measured in the pair itself (roi/stereo_desk.h)
+};
+const char* deskSourceName(DeskSource s);  // "none", "marker", "stereo"
+
 struct StereoResult {
   ViewResult left, right;
   std::optional<stereo::Plane> desk_plane;
+  DeskSource desk_source = DeskSource::kNone;
+  std::optional<roi::StereoDesk> stereo_desk;  // with DeskSource::kStereo (working-scale free)
   std::vector<Book3D> books;
 };
 
@@ -127,6 +143,20 @@ struct StereoResult {
 // Either way without the image's dark frame (options.frame; kNotFound when the ROI lies in it).
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
                  const ChainOptions& options, std::optional<roi::MarkerDetection>* marker);
+
+// The ROIs of a stereo pair (grey images of the calibration's size): from the marker when both
+// views see it, else from the desk measured in stereo (ChainOptions::stereo_desk), else as
+// findRoi does. An explicit ROI is used in both views. Throws like findRoi, the kNotFound
+// message then saying why the stereo desk failed too.
+struct StereoRois {
+  ImageRoi left, right;
+  std::optional<roi::MarkerDetection> marker_left, marker_right;
+  DeskSource source = DeskSource::kNone;
+  std::optional<roi::StereoDesk> stereo_desk;
+};
+StereoRois findStereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
+                          const camera::StereoCalibration& calib,
+                          const std::optional<cv::Rect>& explicit_roi, const ChainOptions& options);
 
 // One image at the chain's working resolution (pipeline/working_scale.h) with its ROI found
 // there: what the closed loop and the quality surface work on, so that the thresholds they
@@ -139,6 +169,13 @@ struct WorkingView {
 };
 WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& explicit_roi,
                         const ChainOptions& options);
+
+// The left image of a stereo pair as workingView gives it, its ROI found as recognizeStereo
+// finds it (findStereoRois: the desk measured in stereo when the marker is not in both views).
+WorkingView stereoWorkingView(const cv::Mat& left, const cv::Mat& right,
+                              const camera::StereoCalibration& calib,
+                              const std::optional<cv::Rect>& explicit_roi,
+                              const ChainOptions& options);
 
 // Classifies `candidates` and appends the books among them to v->positives, skipping outlines
 // near-identical to a positive already there.

@@ -34,6 +34,7 @@ nlohmann::json toJson(const StereoResult& r, const cv::Size& size, const ChainOp
                        {"d", r.desk_plane->d}};
   else
     j["desk_plane"] = nullptr;
+  j["desk_source"] = deskSourceName(r.desk_source);
   j["lines"] = {r.left.segmentation.lines.size(), r.right.segmentation.lines.size()};
   j["candidates"] = {r.left.candidates.size(), r.right.candidates.size()};
   j["books"] = nlohmann::json::array();

@@ -1,7 +1,7 @@
 #pragma once
 // The detection result as JSON, the format `rovis-cli detect --json` writes:
 // {"image_size":[w,h], "thresholds":{"canny_high":..,"hough":..}, "roi":[x,y,w,h],
-//  "desk_plane":{...}|null, "books":[{"id", "corners_left":[[x,y]x4], "corners_right",
+//  "desk_plane":{...}|null, "desk_source":"marker"|"stereo"|"none", "books":[{"id", "corners_left":[[x,y]x4], "corners_right",
 //  "corners_world":[[x,y,z]x4], "position":[x,y,z], "euler_deg":[phi,theta,psi], "confidence",
 //  ...}]}, world coordinates in metres.
 #include <nlohmann/json.hpp>

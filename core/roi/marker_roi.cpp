@@ -108,22 +108,21 @@ std::array<cv::Point2d, 4> deskPolygon(const MarkerDetection& m, const DeskGeome
   return out;
 }
 
-ImageRoi deskRoi(const MarkerDetection& m, const DeskGeometry& g, const cv::Size& size,
-                 double margin_px) {
-  g.check();
-  const auto desk = deskPolygon(m, g);
+ImageRoi polygonRoi(const std::vector<cv::Point2d>& polygon, const cv::Size& size,
+                    double margin_px, double margin_of_diagonal) {
   std::vector<cv::Point> poly;
-  for (const auto& p : desk) {
+  for (const auto& p : polygon) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6)
       throw Error(ErrorCode::kNotFound, "the desk polygon does not project into the image");
     poly.emplace_back(cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))));
   }
+  const int n = static_cast<int>(polygon.size());
+  if (n < 3) throw Error(ErrorCode::kNotFound, "the desk polygon has fewer than 3 corners");
   const cv::Rect image(0, 0, size.width, size.height);
-  // The desk corners are extrapolated from a small marker: a tenth of a pixel of corner noise
-  // moves a corner ten marker sides away by a few pixels. Grow the polygon by the fixed margin
-  // plus 3 % of its diagonal so that books at the desk's far edge stay inside.
-  const double diag = std::max(cv::norm(desk[0] - desk[2]), cv::norm(desk[1] - desk[3]));
-  const int margin = static_cast<int>(std::ceil(margin_px + 0.03 * std::min(diag, 1e5)));
+  // Its diagonal: the longest from a corner to the one half-way round (a quadrilateral's two).
+  double diag = 0;
+  for (int i = 0; i < n; ++i) diag = std::max(diag, cv::norm(polygon[i] - polygon[(i + n / 2) % n]));
+  const int margin = static_cast<int>(std::ceil(margin_px + margin_of_diagonal * std::min(diag, 1e5)));
   cv::Rect rect = cv::boundingRect(poly);
   rect = (rect + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) & image;
   if (rect.width < 16 || rect.height < 16)
@@ -133,21 +132,22 @@ ImageRoi deskRoi(const MarkerDetection& m, const DeskGeometry& g, const cv::Size
   roi.mask = cv::Mat::zeros(rect.size(), CV_8U);
   // The desk polygon grown by the margin: every edge moved outwards, neighbouring edges
   // intersected (a mitre join; the polygon is convex).
-  std::array<cv::Point2d, 4> grown = desk;
+  std::vector<cv::Point2d> grown = polygon;
   {
     double sa = 0;
-    for (int i = 0; i < 4; ++i) sa += desk[i].x * desk[(i + 1) % 4].y - desk[(i + 1) % 4].x * desk[i].y;
+    for (int i = 0; i < n; ++i)
+      sa += polygon[i].x * polygon[(i + 1) % n].y - polygon[(i + 1) % n].x * polygon[i].y;
     const double orient = sa >= 0 ? 1.0 : -1.0;  // outward normal side
-    std::array<cv::Vec3d, 4> edge;
-    for (int i = 0; i < 4; ++i) {
-      const cv::Point2d a = desk[i], b = desk[(i + 1) % 4];
-      cv::Point2d n(b.y - a.y, a.x - b.x);  // right-hand normal
-      n *= orient / std::max(1e-12, cv::norm(n));
-      const cv::Point2d a2 = a + n * margin, b2 = b + n * margin;
+    std::vector<cv::Vec3d> edge(n);
+    for (int i = 0; i < n; ++i) {
+      const cv::Point2d a = polygon[i], b = polygon[(i + 1) % n];
+      cv::Point2d nv(b.y - a.y, a.x - b.x);  // right-hand normal
+      nv *= orient / std::max(1e-12, cv::norm(nv));
+      const cv::Point2d a2 = a + nv * margin, b2 = b + nv * margin;
       edge[i] = cv::Vec3d(a2.x, a2.y, 1).cross(cv::Vec3d(b2.x, b2.y, 1));
     }
-    for (int i = 0; i < 4; ++i) {
-      const cv::Vec3d h = edge[(i + 3) % 4].cross(edge[i]);
+    for (int i = 0; i < n; ++i) {
+      const cv::Vec3d h = edge[(i + n - 1) % n].cross(edge[i]);
       if (std::abs(h[2]) > 1e-12) grown[i] = {h[0] / h[2], h[1] / h[2]};
     }
   }
@@ -155,6 +155,19 @@ ImageRoi deskRoi(const MarkerDetection& m, const DeskGeometry& g, const cv::Size
   for (const auto& p : grown)
     local.emplace_back(static_cast<int>(std::lround(p.x - rect.x)), static_cast<int>(std::lround(p.y - rect.y)));
   cv::fillConvexPoly(roi.mask, local, 255, cv::LINE_8);
+  if (cv::countNonZero(roi.mask) < 256) throw Error(ErrorCode::kNotFound, "the desk is not in view");
+  return roi;
+}
+
+ImageRoi deskRoi(const MarkerDetection& m, const DeskGeometry& g, const cv::Size& size,
+                 double margin_px) {
+  g.check();
+  const auto desk = deskPolygon(m, g);
+  // The desk corners are extrapolated from a small marker: a tenth of a pixel of corner noise
+  // moves a corner ten marker sides away by a few pixels. Grow the polygon by the fixed margin
+  // plus 3 % of its diagonal so that books at the desk's far edge stay inside.
+  ImageRoi roi = polygonRoi({desk.begin(), desk.end()}, size, margin_px, 0.03);
+  const cv::Rect& rect = roi.rect;
   // Cut out the marker and the paper it is printed on.
   const cv::Matx33d H = markerHomography(m, g.marker_size_m);
   const double s = g.marker_size_m, h = 0.5 * s * g.marker_exclusion_scale;

@@ -4,6 +4,7 @@
 // known desk polygon can be drawn into the image. An explicit rectangle overrides it.
 #include <array>
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -29,6 +30,12 @@ std::array<cv::Point2d, 4> deskPolygon(const MarkerDetection& m, const DeskGeome
 // the desk does not overlap the image.
 ImageRoi deskRoi(const MarkerDetection& m, const DeskGeometry& g, const cv::Size& image_size,
                  double margin_px);
+
+// A convex polygon (image pixels, either orientation) grown by margin_px plus
+// margin_of_diagonal times its diagonal, as a rectangle clipped to the image with the polygon's
+// mask. Throws rovis::Error(kNotFound) when it does not overlap the image.
+ImageRoi polygonRoi(const std::vector<cv::Point2d>& polygon, const cv::Size& image_size,
+                    double margin_px, double margin_of_diagonal);
 
 // A user-given rectangle; throws rovis::Error(kBadArgument) unless it lies inside the image and
 // is at least 16x16 pixels.

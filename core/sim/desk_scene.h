@@ -42,6 +42,9 @@ struct DeskLayout {
   cv::Point2d marker_centre{0.55, 0.38};  // on the left side of the desk
   double marker_size_m = 0.08;            // black square; printed on white paper 1.25x larger
   int marker_id = 0;                      // ArUco DICT_4X4_50; upright as seen from the robot
+  // false: the marker (and its paper) is not drawn, for desks without one; the scene's objects
+  // are placed as with it (the same seed gives the same books).
+  bool draw_marker = true;
   void check() const;                     // throws rovis::Error(kBadArgument)
 };
 

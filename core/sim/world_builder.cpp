@@ -193,7 +193,7 @@ void addRoom(World& w, const Scene& scene) {
   Face marker = makeFace({d.marker_centre.x + paper / 2, d.marker_centre.y + paper / 2, mz},
                          {0, -paper, 0}, {-paper, 0, 0}, {0, 0, 1}, kOwnerMarker);
   marker.albedo = markerTexture(d.marker_id, 300);
-  w.faces.push_back(marker);
+  if (d.draw_marker) w.faces.push_back(marker);
   // Desk: top and four sides.
   Face top =
       makeFace({d.x_far, d.y_left, d.top_z}, {0, -dy, 0}, {-dx, 0, 0}, {0, 0, 1}, kOwnerDesk);

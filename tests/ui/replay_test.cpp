@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include <QDockWidget>
+#include <QLabel>
 #include <QElapsedTimer>
 #include <QPlainTextEdit>
 #include <QTest>
@@ -29,7 +30,8 @@ namespace fs = std::filesystem;
 // A rig the head does not move (a recording, a live camera) with scene 6 in view: at least three
 // of its four books reach the book list, the simulated rig's panel is hidden, every thread ends
 // with the window, and the log holds `log` (unless empty).
-void expectBooksOnAStaticRig(const SessionOptions& o, const QString& log) {
+void expectBooksOnAStaticRig(const SessionOptions& o, const QString& log,
+                             const QString& status = QString()) {
   auto session = std::make_unique<RigSession>(o);
   EXPECT_FALSE(session->simulated());
   auto window = std::make_unique<MainWindow>(session.get());
@@ -43,6 +45,12 @@ void expectBooksOnAStaticRig(const SessionOptions& o, const QString& log) {
   EXPECT_GE(window->bookList()->rowCount(), 3);  // scene 6 holds four books
   if (!log.isEmpty()) {
     EXPECT_TRUE(window->logView()->toPlainText().contains(log)) << window->logView()->toPlainText().toStdString();
+  }
+  if (!status.isEmpty()) {
+    const auto* label = window->findChild<QLabel*>("statusMarker");
+    ASSERT_NE(label, nullptr);
+    while (label->text() != status && t.elapsed() < 30000) QTest::qWait(20);
+    EXPECT_EQ(label->text().toStdString(), status.toStdString());
   }
   const auto* rig_dock = window->findChild<QDockWidget*>("dockRig");
   ASSERT_NE(rig_dock, nullptr);
@@ -68,6 +76,22 @@ TEST(Replay, RecordedPairsReachTheBookList) {
   SessionOptions bad = defaultSessionOptions();
   bad.replay_dir = (dir / "gone").string();
   EXPECT_THROW(RigSession s(bad), Error);
+}
+
+TEST(Replay, ADeskWithoutItsMarkerIsMeasuredInStereo) {
+  const rovis::test::TempDir temp("ui_replay_markerless");
+  const fs::path& dir = temp.path();
+  const sim::RigOptions rig;
+  sim::Scene scene = sim::generateScene(6);
+  scene.desk.draw_marker = false;
+  const sim::StereoRender r = sim::renderStereo(scene, rig, {}, {}, 6);
+  cv::imwrite((dir / "left_0001.png").string(), r.left);
+  cv::imwrite((dir / "right_0001.png").string(), r.right);
+  camera::saveCalibration(sim::rigCalibration(rig), (dir / "calib.yml").string());
+  SessionOptions o = defaultSessionOptions();
+  o.replay_dir = dir.string();
+  o.surface_period_ms = 100000;
+  expectBooksOnAStaticRig(o, QString(), "Marker: not in view, desk measured in stereo");
 }
 
 TEST(Capture, LivePairsReachTheBookList) {

@@ -1,0 +1,419 @@
+#include "roi/stereo_desk.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "roi/marker_roi.h"
+
+namespace rovis::roi {
+
+void StereoDeskOptions::check() const {
+  const bool ok = working_width_px >= 64 && working_width_px <= 4096 && min_depth_m > 0 &&
+                  std::isfinite(max_depth_m) && max_depth_m > min_depth_m && block_px >= 3 && block_px <= 21 && block_px % 2 == 1 &&
+                  inlier_disparity_px > 0 && inlier_disparity_px <= 10 && ransac_iterations >= 1 &&
+                  ransac_iterations <= 100000 && min_inlier_fraction > 0 && min_inlier_fraction <= 1 &&
+                  max_layer_tilt_deg > 0 && max_layer_tilt_deg < 90 && max_tilt_from_z_deg > 0 &&
+                  max_tilt_from_z_deg <= 90 && min_layer_gap_m >= 0 &&
+                  min_layer_gap_m < max_object_height_m && max_object_height_m > 0 &&
+                  max_object_height_m <= 1 && max_view_angle_deg > 0 && max_view_angle_deg < 90;
+  if (!ok) throw Error(ErrorCode::kBadArgument, "stereo desk options out of range");
+}
+
+cv::Matx33d StereoDesk::imageFromPlane(const cv::Matx34d& P) const {
+  const cv::Matx43d A(e1[0], e2[0], origin[0],  //
+                      e1[1], e2[1], origin[1],  //
+                      e1[2], e2[2], origin[2],  //
+                      0, 0, 1);
+  return P * A;
+}
+
+namespace {
+
+// P = K [R | t] with K upper triangular, positive diagonal, K(2,2) = 1.
+struct Pose {
+  cv::Matx33d K, R;
+  cv::Vec3d t;
+};
+
+Pose decompose(cv::Matx34d P) {
+  cv::Matx33d M = P.get_minor<3, 3>(0, 0);
+  if (cv::determinant(M) < 0) {
+    P = -P;
+    M = -M;
+  }
+  cv::Matx33d U, Q;
+  cv::RQDecomp3x3(M, U, Q);
+  for (int i = 0; i < 3; ++i) {
+    if (U(i, i) >= 0) continue;
+    for (int r = 0; r < 3; ++r) U(r, i) = -U(r, i);
+    for (int c = 0; c < 3; ++c) Q(i, c) = -Q(i, c);
+  }
+  Pose p;
+  p.t = U.inv() * cv::Vec3d(P(0, 3), P(1, 3), P(2, 3));
+  p.K = U * (1.0 / U(2, 2));
+  p.R = Q;
+  return p;
+}
+
+// Intrinsics of the image scaled by s (pixel centres at s (x + 0.5) - 0.5).
+cv::Matx33d scaled(const cv::Matx33d& K, double s) {
+  const cv::Matx33d S(s, 0, 0.5 * s - 0.5, 0, s, 0.5 * s - 0.5, 0, 0, 1);
+  return S * K;
+}
+
+cv::Mat lensD(const std::optional<camera::Lens>& lens) {
+  return lens && !lens->D.empty() ? lens->D : cv::Mat::zeros(1, 5, CV_64F);
+}
+
+struct Point3 {
+  cv::Vec3d X;      // world
+  double tol;       // inlier band in metres at this point's depth
+  double weight;    // image-centre weight
+  cv::Point px;     // rectified working pixel
+};
+
+struct PlaneFit {
+  cv::Vec3d n;
+  double d = 0;
+};
+
+double weightOf(const std::vector<Point3>& pts, const PlaneFit& p, double shift = 0) {
+  double s = 0;
+  for (const Point3& q : pts)
+    if (std::abs(p.n.dot(q.X) - p.d - shift) < q.tol) s += q.weight;
+  return s;
+}
+
+// Least squares plane of the points within `band` times their inlier band of `p`; the normal
+// keeps p's orientation.
+std::optional<PlaneFit> refit(const std::vector<Point3>& pts, const PlaneFit& p, double band,
+                              int* count) {
+  auto in = [&](const Point3& q) { return std::abs(p.n.dot(q.X) - p.d) < band * q.tol; };
+  cv::Vec3d c(0, 0, 0);
+  int n = 0;
+  for (const Point3& q : pts)
+    if (in(q)) {
+      c += q.X;
+      ++n;
+    }
+  *count = n;
+  if (n < 3) return std::nullopt;
+  c *= 1.0 / n;
+  cv::Matx33d C = cv::Matx33d::zeros();
+  for (const Point3& q : pts)
+    if (in(q)) {
+      const cv::Vec3d v = q.X - c;
+      C += v * v.t();
+    }
+  cv::Matx31d w;
+  cv::Matx33d V;
+  cv::eigen(C, w, V);
+  cv::Vec3d nn(V(2, 0), V(2, 1), V(2, 2));  // smallest eigenvalue's vector
+  if (nn.dot(p.n) < 0) nn = -nn;
+  nn *= 1.0 / cv::norm(nn);
+  return PlaneFit{nn, nn.dot(c)};
+}
+
+}  // namespace
+
+StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
+                          const camera::StereoCalibration& calib, const StereoDeskOptions& o) {
+  o.check();
+  calib.check();
+  if (grey_L.empty() || grey_R.empty() || grey_L.type() != CV_8UC1 || grey_R.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadImage, "the stereo desk needs two 8-bit grey images");
+  if (grey_L.size() != grey_R.size() || grey_L.size() != calib.image_size)
+    throw Error(ErrorCode::kBadImage, "the stereo desk needs two images of the calibration's size");
+
+  // 1. Rectified, scaled images and their disparities.
+  const Pose L = decompose(calib.P_L), R = decompose(calib.P_R);
+  const double s = std::min(1.0, static_cast<double>(o.working_width_px) / grey_L.cols);
+  const cv::Size size(std::max(16, static_cast<int>(std::lround(grey_L.cols * s))),
+                      std::max(16, static_cast<int>(std::lround(grey_L.rows * s))));
+  cv::Mat small_L, small_R;
+  if (s < 1) {
+    cv::resize(grey_L, small_L, size, 0, 0, cv::INTER_AREA);
+    cv::resize(grey_R, small_R, size, 0, 0, cv::INTER_AREA);
+  } else {
+    small_L = grey_L;
+    small_R = grey_R;
+  }
+  const cv::Matx33d K_L = scaled(L.K, s), K_R = scaled(R.K, s);
+  const cv::Matx33d R_rel = R.R * L.R.t();
+  const cv::Vec3d T_rel = R.t - R_rel * L.t;
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::stereoRectify(cv::Mat(K_L), lensD(calib.lens_L), cv::Mat(K_R), lensD(calib.lens_R), size,
+                    cv::Mat(R_rel), cv::Mat(T_rel), R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0);
+  const double f = P1.at<double>(0, 0);
+  const double tx = P2.at<double>(0, 3), ty = P2.at<double>(1, 3);
+  if (!(std::abs(tx) > 4 * std::abs(ty)) || !(f > 0))
+    throw Error(ErrorCode::kBadCalibration,
+                "the stereo desk needs cameras side by side (rectified epipolar lines along rows)");
+  const double fb = std::abs(tx);  // focal length times baseline, pixels x metres
+  cv::Mat m1, m2, rect_L, rect_R;
+  cv::initUndistortRectifyMap(cv::Mat(K_L), lensD(calib.lens_L), R1, P1, size, CV_16SC2, m1, m2);
+  cv::remap(small_L, rect_L, m1, m2, cv::INTER_LINEAR);
+  cv::initUndistortRectifyMap(cv::Mat(K_R), lensD(calib.lens_R), R2, P2, size, CV_16SC2, m1, m2);
+  cv::remap(small_R, rect_R, m1, m2, cv::INTER_LINEAR);
+
+  const int max_disp = static_cast<int>(std::ceil(fb / o.min_depth_m));
+  const int num = std::clamp((max_disp + 15) / 16 * 16, 16, 256);
+  // With the right camera to the left of the left one (tx > 0) disparities are negative.
+  const int min_disp = tx < 0 ? 0 : -num;
+  const int b = o.block_px;
+  auto sgbm = cv::StereoSGBM::create(min_disp, num, b, 8 * b * b, 32 * b * b, 1, 31, 10, 100, 2,
+                                     cv::StereoSGBM::MODE_SGBM_3WAY);
+  // The matcher finds no disparity within its range of the left image's first (or, for
+  // negative disparities, last) columns: both images are padded there by the range.
+  const int pad_l = tx < 0 ? num : 0, pad_r = tx < 0 ? 0 : num;
+  cv::Mat pl, pr, padded;
+  cv::copyMakeBorder(rect_L, pl, 0, 0, pad_l, pad_r, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(rect_R, pr, 0, 0, pad_l, pad_r, cv::BORDER_REPLICATE);
+  sgbm->compute(pl, pr, padded);  // CV_16S, 16 x disparity
+  const cv::Mat disp = padded.colRange(pad_l, pad_l + size.width);
+
+  // 2. World points. A rectified pixel (x, y) with disparity d lies at depth fb / |d| on the
+  // ray P1^-1 (x, y, 1) of the rectified left camera, whose frame is R1 times the left's.
+  const cv::Matx33d R1m(R1), P1m(P1.colRange(0, 3));
+  const cv::Matx33d P1_inv = P1m.inv();
+  const cv::Matx33d to_cam = R1m.t() * P1_inv;  // rectified pixel -> left camera ray
+  const cv::Matx33d cam_to_world = L.R.t();
+  const cv::Vec3d C_L = -(L.R.t() * L.t);  // left camera centre, world
+  const double half_diag = 0.5 * std::hypot(size.width, size.height);
+  std::vector<Point3> pts;
+  const int step = 2;
+  for (int y = 0; y < disp.rows; y += step)
+    for (int x = 0; x < disp.cols; x += step) {
+      const short v = disp.at<short>(y, x);
+      if (v <= (min_disp - 1) * 16) continue;  // no match
+      const double d = std::abs(v / 16.0);
+      if (d < 0.5) continue;
+      const double z = fb / d;
+      if (z > o.max_depth_m) continue;  // the room beyond, or no real match
+      cv::Vec3d ray = P1_inv * cv::Vec3d(x, y, 1.0);
+      ray *= 1.0 / ray[2];  // z = 1 in the rectified left camera
+      const cv::Vec3d X = C_L + cam_to_world * (R1m.t() * (ray * z));
+      const double r = std::hypot(x - 0.5 * size.width, y - 0.5 * size.height) / half_diag;
+      pts.push_back({X, o.inlier_disparity_px * z * z / fb, 1.0 - 0.75 * r * r, {x, y}});
+    }
+  const int matched = static_cast<int>(pts.size());
+  const int min_points = 200;
+  if (matched < min_points)
+    throw Error(ErrorCode::kNotFound, "too little texture to match the stereo pair (" +
+                                          std::to_string(matched) + " points)");
+  double total_weight = 0;
+  for (const Point3& q : pts) total_weight += q.weight;
+
+  // RANSAC over a subset (every k-th point), then least squares on all.
+  std::vector<Point3> subset;
+  const size_t every = std::max<size_t>(1, pts.size() / 3000);
+  for (size_t i = 0; i < pts.size(); i += every) subset.push_back(pts[i]);
+  double subset_weight = 0;
+  for (const Point3& q : subset) subset_weight += q.weight;
+  cv::RNG rng(o.seed);
+  const double cos_view = std::cos(o.max_view_angle_deg * CV_PI / 180.0);
+  // The planes that hold enough points, one after another (each search on the points the
+  // planes before it leave); the desk is the nearest of them (the floor and walls lie beyond
+  // it, a book's top is handled below).
+  auto ransac = [&](const std::vector<Point3>& set, double* best_w) {
+    PlaneFit best;
+    *best_w = -1;
+    if (set.size() < 3) return best;
+    for (int it = 0; it < o.ransac_iterations; ++it) {
+      const Point3& a = set[rng.uniform(0, static_cast<int>(set.size()))];
+      const Point3& b2 = set[rng.uniform(0, static_cast<int>(set.size()))];
+      const Point3& c = set[rng.uniform(0, static_cast<int>(set.size()))];
+      cv::Vec3d n = (b2.X - a.X).cross(c.X - a.X);
+      const double nn = cv::norm(n);
+      if (nn < 1e-6) continue;
+      n *= 1.0 / nn;
+      const cv::Vec3d centre = (a.X + b2.X + c.X) * (1.0 / 3);
+      cv::Vec3d view = C_L - centre;
+      view *= 1.0 / cv::norm(view);
+      if (n.dot(view) < 0) n = -n;
+      if (n.dot(view) < cos_view) continue;  // seen edge-on
+      const PlaneFit p{n, n.dot(a.X)};
+      const double w = weightOf(set, p);
+      if (w > *best_w) {
+        *best_w = w;
+        best = p;
+      }
+    }
+    return best;
+  };
+  std::vector<PlaneFit> planes;
+  {
+    std::vector<Point3> rest = subset;
+    for (int k = 0; k < 4; ++k) {
+      double w = 0;
+      const PlaneFit p = ransac(rest, &w);
+      if (w < o.min_inlier_fraction * subset_weight) break;
+      planes.push_back(p);
+      std::vector<Point3> next;
+      for (const Point3& q : rest)
+        if (std::abs(p.n.dot(q.X) - p.d) >= q.tol) next.push_back(q);
+      rest.swap(next);
+    }
+  }
+  if (planes.empty())
+    throw Error(ErrorCode::kNotFound, "no plane in the stereo pair holds enough points for a desk");
+  // 3. The desk carries the objects, it does not lie on anything: a plane with a layer of points
+  // under it (within max_object_height_m, at least min_layer_fraction of its own) is a book's
+  // top. Of the others the nearest is the desk. Points closer than 2.5 inlier bands (the
+  // plane's median) may be its own.
+  int count = 0;
+  std::vector<cv::Vec3d> centres;
+  for (PlaneFit& p : planes) {
+    for (int k = 0; k < 3; ++k)
+      if (auto q = refit(pts, p, 1.0, &count)) p = *q;
+    cv::Vec3d c(0, 0, 0);
+    int n = 0;
+    for (const Point3& q : pts)
+      if (std::abs(p.n.dot(q.X) - p.d) < q.tol) {
+        c += q.X;
+        ++n;
+      }
+    centres.push_back(c * (1.0 / std::max(1, n)));
+  }
+  // Plane i lies on plane j: j is parallel to it within max_layer_tilt_deg and under its
+  // centre by more than min_layer_gap_m (distinct surfaces) and at most max_object_height_m.
+  const double cos_par = std::cos(o.max_layer_tilt_deg * CV_PI / 180.0);
+  std::vector<bool> carries(planes.size(), true);
+  for (size_t i = 0; i < planes.size(); ++i)
+    for (size_t j = 0; j < planes.size(); ++j) {
+      if (i == j || std::abs(planes[i].n.dot(planes[j].n)) < cos_par) continue;
+      // Height of i's centre above j, on j's side of the camera.
+      const double h = planes[j].n.dot(centres[i]) - planes[j].d;
+      if (h > o.min_layer_gap_m && h < o.max_object_height_m) carries[i] = false;
+    }
+  // World = robot base: its Z axis is the vertical (a chessboard lying on the desk as the world
+  // frame gives the same axis), and a desk is level: only planes within max_tilt_from_z_deg of
+  // it can be the desk (walls and the desk's front face cannot). Of those, one that lies on no
+  // other is preferred.
+  const double cos_z = std::cos(o.max_tilt_from_z_deg * CV_PI / 180.0);
+  int chosen = -1;
+  for (int pass = 0; pass < 2 && chosen < 0; ++pass)
+    for (size_t i = 0; i < planes.size(); ++i) {
+      if (std::abs(planes[i].n[2]) < cos_z || (pass == 0 && !carries[i])) continue;
+      const PlaneFit& p = planes[i];
+      if (chosen < 0 || p.n.dot(C_L) - p.d < planes[chosen].n.dot(C_L) - planes[chosen].d)
+        chosen = static_cast<int>(i);
+    }
+  if (chosen < 0)
+    throw Error(ErrorCode::kNotFound,
+                "no level plane in the stereo pair (the desk must be within " +
+                    std::to_string(static_cast<int>(o.max_tilt_from_z_deg)) +
+                    " degrees of level, world Z up)");
+  PlaneFit best = planes[chosen];
+  // The desk's own points, in a band half as wide: books' edges and side faces out. (A fit of
+  // d = a x + b y + c in rectified disparity, where the matcher's error lives, was no better:
+  // 0.52 against 0.46 degrees mean normal error on simulated scenes 1-100.)
+  for (int k = 0; k < 3; ++k)
+    if (auto q = refit(pts, best, 0.5, &count)) best = *q;
+  bool below = false;
+  for (size_t i = 0; i < planes.size(); ++i)
+    if (!carries[i] && planes[i].n.dot(C_L) - planes[i].d < best.n.dot(C_L) - best.d) below = true;
+  double ss = 0;
+  int on = 0;
+  for (const Point3& q : pts) {
+    const double h = best.n.dot(q.X) - best.d;
+    if (std::abs(h) < q.tol) {
+      ss += h * h;
+      ++on;
+    }
+  }
+  const int grid = ((size.width + step - 1) / step) * ((size.height + step - 1) / step);
+  if (on < o.min_plane_fraction * grid ||
+      weightOf(pts, best) < 0.5 * o.min_inlier_fraction * total_weight)
+    throw Error(ErrorCode::kNotFound, "the level plane in the stereo pair covers too little of the "
+                                      "image for a desk");
+
+  // 4. The desk region: the largest connected set of points on the plane or on objects on it.
+  cv::Mat mask = cv::Mat::zeros(size, CV_8U);
+  for (const Point3& q : pts) {
+    const double h = best.n.dot(q.X) - best.d;
+    if (h > -q.tol && h < o.max_object_height_m)
+      cv::rectangle(mask, cv::Rect(q.px.x, q.px.y, step, step), 255, cv::FILLED);
+  }
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+  cv::Mat labels, stats, centroids;
+  const int nl = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8);
+  int largest = -1;
+  for (int l = 1; l < nl; ++l)
+    if (largest < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA))
+      largest = l;
+  if (largest < 0) throw Error(ErrorCode::kNotFound, "the desk region found in stereo is empty");
+  std::vector<cv::Point> region;
+  cv::findNonZero(labels == largest, region);
+  std::vector<cv::Point> hull;
+  cv::convexHull(region, hull);
+  const double region_fraction = cv::contourArea(hull) / (static_cast<double>(size.area()));
+  if (region_fraction < o.min_region_fraction)
+    throw Error(ErrorCode::kNotFound,
+                "the level plane in the stereo pair is too small for a desk (" +
+                    std::to_string(static_cast<int>(std::lround(100 * region_fraction))) +
+                    " % of the image; a book on a desk without texture?)");
+
+  StereoDesk desk;
+  desk.n = best.n;
+  desk.d = best.d;
+  desk.matched_points = matched;
+  desk.plane_points = on;
+  desk.rms_m = std::sqrt(ss / std::max(1, on));
+  desk.layer_below = below;
+  // Plane frame: e1 along the rectified rows as seen on the plane.
+  cv::Vec3d row = cam_to_world * (R1m.t() * cv::Vec3d(1, 0, 0));
+  row -= desk.n * row.dot(desk.n);
+  desk.e1 = row * (1.0 / cv::norm(row));
+  desk.e2 = desk.n.cross(desk.e1);
+  auto onPlane = [&](const cv::Point2d& px, cv::Vec3d* X) {
+    const cv::Vec3d ray = cam_to_world * (to_cam * cv::Vec3d(px.x, px.y, 1.0));
+    const double den = desk.n.dot(ray);
+    if (std::abs(den) < 1e-12) return false;
+    const double lambda = (desk.d - desk.n.dot(C_L)) / den;
+    if (!(lambda > 0)) return false;
+    *X = C_L + ray * lambda;
+    return true;
+  };
+  cv::Vec3d c(0, 0, 0);
+  int nc = 0;
+  for (const Point3& q : pts)
+    if (std::abs(best.n.dot(q.X) - best.d) < q.tol && labels.at<int>(q.px) == largest) {
+      c += q.X;
+      ++nc;
+    }
+  if (nc == 0) throw Error(ErrorCode::kNotFound, "the desk region found in stereo is empty");
+  c *= 1.0 / nc;
+  desk.origin = c - desk.n * (desk.n.dot(c) - desk.d);
+  for (const cv::Point& h : hull) {
+    cv::Vec3d X;
+    if (!onPlane(cv::Point2d(h.x, h.y), &X)) continue;
+    const cv::Vec3d v = X - desk.origin;
+    desk.polygon.emplace_back(v.dot(desk.e1), v.dot(desk.e2));
+  }
+  if (desk.polygon.size() < 3)
+    throw Error(ErrorCode::kNotFound, "the desk region found in stereo is empty");
+  return desk;
+}
+
+ImageRoi stereoDeskRoi(const StereoDesk& desk, const camera::StereoCalibration& calib, bool left,
+                       double margin_px) {
+  const cv::Matx34d& P = left ? calib.P_L : calib.P_R;
+  std::vector<cv::Point2d> ideal;
+  for (const cv::Point2d& uv : desk.polygon)
+    ideal.push_back(camera::StereoCalibration::project(P, desk.toWorld(uv)));
+  const std::vector<cv::Point2d> px = left ? calib.distortLeft(ideal) : calib.distortRight(ideal);
+  ImageRoi roi = polygonRoi(px, calib.image_size, margin_px, 0.0);
+  roi.image_from_desk = desk.imageFromPlane(P);
+  return roi;
+}
+
+}  // namespace rovis::roi

@@ -1,0 +1,182 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "roi/stereo_desk.h"
+#include "segmentation/boundary_segmentation.h"
+#include "sim/desk_scene.h"
+#include "../../support/synthetic.h"
+
+namespace rovis::roi {
+namespace {
+
+struct Pair {
+  cv::Mat left, right;  // grey
+  sim::StereoRender render;
+};
+
+Pair markerless(int seed, double lux = 500) {
+  sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed));
+  scene.desk.draw_marker = false;
+  sim::Illumination light;
+  light.lux = lux;
+  Pair p;
+  p.render = sim::renderStereo(scene, sim::RigOptions(), light, {}, static_cast<uint64_t>(seed));
+  p.left = segmentation::toGrey(p.render.left);
+  p.right = segmentation::toGrey(p.render.right);
+  return p;
+}
+
+// The simulated desk top is the plane Z = 0 (world = robot base, Z up).
+void expectDeskPlane(const StereoDesk& d, double max_deg, double max_mm, const std::string& what) {
+  const double tilt = std::acos(std::min(1.0, std::abs(d.n[2]))) * 180 / CV_PI;
+  EXPECT_LT(tilt, max_deg) << what;
+  EXPECT_GT(d.n[2], 0) << what << ": the normal points to the camera (up)";
+  // Height of the plane above Z = 0 at the desk's centre (0.7, 0).
+  const double z_mm = (d.d - d.n[0] * 0.7) / d.n[2] * 1000;
+  EXPECT_LT(std::abs(z_mm), max_mm) << what;
+  EXPECT_NEAR(cv::norm(d.e1), 1, 1e-9);
+  EXPECT_NEAR(d.e1.dot(d.n), 0, 1e-9);
+  EXPECT_NEAR(d.e1.cross(d.e2).dot(d.n), 1, 1e-9);
+}
+
+TEST(StereoDesk, FindsTheDeskPlaneAndEveryBookInsideItsRoi) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  // Scene 1: the floor holds more matched points than the desk (the nearest plane wins);
+  // 26 and 57: a large book's top is nearer than the desk (a plane with a parallel one under
+  // it is a top); 61: the desk's front face is nearer still (level planes first).
+  for (int seed : {1, 2, 26, 57, 61}) {
+    const Pair p = markerless(seed);
+    const StereoDesk d = deskFromStereo(p.left, p.right, calib);
+    expectDeskPlane(d, 2.0, 6.0, "scene " + std::to_string(seed));
+    EXPECT_GT(d.plane_points, 2000);
+    EXPECT_LT(d.rms_m, 0.01);
+    for (const bool left : {true, false}) {
+      const ImageRoi roi = stereoDeskRoi(d, calib, left, 12.0);
+      ASSERT_TRUE(roi.image_from_desk.has_value());
+      for (const auto& b : p.render.truth.books) {
+        if ((left ? b.in_image_left : b.in_image_right) < 1) continue;
+        for (const auto& c : left ? b.corners_left : b.corners_right)
+          EXPECT_TRUE(roi.contains(c)) << "scene " << seed << (left ? " left " : " right ") << c;
+      }
+    }
+  }
+}
+
+TEST(StereoDesk, TheHomographyMeasuresRightAnglesOnBookTops) {
+  // A book's top is parallel to the desk: through the plane's homography its corners make
+  // right angles, where the image shows them skewed by the perspective.
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const Pair p = markerless(2);
+  const StereoDesk d = deskFromStereo(p.left, p.right, calib);
+  const cv::Matx33d H_inv = d.imageFromPlane(calib.P_L).inv();
+  auto toPlane = [&](const cv::Point2d& x) {
+    const cv::Vec3d h = H_inv * cv::Vec3d(x.x, x.y, 1);
+    return cv::Point2d(h[0] / h[2], h[1] / h[2]);
+  };
+  double worst_plane = 0, worst_image = 0;
+  for (const auto& b : p.render.truth.books)
+    for (int k = 0; k < 4; ++k) {
+      auto angle = [&](const cv::Point2d& a, const cv::Point2d& o, const cv::Point2d& c) {
+        const cv::Point2d u = a - o, v = c - o;
+        return std::abs(std::acos(u.dot(v) / (cv::norm(u) * cv::norm(v))) * 180 / CV_PI - 90);
+      };
+      const auto& q = b.corners_left;
+      worst_image = std::max(worst_image, angle(q[(k + 3) % 4], q[k], q[(k + 1) % 4]));
+      worst_plane = std::max(worst_plane, angle(toPlane(q[(k + 3) % 4]), toPlane(q[k]),
+                                                toPlane(q[(k + 1) % 4])));
+    }
+  EXPECT_GT(worst_image, 5.0);  // the case is not trivial
+  EXPECT_LT(worst_plane, 1.5);
+}
+
+TEST(StereoDesk, DimLightStillGivesThePlane) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const Pair p = markerless(3, 30);
+  expectDeskPlane(deskFromStereo(p.left, p.right, calib), 2.5, 8.0, "30 lx");
+}
+
+void expectNoDesk(const cv::Mat& l, const cv::Mat& r, const camera::StereoCalibration& calib,
+                  const std::string& fragment) {
+  try {
+    deskFromStereo(l, r, calib);
+    FAIL() << "a desk was found; expected: " << fragment;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kNotFound);
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(StereoDesk, WhatIsNoDeskIsSaid) {
+  // The head tilted up to the wall: no level plane in view.
+  sim::RigOptions up;
+  up.tilt_deg = 15;
+  const camera::StereoCalibration calib_up = sim::rigCalibration(up);
+  sim::Scene scene = sim::generateScene(4);
+  const sim::StereoRender wall = sim::renderStereo(scene, up, {}, {}, 4);
+  expectNoDesk(segmentation::toGrey(wall.left), segmentation::toGrey(wall.right), calib_up,
+               "no level plane");
+  // A large book on a desk without any texture: its top is the only level plane matched.
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const Corners3 top = {cv::Vec3d(0.60, 0.14, 0.03), cv::Vec3d(0.60, -0.14, 0.03),
+                        cv::Vec3d(0.86, -0.14, 0.03), cv::Vec3d(0.86, 0.14, 0.03)};
+  auto render = [&](const cv::Matx34d& P) {
+    Quad q, inner;
+    const cv::Vec3d c = (top[0] + top[1] + top[2] + top[3]) * 0.25;
+    for (int k = 0; k < 4; ++k) {
+      q[k] = camera::StereoCalibration::project(P, top[k]);
+      inner[k] = camera::StereoCalibration::project(P, c + (top[k] - c) * 0.6);
+    }
+    return test::renderQuads(calib.image_size, 150, {{q, 50}, {inner, 90}});
+  };
+  expectNoDesk(render(calib.P_L), render(calib.P_R), calib, "too small for a desk");
+}
+
+TEST(StereoDesk, BadInputGivesClearErrors) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const cv::Mat flat(calib.image_size, CV_8U, cv::Scalar(128));
+  try {
+    deskFromStereo(flat, flat, calib);
+    FAIL() << "a textureless pair gave a desk";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kNotFound);
+    EXPECT_NE(std::string(e.what()).find("texture"), std::string::npos) << e.what();
+  }
+  const Pair p = markerless(1);
+  cv::Mat small;
+  cv::resize(p.right, small, {512, 384});
+  EXPECT_THROW(deskFromStereo(p.left, small, calib), Error);
+  EXPECT_THROW(deskFromStereo(cv::Mat(), p.right, calib), Error);
+  EXPECT_THROW(deskFromStereo(p.render.left, p.render.right, calib), Error);  // colour
+  // One camera above the other (the right one as the left, moved by the baseline across the
+  // baseline and the optical axis): the rectified epipolar lines are columns.
+  camera::StereoCalibration vertical = calib;
+  const cv::Matx33d M = calib.P_L.get_minor<3, 3>(0, 0);
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(calib.P_L);
+  const cv::Vec3d baseline = camera::StereoCalibration::cameraCentre(calib.P_R) - C;
+  cv::Vec3d across = baseline.cross(cv::Vec3d(M(2, 0), M(2, 1), M(2, 2)));
+  across *= cv::norm(baseline) / cv::norm(across);
+  const cv::Vec3d t = -(M * (C + across));
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) vertical.P_R(r, c) = M(r, c);
+    vertical.P_R(r, 3) = t[r];
+  }
+  try {
+    deskFromStereo(p.left, p.right, vertical);
+    FAIL() << "a vertical rig was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kBadCalibration) << e.what();
+  }
+  StereoDeskOptions bad;
+  bad.block_px = 4;
+  EXPECT_THROW(bad.check(), Error);
+  bad = {};
+  bad.max_depth_m = bad.min_depth_m;
+  EXPECT_THROW(bad.check(), Error);
+}
+
+}  // namespace
+}  // namespace rovis::roi
