@@ -46,7 +46,7 @@ int runDemo(const std::vector<std::string>& argv) {
   std::set<std::string> keys = chainKeys();
   keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "jpeg-quality", "extra-blur",
                "noise-seed"});
-  const Args a(argv, keys, chainFlags({"diagnose", "no-marker"}));
+  const Args a(argv, keys, chainFlags({"diagnose", "no-marker", "left-only"}));
   std::map<std::string, int> losses, false_kinds;
   const pipeline::ChainOptions o = chainOptions(a);
   const int first = a.integer("seed", 1, 0, 2000000000);
@@ -84,6 +84,31 @@ int runDemo(const std::vector<std::string>& argv) {
         scene, rig, light, {}, static_cast<uint64_t>(s) + static_cast<uint64_t>(noise_offset));
     degrade(&r.left);
     degrade(&r.right);
+    if (a.has("left-only")) {
+      pipeline::ChainOptions o2 = o;
+      o2.whole_image_without_marker = true;  // as detect --left
+      const auto t0 = std::chrono::steady_clock::now();
+      pipeline::ViewResult v;
+      try {
+        v = pipeline::recognizeView(r.left, std::nullopt, o2);
+      } catch (const Error& e) {
+        std::printf("scene %d (%.0f lx): the 2D recognition failed: %s\n", s, light.lux, e.what());
+        ++failed;
+        required += eval::scoreView(r.truth, {}, match).required;
+        continue;
+      }
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      sum_ms += ms;
+      const eval::SceneScore sc = eval::scoreView(r.truth, v.books, match);
+      std::printf("scene %d (%.0f lx): %zu books on the desk, %d detected in the left image, %d "
+                  "false, %.1f ms\n",
+                  s, light.lux, r.truth.books.size(), sc.detections, sc.false_detections, ms);
+      required += sc.required;
+      found += sc.found;
+      detections += sc.detections;
+      falses += sc.false_detections;
+      continue;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     pipeline::StereoResult res;
     try {
@@ -150,6 +175,13 @@ int runDemo(const std::vector<std::string>& argv) {
     found += sc.found;
     detections += sc.detections;
     falses += sc.false_detections;
+  }
+  if (a.has("left-only")) {
+    std::printf("\nsummary over %d scene(s) at %.0f lx, left image alone: found %d of %d books "
+                "(%.1f %%), %d of %d detections false, %.1f ms per image\n",
+                n, light.lux, found, required, required ? 100.0 * found / required : 100.0, falses,
+                detections, n > failed ? sum_ms / (n - failed) : 0.0);
+    return 0;
   }
   std::printf("\nsummary over %d scene(s) at %.0f lx: found %d of %d books (%.1f %%), %d of %d "
               "detections false, mean position error %.2f mm, mean psi error %.2f deg, "

@@ -22,7 +22,9 @@ const char* kHelp =
     "  --min-books N, --max-books N   number of books, [1, 5] (default 1..5)\n"
     "  --pan DEG, --tilt DEG          pan-tilt head angles (default 0, -50)\n"
     "  --k1 K          radial lens distortion of both cameras (default 0: none, no K/D written)\n"
-    "  --image-size WxH  sensor size in pixels, same field of view (default 1024x768)\n";
+    "  --image-size WxH  sensor size in pixels, same field of view (default 1024x768)\n"
+    "  --no-marker     a desk without its marker (detect then measures the desk in stereo;\n"
+    "                  truth.json still gives where the marker would be)\n";
 }
 
 int runSimulate(const std::vector<std::string>& argv) {
@@ -30,7 +32,8 @@ int runSimulate(const std::vector<std::string>& argv) {
     std::cout << kHelp;
     return 0;
   }
-  const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "k1", "image-size"});
+  const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "k1", "image-size"},
+               {"no-marker"});
   const int seed = a.integer("seed", 1, 0, 2000000000);
   sim::Illumination light;
   light.lux = a.number("lux", 500, 1, 100000);
@@ -51,7 +54,8 @@ int runSimulate(const std::vector<std::string>& argv) {
   if (!std::filesystem::is_directory(out))
     throw Error(ErrorCode::kFileNotFound, "cannot create output folder " + out);
 
-  const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed), so);
+  sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed), so);
+  scene.desk.draw_marker = !a.has("no-marker");
   const sim::StereoRender r = sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(seed));
   for (const auto& [name, img] : {std::pair<std::string, cv::Mat>{"left.png", r.left}, {"right.png", r.right}})
     if (!cv::imwrite(out + "/" + name, img))

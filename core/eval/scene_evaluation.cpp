@@ -48,6 +48,15 @@ SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::
   return s;
 }
 
+SceneScore scoreView(const sim::SceneTruth& truth, const std::vector<pipeline::Book2D>& books,
+                     const MatchOptions& o) {
+  std::vector<pipeline::Book3D> as3d(books.size());
+  for (size_t i = 0; i < books.size(); ++i) as3d[i].corners_left = books[i].corners;
+  SceneScore s = scoreScene(truth, as3d, o);
+  s.errors.clear();  // 3D errors of books without a pose mean nothing
+  return s;
+}
+
 const char* falseKindName(FalseKind k) {
   switch (k) {
     case FalseKind::kDuplicate: return "second detection of a found book";

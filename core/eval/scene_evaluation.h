@@ -38,6 +38,11 @@ struct SceneScore {
 SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::Book3D>& books,
                       const MatchOptions& options = {});
 
+// The same for the 2D recognition of the left image (corners_left only): found and false
+// detections, no 3D errors.
+SceneScore scoreView(const sim::SceneTruth& truth, const std::vector<pipeline::Book2D>& books,
+                     const MatchOptions& options = {});
+
 // Where each book that had to be found was lost, stage by stage (for development: which stage
 // to work on). An outline "exists" at a stage when one is within candidate_px of the truth.
 enum class Loss {

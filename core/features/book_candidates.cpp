@@ -15,6 +15,9 @@ using segmentation::Line;
 void FeatureOptions::check() const {
   auto bad = [](const char* m) { throw Error(ErrorCode::kBadArgument, m); };
   if (!(parallel_tol_deg >= 0 && parallel_tol_deg < 45)) bad("parallel tolerance must be in [0, 45) degrees");
+  if (!(image_parallel_tol_deg >= 0 && image_parallel_tol_deg < 45) ||
+      !(image_perpendicular_tol_deg >= 0 && image_perpendicular_tol_deg < 45))
+    bad("image tolerances must be in [0, 45) degrees");
   if (!(perpendicular_tol_deg >= 0 && perpendicular_tol_deg < 45))
     bad("perpendicular tolerance must be in [0, 45) degrees");
   if (!(min_side_px > 0)) bad("minimum side length must be positive");
@@ -118,10 +121,13 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
   if (occluded)
     for (const Quad& q : occluders->outlines) occluder_bounds.push_back(quadBounds(q));
 
-  const double par_tol = o.parallel_tol_deg * CV_PI / 180.0;
-  const double perp_tol = o.perpendicular_tol_deg * CV_PI / 180.0;
   // Angles are compared on the desk plane when its homography is known (the paper's 12 degree
-  // tolerances then hold for any viewing angle), in the image otherwise.
+  // tolerances then hold for any viewing angle), in the image otherwise, where the perspective
+  // skews a book's right angles and parallels (the image tolerances).
+  const bool on_desk = s.roi.image_from_desk.has_value();
+  const double par_tol = (on_desk ? o.parallel_tol_deg : o.image_parallel_tol_deg) * CV_PI / 180.0;
+  const double perp_tol =
+      (on_desk ? o.perpendicular_tol_deg : o.image_perpendicular_tol_deg) * CV_PI / 180.0;
   // cos and sin of every line once: intersections below are the inner loop.
   std::vector<double> cs(n), sn(n);
   for (int i = 0; i < n; ++i) cs[i] = std::cos(lines[i].theta), sn[i] = std::sin(lines[i].theta);

@@ -17,6 +17,14 @@ struct FeatureOptions {
   // in the image otherwise.
   double parallel_tol_deg = 12.0;       // paper: |angle difference| < 12 deg (0.209 rad)
   double perpendicular_tol_deg = 12.0;  // paper: angle difference in [90 - 12, 90 + 12] deg
+  // Without the homography (no marker, no desk measured in stereo: one photograph, an explicit
+  // ROI) the angles are the image's, skewed by the perspective by up to 20 degrees for a desk
+  // seen at 30-60 degrees from above. Simulated scenes 1-40 without the marker, 2D recognition
+  // of the whole left image (books found of 112 / false): 12 / 12 degrees 24 / 46, 15 / 20 62 /
+  // 66, 20 / 25 78 / 57, 25 / 30 78 / 59; the same with the head 10 and 20 degrees steeper:
+  // 26 / 49 -> 35 / 55 of 57, 34 / 49 -> 78 / 61 of 112 (docs/paper-notes.md).
+  double image_parallel_tol_deg = 20.0;
+  double image_perpendicular_tol_deg = 25.0;
   double min_side_px = 25.0;            // shorter sides cannot be measured reliably
   // A side is backed by edges where an edge pixel lies within support_tolerance_px of it. The
   // weakest side must be backed over min_side_support of its length (a book hidden by < 30 %

@@ -253,6 +253,12 @@ void appendPositives(ViewResult* v, const std::vector<features::Candidate>& cand
     b.features = classify::computeFeatures(c, roi_area);
     b.decision = classify::classify(b.features, o.classifier);
     if (!b.decision.is_book) continue;
+    // The marker is in view, so nothing lies on it: an outline round it is no book's top (the
+    // desk's own border is one, inside the ROI that is grown past it).
+    if (v->marker && quadInside(Quad{v->marker->corners[0], v->marker->corners[1],
+                                     v->marker->corners[2], v->marker->corners[3]},
+                                c.corners))
+      continue;
     // Near-identical outlines from neighbouring Hough lines: keep the first (best supported).
     const cv::Point2d m = cornerMean(c.corners);
     bool dup = false;

@@ -99,6 +99,31 @@ TEST_F(Cli, DemoPrintsPosesAndDiagnosis) {
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
 }
 
+TEST_F(Cli, DemoWithoutTheMarkerAndOfTheLeftImageAlone) {
+  // Scene 11: all four books are found in stereo with the desk measured there, and in the left
+  // image alone (the 2D recognition of detect --left).
+  const CliRun stereo = run("demo --seed 11 --scenes 1 --no-marker");
+  ASSERT_EQ(stereo.code, 0) << stereo.err;
+  EXPECT_NE(stereo.out.find("desk measured in stereo in 1 scene(s)"), std::string::npos) << stereo.out;
+  EXPECT_NE(stereo.out.find("found 4 of 4 books"), std::string::npos) << stereo.out;
+  const CliRun left = run("demo --seed 11 --scenes 1 --no-marker --left-only");
+  ASSERT_EQ(left.code, 0) << left.err;
+  EXPECT_NE(left.out.find("left image alone: found 4 of 4 books"), std::string::npos) << left.out;
+  // detect on such a pair says where its desk came from; without the stereo desk it is the
+  // paper's error.
+  const CliRun sim = run("simulate --seed 11 --no-marker --out " + tmp("nomarker"));
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const std::string pair = "detect --calib " + tmp("nomarker/calib.yml") + " --left " +
+                           tmp("nomarker/left.png") + " --right " + tmp("nomarker/right.png");
+  const CliRun d = run(pair + " --json " + tmp("nomarker/r.json"));
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_NE(d.out.find("desk plane measured in the stereo pair"), std::string::npos) << d.out;
+  const auto j = nlohmann::json::parse(slurp(tmp("nomarker/r.json")));
+  EXPECT_EQ(j["desk_source"], "stereo");
+  EXPECT_EQ(j["books"].size(), 4u);
+  expectCleanFailure(pair + " --no-stereo-desk", "marker");
+}
+
 TEST_F(Cli, DemoWithoutTheCoverPlane) {
   // The same books, their depth from the corners alone: larger position errors.
   const CliRun with = run("demo --seed 1 --scenes 6");

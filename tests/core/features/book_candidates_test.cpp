@@ -48,7 +48,14 @@ Line through(double theta, double x, double y) {
   return Line{x * std::cos(theta) + y * std::sin(theta), theta, 100};
 }
 
-TEST(BookCandidates, ParallelToleranceIsTwelveDegrees) {
+// The paper's 12 degrees hold on the desk (here a homography that is the identity, so desk
+// angles are the image's); without the desk's homography the image's tolerances do.
+Segmentation onDesk(Segmentation s) {
+  s.roi.image_from_desk = cv::Matx33d::eye();
+  return s;
+}
+
+TEST(BookCandidates, ParallelToleranceIsTwelveDegreesOnTheDesk) {
   // Two verticals and two horizontals; tilt one horizontal.
   auto make = [](double tilt_deg) {
     const double t = CV_PI / 2 + tilt_deg * CV_PI / 180;
@@ -56,17 +63,22 @@ TEST(BookCandidates, ParallelToleranceIsTwelveDegrees) {
   };
   FeatureOptions o;
   o.perpendicular_tol_deg = 30;  // isolate the parallel test
-  EXPECT_EQ(findCandidates(make(11.0), o).size(), 1u);
-  EXPECT_EQ(findCandidates(make(13.0), o).size(), 0u);
+  o.image_perpendicular_tol_deg = 30;
+  EXPECT_EQ(findCandidates(onDesk(make(11.0)), o).size(), 1u);
+  EXPECT_EQ(findCandidates(onDesk(make(13.0)), o).size(), 0u);
+  EXPECT_EQ(findCandidates(make(19.0), o).size(), 1u);
+  EXPECT_EQ(findCandidates(make(21.0), o).size(), 0u);
 }
 
-TEST(BookCandidates, PerpendicularToleranceIsTwelveDegrees) {
+TEST(BookCandidates, PerpendicularToleranceIsTwelveDegreesOnTheDesk) {
   auto make = [](double skew_deg) {
     const double t = CV_PI / 2 + skew_deg * CV_PI / 180;
     return handMade({Line{100, 0, 100}, Line{300, 0, 100}, through(t, 200, 100), through(t, 200, 300)});
   };
-  EXPECT_EQ(findCandidates(make(11.0), {}).size(), 1u);
-  EXPECT_EQ(findCandidates(make(13.0), {}).size(), 0u);
+  EXPECT_EQ(findCandidates(onDesk(make(11.0)), {}).size(), 1u);
+  EXPECT_EQ(findCandidates(onDesk(make(13.0)), {}).size(), 0u);
+  EXPECT_EQ(findCandidates(make(24.0), {}).size(), 1u);
+  EXPECT_EQ(findCandidates(make(26.0), {}).size(), 0u);
 }
 
 TEST(BookCandidates, UnsupportedSidesAreRejected) {
