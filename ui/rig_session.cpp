@@ -172,7 +172,7 @@ void RigSession::maybeRequestSurface() {
   SurfaceRequest r;
   r.image = latest_.frame.left;
   r.roi = latest_.result->left.roi;
-  r.working_width_px = o_.chain.working_width_px;
+  r.working_width_px = latest_.result->working_width_px;  // as the chain ran
   r.boundary = o_.chain.boundary;
   r.grid = o_.surface_grid;
   r.sequence = ++surface_sequence_;

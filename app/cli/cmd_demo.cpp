@@ -29,6 +29,8 @@ std::string helpText() {
          "                 the same scenes with other noise, for the spread of the figures\n"
          "  --jpeg-quality Q  pass both images through JPEG at quality Q, [1, 100] (default: no)\n"
          "  --extra-blur S    blur both images with a Gaussian of S px first, [0, 10] (default 0)\n"
+         "  --focal-px F   the lenses' focal length in pixels after --image-size (default 820\n"
+         "                 at 1024x768): another field of view, books larger or smaller\n"
          "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
          "                 a book counts as found within 8 px per 1024 px of width)\n"
          "  --no-marker    desks without the marker (the chain measures the desk in stereo)\n"
@@ -44,7 +46,7 @@ int runDemo(const std::vector<std::string>& argv) {
     return 0;
   }
   std::set<std::string> keys = chainKeys();
-  keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "jpeg-quality", "extra-blur",
+  keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "focal-px", "jpeg-quality", "extra-blur",
                "noise-seed"});
   const Args a(argv, keys, chainFlags({"diagnose", "no-marker", "left-only"}));
   std::map<std::string, int> losses, false_kinds;
@@ -55,8 +57,10 @@ int runDemo(const std::vector<std::string>& argv) {
   sim::Illumination light;
   light.lux = a.number("lux", 500, 1, 100000);
   light.daylight_fraction = a.number("daylight", 0, 0, 1);
-  const sim::RigOptions rig = sim::RigOptions().withImageSize(
+  sim::RigOptions rig = sim::RigOptions().withImageSize(
       a.size("image-size", sim::RigOptions().image_size, 16, 8192));
+  // Another lens on the same sensor: the books look larger or smaller.
+  rig.focal_px = a.number("focal-px", rig.focal_px, 100, 20000);
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
   const int jpeg = a.integer("jpeg-quality", 0, 1, 100);
   const double blur = a.number("extra-blur", 0, 0, 10);

@@ -15,6 +15,8 @@ namespace {
 // as the features count a side's support.
 double edgeSupport(const ViewResult& v, const features::FeatureOptions& f, cv::Point2d a, cv::Point2d b) {
   const auto& sg = v.segmentation;
+  // A result mapped back to delivered pixels keeps its edges but not its derivatives.
+  if (sg.dx.size() != sg.edges.size() || sg.dy.size() != sg.edges.size()) return 0.0;
   a -= cv::Point2d(v.roi.rect.tl());
   b -= cv::Point2d(v.roi.rect.tl());
   const double len = cv::norm(b - a);

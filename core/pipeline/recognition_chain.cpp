@@ -33,6 +33,11 @@ void ChainOptions::check() const {
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
   if (!(working_width_px == 0 || (working_width_px >= 64 && working_width_px <= 8192)))
     throw Error(ErrorCode::kBadArgument, "working width must be 0 or in [64, 8192] pixels");
+  if (!(desk_px_per_m >= 0) || !std::isfinite(desk_px_per_m) || !(scale_dead_band >= 0) ||
+      !(min_working_width_px >= 64 && max_working_width_px >= min_working_width_px &&
+        max_working_width_px <= 8192))
+    throw Error(ErrorCode::kBadArgument, "the desk's pixel density and working widths must be "
+                                         "positive, with the minimum width below the maximum");
 }
 
 namespace {
@@ -70,6 +75,23 @@ ImageRoi roiFor(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi
 }
 
 }  // namespace
+
+int chainWorkingWidth(const cv::Mat& image, const ChainOptions& o) {
+  // 0: the delivered resolution, whatever the desk looks like.
+  if (!(o.desk_px_per_m > 0) || o.working_width_px == 0 || image.empty()) return o.working_width_px;
+  const auto m = roi::detectMarker(segmentation::toGrey(image), o.desk.marker_id);
+  if (!m) return o.working_width_px;
+  const auto& c = m->corners;
+  const double pair_a = 0.5 * (cv::norm(c[1] - c[0]) + cv::norm(c[3] - c[2]));
+  const double pair_b = 0.5 * (cv::norm(c[2] - c[1]) + cv::norm(c[0] - c[3]));
+  const double px_per_m = std::max(pair_a, pair_b) / o.desk.marker_size_m;
+  if (!(px_per_m > 0)) return o.working_width_px;
+  const double wanted = image.cols * o.desk_px_per_m / px_per_m;
+  const double base = o.working_width_px > 0 ? o.working_width_px : image.cols;
+  if (std::abs(wanted / base - 1) <= o.scale_dead_band) return o.working_width_px;
+  return static_cast<int>(std::lround(std::clamp(wanted, static_cast<double>(o.min_working_width_px),
+                                                 static_cast<double>(o.max_working_width_px))));
+}
 
 const char* deskSourceName(DeskSource s) {
   switch (s) {
@@ -165,7 +187,7 @@ WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& exp
                         const ChainOptions& o) {
   o.check();
   if (image.empty()) throw Error(ErrorCode::kBadImage, "empty image");
-  WorkingView w{WorkingScale(image.size(), o.working_width_px), {}, {}, {}};
+  WorkingView w{WorkingScale(image.size(), chainWorkingWidth(image, o)), {}, {}, {}};
   w.image = w.scale.image(image);
   std::optional<cv::Rect> roi = explicit_roi;
   if (roi) roi = workingRoi(w.scale, *roi);
@@ -180,7 +202,7 @@ WorkingView stereoWorkingView(const cv::Mat& left, const cv::Mat& right,
   calib.check();
   if (left.empty() || right.empty() || left.size() != right.size() || left.size() != calib.image_size)
     throw Error(ErrorCode::kBadImage, "stereo images must both have the calibration's size");
-  WorkingView w{WorkingScale(left.size(), o.working_width_px), {}, {}, {}};
+  WorkingView w{WorkingScale(left.size(), chainWorkingWidth(left, o)), {}, {}, {}};
   w.image = w.scale.image(left);
   std::optional<cv::Rect> roi = explicit_roi;
   if (roi) roi = workingRoi(w.scale, *roi);
@@ -233,12 +255,14 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
                 "images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
                     " but the calibration is for " + std::to_string(calib.image_size.width) + "x" +
                     std::to_string(calib.image_size.height));
-  const WorkingScale ws(left.size(), o.working_width_px);
+  const int width = chainWorkingWidth(left, o);
+  const WorkingScale ws(left.size(), width);
   StereoResult res = recognizeWorking(ws.image(left), ws.image(right), ws.toWorking(calib),
                                       explicit_roi ? std::optional<cv::Rect>(workingRoi(ws, *explicit_roi))
                                                    : std::nullopt,
                                       o);
   ws.toDelivered(&res);
+  res.working_width_px = width;
   return res;
 }
 

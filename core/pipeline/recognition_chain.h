@@ -31,6 +31,18 @@ struct ChainOptions {
   // mapped back (pipeline/working_scale.h): the pixel parameters here were chosen for it.
   // 0 = work at the delivered resolution.
   int working_width_px = 1024;
+  // ... and for books of a given apparent size: the same parameters hold for a desk seen at
+  // about desk_px_per_m pixels per metre (the simulated rig: f = 820 px at about 1 m), and a
+  // camera nearer the desk, farther from it or with another lens sees books larger or smaller
+  // (books found of 112 on scenes 1-40 with f = 650 px: 79 at 1024 px wide, 98 at 1292). With
+  // the desk marker in the (left) image, the working width is the one at which the marker is
+  // seen at that density (its less foreshortened pair of sides), when that differs from the
+  // working width above by more than scale_dead_band, within [min, max_working_width_px].
+  // 0 = off (as is working_width_px = 0).
+  double desk_px_per_m = 820.0;
+  double scale_dead_band = 0.15;
+  int min_working_width_px = 512;
+  int max_working_width_px = 2048;
   // Without an explicit ROI and with the desk marker out of view: the whole image is the ROI
   // (one photograph to examine) instead of an error (a stereo pair needs the desk plane).
   bool whole_image_without_marker = false;
@@ -135,8 +147,13 @@ struct StereoResult {
   std::optional<stereo::Plane> desk_plane;
   DeskSource desk_source = DeskSource::kNone;
   std::optional<roi::StereoDesk> stereo_desk;  // with DeskSource::kStereo (working-scale free)
+  int working_width_px = 0;  // the width the chain ran at (chainWorkingWidth; 0 = delivered)
   std::vector<Book3D> books;
 };
+
+// The width the chain works at for an image (delivered pixels, grey or BGR): working_width_px,
+// or the one that brings the desk marker to desk_px_per_m (see ChainOptions).
+int chainWorkingWidth(const cv::Mat& image, const ChainOptions& options);
 
 // ROI from an explicit rectangle or, without one, from the desk marker (throws
 // rovis::Error(kNotFound) when the marker is not in view, unless whole_image_without_marker).

@@ -146,3 +146,44 @@ TEST(WorkingScale, WorkingViewForTheClosedLoop) {
 
 }  // namespace
 }  // namespace rovis::pipeline
+
+namespace rovis::pipeline {
+namespace {
+
+// A wider lens (f = 650 px instead of 820) shows the books smaller: the working width follows
+// the marker's apparent size, and the books are found as at the rig's own lens.
+TEST(WorkingScaleFromTheMarker, AWiderLensIsWorkedAtTheDesksOwnScale) {
+  sim::RigOptions wide;
+  wide.focal_px = 650;
+  const camera::StereoCalibration calib = sim::rigCalibration(wide);
+  ChainOptions fixed;
+  fixed.desk_px_per_m = 0;  // the working width alone
+  int required = 0, found_scaled = 0, found_fixed = 0;
+  for (int seed = 1; seed <= 8; ++seed) {
+    const auto r = sim::renderStereo(sim::generateScene(static_cast<uint64_t>(seed)), wide, {}, {},
+                                     static_cast<uint64_t>(seed));
+    const int w = chainWorkingWidth(r.left, {});
+    // The marker at the rig's density again (it lies off the image centre, where a wider lens
+    // also foreshortens it a little more: 3-4 % wider than the focal lengths' ratio).
+    EXPECT_NEAR(w, 1024 * 820 / 650, 80) << seed;
+    const auto a = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, {}).books);
+    const auto b = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, fixed).books);
+    required += a.required;
+    found_scaled += a.found;
+    found_fixed += b.found;
+  }
+  EXPECT_GT(found_scaled, found_fixed);
+  EXPECT_GE(found_scaled, 0.85 * required) << found_scaled << " of " << required;
+  // The rig's own lens is within the dead band: the working width is the default.
+  const auto r = sim::renderStereo(sim::generateScene(1), sim::RigOptions(), {}, {}, 1);
+  EXPECT_EQ(chainWorkingWidth(r.left, {}), 1024);
+  ChainOptions never;
+  never.working_width_px = 0;
+  EXPECT_EQ(chainWorkingWidth(r.left, never), 0);
+  ChainOptions bad;
+  bad.min_working_width_px = 4096;
+  EXPECT_THROW(bad.check(), Error);
+}
+
+}  // namespace
+}  // namespace rovis::pipeline
