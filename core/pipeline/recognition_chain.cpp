@@ -76,12 +76,19 @@ ImageRoi roiFor(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi
 
 }  // namespace
 
-int chainWorkingWidth(const cv::Mat& image, const ChainOptions& o) {
+namespace {
+
+// chainWorkingWidth; *marker receives the marker found in `image` when one was looked for
+// (*looked = true), so that a chain working at the delivered resolution need not look again.
+int workingWidthOf(const cv::Mat& image, const ChainOptions& o,
+                   std::optional<roi::MarkerDetection>* marker, bool* looked) {
+  *looked = false;
   // 0: the delivered resolution, whatever the desk looks like.
   if (!(o.desk_px_per_m > 0) || o.working_width_px == 0 || image.empty()) return o.working_width_px;
-  const auto m = roi::detectMarker(segmentation::toGrey(image), o.desk.marker_id);
-  if (!m) return o.working_width_px;
-  const auto& c = m->corners;
+  *marker = roi::detectMarker(segmentation::toGrey(image), o.desk.marker_id);
+  *looked = true;
+  if (!*marker) return o.working_width_px;
+  const auto& c = (*marker)->corners;
   const double pair_a = 0.5 * (cv::norm(c[1] - c[0]) + cv::norm(c[3] - c[2]));
   const double pair_b = 0.5 * (cv::norm(c[2] - c[1]) + cv::norm(c[0] - c[3]));
   const double px_per_m = std::max(pair_a, pair_b) / o.desk.marker_size_m;
@@ -91,6 +98,14 @@ int chainWorkingWidth(const cv::Mat& image, const ChainOptions& o) {
   if (std::abs(wanted / base - 1) <= o.scale_dead_band) return o.working_width_px;
   return static_cast<int>(std::lround(std::clamp(wanted, static_cast<double>(o.min_working_width_px),
                                                  static_cast<double>(o.max_working_width_px))));
+}
+
+}  // namespace
+
+int chainWorkingWidth(const cv::Mat& image, const ChainOptions& o) {
+  std::optional<roi::MarkerDetection> m;
+  bool looked = false;
+  return workingWidthOf(image, o, &m, &looked);
 }
 
 const char* deskSourceName(DeskSource s) {
@@ -108,11 +123,15 @@ ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_ro
   return roiFor(grey, explicit_roi, *marker, o);
 }
 
-StereoRois findStereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
-                          const camera::StereoCalibration& calib,
-                          const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
+namespace {
+
+// findStereoRois; known_left: the left view's marker already looked for in grey_L, or null.
+StereoRois stereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
+                      const camera::StereoCalibration& calib,
+                      const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o,
+                      const std::optional<roi::MarkerDetection>* known_left) {
   StereoRois r;
-  r.marker_left = roi::detectMarker(grey_L, o.desk.marker_id);
+  r.marker_left = known_left ? *known_left : roi::detectMarker(grey_L, o.desk.marker_id);
   r.marker_right = roi::detectMarker(grey_R, o.desk.marker_id);
   if ((r.marker_left && r.marker_right) || !o.stereo_desk.enabled) {
     r.left = roiFor(grey_L, explicit_roi, r.marker_left, o);
@@ -144,6 +163,14 @@ StereoRois findStereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
   return r;
 }
 
+}  // namespace
+
+StereoRois findStereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
+                          const camera::StereoCalibration& calib,
+                          const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
+  return stereoRois(grey_L, grey_R, calib, explicit_roi, o, nullptr);
+}
+
 namespace {
 
 // An explicit ROI, checked against the delivered image, in working pixels.
@@ -154,7 +181,8 @@ cv::Rect workingRoi(const WorkingScale& ws, const cv::Rect& delivered) {
 
 StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
-                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o);
+                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o,
+                              const std::optional<roi::MarkerDetection>* known_left);
 
 // The 2D recognition in an ROI already found (options checked).
 ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::MarkerDetection> marker,
@@ -187,11 +215,19 @@ WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& exp
                         const ChainOptions& o) {
   o.check();
   if (image.empty()) throw Error(ErrorCode::kBadImage, "empty image");
-  WorkingView w{WorkingScale(image.size(), chainWorkingWidth(image, o)), {}, {}, {}};
+  std::optional<roi::MarkerDetection> marker;
+  bool looked = false;
+  WorkingView w{WorkingScale(image.size(), workingWidthOf(image, o, &marker, &looked)), {}, {}, {}};
   w.image = w.scale.image(image);
   std::optional<cv::Rect> roi = explicit_roi;
   if (roi) roi = workingRoi(w.scale, *roi);
-  w.roi = findRoi(segmentation::toGrey(w.image), roi, o, &w.marker);
+  const cv::Mat grey = segmentation::toGrey(w.image);
+  if (looked && w.scale.identity()) {
+    w.marker = marker;
+    w.roi = roiFor(grey, roi, w.marker, o);
+  } else {
+    w.roi = findRoi(grey, roi, o, &w.marker);
+  }
   return w;
 }
 
@@ -255,12 +291,14 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
                 "images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
                     " but the calibration is for " + std::to_string(calib.image_size.width) + "x" +
                     std::to_string(calib.image_size.height));
-  const int width = chainWorkingWidth(left, o);
+  std::optional<roi::MarkerDetection> marker_L;
+  bool looked = false;
+  const int width = workingWidthOf(left, o, &marker_L, &looked);
   const WorkingScale ws(left.size(), width);
   StereoResult res = recognizeWorking(ws.image(left), ws.image(right), ws.toWorking(calib),
                                       explicit_roi ? std::optional<cv::Rect>(workingRoi(ws, *explicit_roi))
                                                    : std::nullopt,
-                                      o);
+                                      o, looked && ws.identity() ? &marker_L : nullptr);
   ws.toDelivered(&res);
   res.working_width_px = width;
   return res;
@@ -340,10 +378,11 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
 
 StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
-                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
+                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o,
+                              const std::optional<roi::MarkerDetection>* known_left) {
   StereoResult res;
   const cv::Mat grey_L = segmentation::toGrey(left), grey_R = segmentation::toGrey(right);
-  StereoRois rois = findStereoRois(grey_L, grey_R, calib, explicit_roi, o);
+  StereoRois rois = stereoRois(grey_L, grey_R, calib, explicit_roi, o, known_left);
   res.left = recognizeIn(left, std::move(rois.left), std::move(rois.marker_left), o);
   res.right = recognizeIn(right, std::move(rois.right), std::move(rois.marker_right), o);
   res.desk_source = rois.source;
