@@ -90,14 +90,24 @@ int runDetect(const std::vector<std::string>& argv) {
     throw Error(ErrorCode::kBadArgument,
                 "--right and --calib go together (stereo), or give --left alone (2D only)");
   // One photograph to examine (2D only) seldom shows the desk marker: then the whole image is
-  // the ROI. A stereo pair needs the marker (the desk plane) or an explicit ROI.
+  // the ROI. A stereo pair without the marker in both views has its desk measured in stereo
+  // (unless --no-stereo-desk), or needs an explicit ROI.
   o.whole_image_without_marker = !a.has("right");
+  std::optional<camera::StereoCalibration> calib;
+  cv::Mat right;
+  if (a.has("right")) {
+    calib = camera::loadCalibration(a.str("calib"));
+    right = loadImage(a.str("right"), "right");
+  }
   if (a.has("n-max") && !a.has("closed-loop")) throw Error(ErrorCode::kBadArgument, "--n-max needs --closed-loop");
   if (a.has("closed-loop")) {
     control::QualityOptions qo;
     qo.n_max = a.integer("n-max", qo.n_max, 1, 100000);
     const auto t0 = std::chrono::steady_clock::now();
-    const pipeline::WorkingView w = pipeline::workingView(left, roi, o);
+    // The controller works on the ROI the chain will use: for a stereo pair the one
+    // recognizeStereo finds (the desk measured in stereo when the marker is not in both views).
+    const pipeline::WorkingView w = calib ? pipeline::stereoWorkingView(left, right, *calib, roi, o)
+                                          : pipeline::workingView(left, roi, o);
     const control::ControllerResult c = control::tuneThresholds(w.image, w.roi, o.boundary, std::nullopt, qo);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     o.boundary.canny_high = c.canny_high;
@@ -116,9 +126,7 @@ int runDetect(const std::vector<std::string>& argv) {
     if (a.has("overlay")) writeOverlay(a, left, v, quads);
     return 0;
   }
-  const camera::StereoCalibration calib = camera::loadCalibration(a.str("calib"));
-  const cv::Mat right = loadImage(a.str("right"), "right");
-  const pipeline::StereoResult r = pipeline::recognizeStereo(left, right, calib, roi, o);
+  const pipeline::StereoResult r = pipeline::recognizeStereo(left, right, *calib, roi, o);
   printStereo(r);
   if (a.has("json")) pipeline::writeJsonFile(pipeline::toJson(r, left.size(), o), a.str("json"));
   std::vector<Quad> quads;

@@ -78,6 +78,24 @@ ImageRoi roiFor(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi
 
 namespace {
 
+// Options, calibration and the two images' sizes; throws rovis::Error naming the problem.
+void checkStereoInput(const cv::Mat& left, const cv::Mat& right,
+                      const camera::StereoCalibration& calib, const ChainOptions& o) {
+  o.check();
+  calib.check();
+  if (left.empty() || right.empty()) throw Error(ErrorCode::kBadImage, "empty stereo image");
+  if (left.size() != right.size())
+    throw Error(ErrorCode::kBadImage, "left and right images differ in size (" +
+                                          std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                                          " vs " + std::to_string(right.cols) + "x" +
+                                          std::to_string(right.rows) + ")");
+  if (left.size() != calib.image_size)
+    throw Error(ErrorCode::kBadImage,
+                "images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                    " but the calibration is for " + std::to_string(calib.image_size.width) + "x" +
+                    std::to_string(calib.image_size.height));
+}
+
 // chainWorkingWidth; *marker receives the marker found in `image` when one was looked for
 // (*looked = true), so that a chain working at the delivered resolution need not look again.
 int workingWidthOf(const cv::Mat& image, const ChainOptions& o,
@@ -234,10 +252,7 @@ WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& exp
 WorkingView stereoWorkingView(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
-  o.check();
-  calib.check();
-  if (left.empty() || right.empty() || left.size() != right.size() || left.size() != calib.image_size)
-    throw Error(ErrorCode::kBadImage, "stereo images must both have the calibration's size");
+  checkStereoInput(left, right, calib, o);
   WorkingView w{WorkingScale(left.size(), chainWorkingWidth(left, o)), {}, {}, {}};
   w.image = w.scale.image(left);
   std::optional<cv::Rect> roi = explicit_roi;
@@ -278,19 +293,7 @@ std::optional<stereo::Plane> deskPlane(const ViewResult& l, const ViewResult& r,
 StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
                              const camera::StereoCalibration& calib,
                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
-  o.check();
-  calib.check();
-  if (left.empty() || right.empty()) throw Error(ErrorCode::kBadImage, "empty stereo image");
-  if (left.size() != right.size())
-    throw Error(ErrorCode::kBadImage, "left and right images differ in size (" +
-                                          std::to_string(left.cols) + "x" + std::to_string(left.rows) +
-                                          " vs " + std::to_string(right.cols) + "x" +
-                                          std::to_string(right.rows) + ")");
-  if (left.size() != calib.image_size)
-    throw Error(ErrorCode::kBadImage,
-                "images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
-                    " but the calibration is for " + std::to_string(calib.image_size.width) + "x" +
-                    std::to_string(calib.image_size.height));
+  checkStereoInput(left, right, calib, o);
   std::optional<roi::MarkerDetection> marker_L;
   bool looked = false;
   const int width = workingWidthOf(left, o, &marker_L, &looked);

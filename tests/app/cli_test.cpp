@@ -122,6 +122,11 @@ TEST_F(Cli, DemoWithoutTheMarkerAndOfTheLeftImageAlone) {
   EXPECT_EQ(j["desk_source"], "stereo");
   EXPECT_EQ(j["books"].size(), 4u);
   expectCleanFailure(pair + " --no-stereo-desk", "marker");
+  // The closed loop tunes its thresholds on that desk's ROI.
+  const CliRun closed = run(pair + " --closed-loop");
+  ASSERT_EQ(closed.code, 0) << closed.err;
+  EXPECT_NE(closed.out.find("closed loop: T_H"), std::string::npos) << closed.out;
+  EXPECT_NE(closed.out.find("desk plane measured in the stereo pair"), std::string::npos) << closed.out;
 }
 
 TEST_F(Cli, DemoWithoutTheCoverPlane) {
