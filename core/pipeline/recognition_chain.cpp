@@ -96,17 +96,23 @@ void checkStereoInput(const cv::Mat& left, const cv::Mat& right,
                     std::to_string(calib.image_size.height));
 }
 
-// chainWorkingWidth; *marker receives the marker found in `image` when one was looked for
-// (*looked = true), so that a chain working at the delivered resolution need not look again.
-int workingWidthOf(const cv::Mat& image, const ChainOptions& o,
-                   std::optional<roi::MarkerDetection>* marker, bool* looked) {
-  *looked = false;
-  // 0: the delivered resolution, whatever the desk looks like.
-  if (!(o.desk_px_per_m > 0) || o.working_width_px == 0 || image.empty()) return o.working_width_px;
-  *marker = roi::detectMarker(segmentation::toGrey(image), o.desk.marker_id);
-  *looked = true;
-  if (!*marker) return o.working_width_px;
-  const auto& c = (*marker)->corners;
+// The working scale for an image (delivered pixels), with the marker looked for in it to choose
+// the scale: when the chain then works at the delivered resolution, it need not look again.
+struct ChosenScale {
+  int width = 0;  // chainWorkingWidth
+  WorkingScale scale;
+  std::optional<roi::MarkerDetection> marker;
+  bool looked = false;
+  // The left marker for stereoRois / roiFor, or null when the chain must look for it itself.
+  const std::optional<roi::MarkerDetection>* known() const {
+    return looked && scale.identity() ? &marker : nullptr;
+  }
+};
+
+int widthFor(const cv::Mat& image, const std::optional<roi::MarkerDetection>& marker,
+             const ChainOptions& o) {
+  if (!marker) return o.working_width_px;
+  const auto& c = marker->corners;
   const double pair_a = 0.5 * (cv::norm(c[1] - c[0]) + cv::norm(c[3] - c[2]));
   const double pair_b = 0.5 * (cv::norm(c[2] - c[1]) + cv::norm(c[0] - c[3]));
   const double px_per_m = std::max(pair_a, pair_b) / o.desk.marker_size_m;
@@ -118,12 +124,20 @@ int workingWidthOf(const cv::Mat& image, const ChainOptions& o,
                                                  static_cast<double>(o.max_working_width_px))));
 }
 
+ChosenScale chooseScale(const cv::Mat& image, const ChainOptions& o) {
+  // 0: the delivered resolution, whatever the desk looks like.
+  if (!(o.desk_px_per_m > 0) || o.working_width_px == 0 || image.empty())
+    return {o.working_width_px, WorkingScale(image.size(), o.working_width_px), std::nullopt, false};
+  std::optional<roi::MarkerDetection> marker =
+      roi::detectMarker(segmentation::toGrey(image), o.desk.marker_id);
+  const int width = widthFor(image, marker, o);
+  return {width, WorkingScale(image.size(), width), std::move(marker), true};
+}
+
 }  // namespace
 
 int chainWorkingWidth(const cv::Mat& image, const ChainOptions& o) {
-  std::optional<roi::MarkerDetection> m;
-  bool looked = false;
-  return workingWidthOf(image, o, &m, &looked);
+  return chooseScale(image, o).width;
 }
 
 const char* deskSourceName(DeskSource s) {
@@ -233,19 +247,14 @@ WorkingView workingView(const cv::Mat& image, const std::optional<cv::Rect>& exp
                         const ChainOptions& o) {
   o.check();
   if (image.empty()) throw Error(ErrorCode::kBadImage, "empty image");
-  std::optional<roi::MarkerDetection> marker;
-  bool looked = false;
-  WorkingView w{WorkingScale(image.size(), workingWidthOf(image, o, &marker, &looked)), {}, {}, {}};
+  const ChosenScale c = chooseScale(image, o);
+  WorkingView w{c.scale, {}, {}, {}};
   w.image = w.scale.image(image);
   std::optional<cv::Rect> roi = explicit_roi;
   if (roi) roi = workingRoi(w.scale, *roi);
   const cv::Mat grey = segmentation::toGrey(w.image);
-  if (looked && w.scale.identity()) {
-    w.marker = marker;
-    w.roi = roiFor(grey, roi, w.marker, o);
-  } else {
-    w.roi = findRoi(grey, roi, o, &w.marker);
-  }
+  w.marker = c.known() ? *c.known() : roi::detectMarker(grey, o.desk.marker_id);
+  w.roi = roiFor(grey, roi, w.marker, o);
   return w;
 }
 
@@ -253,12 +262,13 @@ WorkingView stereoWorkingView(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
   checkStereoInput(left, right, calib, o);
-  WorkingView w{WorkingScale(left.size(), chainWorkingWidth(left, o)), {}, {}, {}};
+  const ChosenScale c = chooseScale(left, o);
+  WorkingView w{c.scale, {}, {}, {}};
   w.image = w.scale.image(left);
   std::optional<cv::Rect> roi = explicit_roi;
   if (roi) roi = workingRoi(w.scale, *roi);
-  StereoRois r = findStereoRois(segmentation::toGrey(w.image), segmentation::toGrey(w.scale.image(right)),
-                                w.scale.toWorking(calib), roi, o);
+  StereoRois r = stereoRois(segmentation::toGrey(w.image), segmentation::toGrey(w.scale.image(right)),
+                            w.scale.toWorking(calib), roi, o, c.known());
   w.roi = std::move(r.left);
   w.marker = std::move(r.marker_left);
   return w;
@@ -294,16 +304,14 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
                              const camera::StereoCalibration& calib,
                              const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o) {
   checkStereoInput(left, right, calib, o);
-  std::optional<roi::MarkerDetection> marker_L;
-  bool looked = false;
-  const int width = workingWidthOf(left, o, &marker_L, &looked);
-  const WorkingScale ws(left.size(), width);
+  const ChosenScale c = chooseScale(left, o);
+  const WorkingScale& ws = c.scale;
   StereoResult res = recognizeWorking(ws.image(left), ws.image(right), ws.toWorking(calib),
                                       explicit_roi ? std::optional<cv::Rect>(workingRoi(ws, *explicit_roi))
                                                    : std::nullopt,
-                                      o, looked && ws.identity() ? &marker_L : nullptr);
+                                      o, c.known());
   ws.toDelivered(&res);
-  res.working_width_px = width;
+  res.working_width_px = c.width;
   return res;
 }
 

@@ -82,17 +82,16 @@ struct PlaneFit {
   double d = 0;
 };
 
-double weightOf(const std::vector<Point3>& pts, const PlaneFit& p, double shift = 0) {
+double weightOf(const std::vector<Point3>& pts, const PlaneFit& p) {
   double s = 0;
   for (const Point3& q : pts)
-    if (std::abs(p.n.dot(q.X) - p.d - shift) < q.tol) s += q.weight;
+    if (std::abs(p.n.dot(q.X) - p.d) < q.tol) s += q.weight;
   return s;
 }
 
 // Least squares plane of the points within `band` times their inlier band of `p`; the normal
 // keeps p's orientation.
-std::optional<PlaneFit> refit(const std::vector<Point3>& pts, const PlaneFit& p, double band,
-                              int* count) {
+std::optional<PlaneFit> refit(const std::vector<Point3>& pts, const PlaneFit& p, double band) {
   auto in = [&](const Point3& q) { return std::abs(p.n.dot(q.X) - p.d) < band * q.tol; };
   cv::Vec3d c(0, 0, 0);
   int n = 0;
@@ -101,7 +100,6 @@ std::optional<PlaneFit> refit(const std::vector<Point3>& pts, const PlaneFit& p,
       c += q.X;
       ++n;
     }
-  *count = n;
   if (n < 3) return std::nullopt;
   c *= 1.0 / n;
   cv::Matx33d C = cv::Matx33d::zeros();
@@ -262,15 +260,12 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   }
   if (planes.empty())
     throw Error(ErrorCode::kNotFound, "no plane in the stereo pair holds enough points for a desk");
-  // 3. The desk carries the objects, it does not lie on anything: a plane with a layer of points
-  // under it (within max_object_height_m, at least min_layer_fraction of its own) is a book's
-  // top. Of the others the nearest is the desk. Points closer than 2.5 inlier bands (the
-  // plane's median) may be its own.
-  int count = 0;
+  // 3. The desk carries the objects, it does not lie on anything: a plane with another plane
+  // parallel under it is a book's top. Of the others the nearest level one is the desk.
   std::vector<cv::Vec3d> centres;
   for (PlaneFit& p : planes) {
     for (int k = 0; k < 3; ++k)
-      if (auto q = refit(pts, p, 1.0, &count)) p = *q;
+      if (auto q = refit(pts, p, 1.0)) p = *q;
     cv::Vec3d c(0, 0, 0);
     int n = 0;
     for (const Point3& q : pts)
@@ -314,10 +309,7 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   // d = a x + b y + c in rectified disparity, where the matcher's error lives, was no better:
   // 0.52 against 0.46 degrees mean normal error on simulated scenes 1-100.)
   for (int k = 0; k < 3; ++k)
-    if (auto q = refit(pts, best, 0.5, &count)) best = *q;
-  bool below = false;
-  for (size_t i = 0; i < planes.size(); ++i)
-    if (!carries[i] && planes[i].n.dot(C_L) - planes[i].d < best.n.dot(C_L) - best.d) below = true;
+    if (auto q = refit(pts, best, 0.5)) best = *q;
   double ss = 0;
   int on = 0;
   for (const Point3& q : pts) {
@@ -368,7 +360,6 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   desk.matched_points = matched;
   desk.plane_points = on;
   desk.rms_m = std::sqrt(ss / std::max(1, on));
-  desk.layer_below = below;
   // Plane frame: e1 along the rectified rows as seen on the plane.
   cv::Vec3d row = cam_to_world * (R1m.t() * cv::Vec3d(1, 0, 0));
   row -= desk.n * row.dot(desk.n);

@@ -74,7 +74,6 @@ struct StereoDesk {
   int matched_points = 0;            // points with a disparity
   int plane_points = 0;              // of those on the plane
   double rms_m = 0;                  // their distance from the plane, RMS
-  bool layer_below = false;          // a nearer plane was a book's top (step 3)
 
   cv::Vec3d toWorld(const cv::Point2d& uv) const { return origin + e1 * uv.x + e2 * uv.y; }
   // Homography from the plane's (e1, e2) coordinates to the ideal pixels of P: right angles

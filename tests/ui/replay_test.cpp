@@ -19,6 +19,7 @@
 #include "ui/book_list.h"
 #include "ui/main_window.h"
 #include "ui/rig_session.h"
+#include "../support/desk_scenes.h"
 #include "../support/temp_dir.h"
 #include "../support/video.h"
 
@@ -59,19 +60,23 @@ void expectBooksOnAStaticRig(const SessionOptions& o, const QString& log,
   EXPECT_EQ(session->runningThreads(), 0);
 }
 
-TEST(Replay, RecordedPairsReachTheBookList) {
-  const rovis::test::TempDir temp("ui_replay");
-  const fs::path& dir = temp.path();
-  const sim::RigOptions rig;
-  const sim::StereoRender r = sim::renderStereo(sim::generateScene(6), rig, {}, {}, 6);
+// A replay folder holding scene 6's pair (with its marker or without) and the rig's calibration;
+// the options replay it (quality surface practically off).
+SessionOptions replayOfScene6(const fs::path& dir, bool marker) {
+  const sim::StereoRender r = rovis::test::renderDesk(6, marker);
   cv::imwrite((dir / "left_0001.png").string(), r.left);
   cv::imwrite((dir / "right_0001.png").string(), r.right);
-  camera::saveCalibration(sim::rigCalibration(rig), (dir / "calib.yml").string());
-
+  camera::saveCalibration(sim::rigCalibration(sim::RigOptions()), (dir / "calib.yml").string());
   SessionOptions o = defaultSessionOptions();
   o.replay_dir = dir.string();
   o.surface_period_ms = 100000;
-  expectBooksOnAStaticRig(o, QString());
+  return o;
+}
+
+TEST(Replay, RecordedPairsReachTheBookList) {
+  const rovis::test::TempDir temp("ui_replay");
+  const fs::path& dir = temp.path();
+  expectBooksOnAStaticRig(replayOfScene6(dir, true), QString());
 
   SessionOptions bad = defaultSessionOptions();
   bad.replay_dir = (dir / "gone").string();
@@ -80,18 +85,8 @@ TEST(Replay, RecordedPairsReachTheBookList) {
 
 TEST(Replay, ADeskWithoutItsMarkerIsMeasuredInStereo) {
   const rovis::test::TempDir temp("ui_replay_markerless");
-  const fs::path& dir = temp.path();
-  const sim::RigOptions rig;
-  sim::Scene scene = sim::generateScene(6);
-  scene.desk.draw_marker = false;
-  const sim::StereoRender r = sim::renderStereo(scene, rig, {}, {}, 6);
-  cv::imwrite((dir / "left_0001.png").string(), r.left);
-  cv::imwrite((dir / "right_0001.png").string(), r.right);
-  camera::saveCalibration(sim::rigCalibration(rig), (dir / "calib.yml").string());
-  SessionOptions o = defaultSessionOptions();
-  o.replay_dir = dir.string();
-  o.surface_period_ms = 100000;
-  expectBooksOnAStaticRig(o, QString(), "Marker: not in view, desk measured in stereo");
+  expectBooksOnAStaticRig(replayOfScene6(temp.path(), false), QString(),
+                          "Marker: not in view, desk measured in stereo");
 }
 
 TEST(Capture, LivePairsReachTheBookList) {

@@ -7,21 +7,16 @@
 #include "pipeline/recognition_chain.h"
 #include "pipeline/result_json.h"
 #include "sim/desk_scene.h"
+#include "../../support/desk_scenes.h"
 
 namespace rovis::pipeline {
 namespace {
-
-sim::StereoRender render(int seed, bool marker) {
-  sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed));
-  scene.desk.draw_marker = marker;
-  return sim::renderStereo(scene, sim::RigOptions(), {}, {}, static_cast<uint64_t>(seed));
-}
 
 TEST(StereoDeskChain, DesksWithoutTheMarkerGiveTheBooksAsWithIt) {
   const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
   int required = 0, found_with = 0, found_without = 0, false_without = 0;
   for (int seed = 1; seed <= 6; ++seed) {
-    const auto with = render(seed, true), without = render(seed, false);
+    const auto with = test::renderDesk(seed, true), without = test::renderDesk(seed, false);
     const StereoResult a = recognizeStereo(with.left, with.right, calib, std::nullopt, {});
     const StereoResult b = recognizeStereo(without.left, without.right, calib, std::nullopt, {});
     EXPECT_EQ(a.desk_source, DeskSource::kMarker);
@@ -51,7 +46,7 @@ TEST(StereoDeskChain, DesksWithoutTheMarkerGiveTheBooksAsWithIt) {
 
 TEST(StereoDeskChain, WithoutTheStereoDeskAMarkerlessPairFailsAsThePapersChain) {
   const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
-  const auto r = render(2, false);
+  const auto r = test::renderDesk(2, false);
   ChainOptions o;
   o.stereo_desk.enabled = false;
   try {
@@ -76,7 +71,7 @@ TEST(StereoDeskChain, WithoutTheStereoDeskAMarkerlessPairFailsAsThePapersChain) 
 TEST(StereoDeskChain, AMarkerSeenInOneViewOnlyFallsBackToTheStereoDesk) {
   const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
   const int seed = 3;
-  auto r = render(seed, true);
+  auto r = test::renderDesk(seed, true);
   const StereoResult both = recognizeStereo(r.left, r.right, calib, std::nullopt, {});
   // Something lies on the marker in the right view: its paper is covered by a flat patch.
   std::vector<cv::Point> cover;

@@ -2,6 +2,7 @@
 
 #include "pipeline/recognition_chain.h"
 #include "sim/desk_scene.h"
+#include "../../support/desk_scenes.h"
 
 // The 2D recognition of one image (rovis-cli detect --left): with the desk marker in view and
 // without it, on simulated desks seen obliquely from above.
@@ -16,9 +17,7 @@ Count recognise(int first, int n, bool marker, ChainOptions o = {}) {
   o.whole_image_without_marker = true;
   Count c;
   for (int seed = first; seed < first + n; ++seed) {
-    sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed));
-    scene.desk.draw_marker = marker;
-    const auto r = sim::renderStereo(scene, sim::RigOptions(), {}, {}, static_cast<uint64_t>(seed));
+    const auto r = test::renderDesk(seed, marker);
     const ViewResult v = recognizeView(r.left, std::nullopt, o);
     EXPECT_EQ(v.marker.has_value(), marker) << seed;
     EXPECT_EQ(v.roi.image_from_desk.has_value(), marker) << seed;

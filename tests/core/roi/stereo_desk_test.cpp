@@ -8,6 +8,7 @@
 #include "roi/stereo_desk.h"
 #include "segmentation/boundary_segmentation.h"
 #include "sim/desk_scene.h"
+#include "../../support/desk_scenes.h"
 #include "../../support/synthetic.h"
 
 namespace rovis::roi {
@@ -19,12 +20,8 @@ struct Pair {
 };
 
 Pair markerless(int seed, double lux = 500) {
-  sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed));
-  scene.desk.draw_marker = false;
-  sim::Illumination light;
-  light.lux = lux;
   Pair p;
-  p.render = sim::renderStereo(scene, sim::RigOptions(), light, {}, static_cast<uint64_t>(seed));
+  p.render = test::renderDesk(seed, false, lux);
   p.left = segmentation::toGrey(p.render.left);
   p.right = segmentation::toGrey(p.render.right);
   return p;
