@@ -14,6 +14,7 @@ std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-cover-plane");
   own.insert("no-stereo-desk");
   own.insert("no-desk-scale");
+  own.insert("no-height-map");
   return own;
 }
 
@@ -30,6 +31,8 @@ std::string chainUsage() {
          "                         found (ChainOptions::find_occluded)\n"
          "  --no-cover-plane       depth from the corners alone, not refined over the cover\n"
          "                         (ChainOptions::cover_plane)\n"
+         "  --no-height-map        keep chosen outlines whose surface runs on beyond a side (parts\n"
+         "                         of a cover; measured by dense stereo, ChainOptions::height_map)\n"
          "  --no-desk-scale        keep the working width whatever size the marker is seen at\n"
          "                         (ChainOptions::desk_px_per_m = 0)\n"
          "  --no-stereo-desk       without the marker in both views, fail (or, with --roi, run\n"
@@ -49,6 +52,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.find_occluded = !a.has("no-occlusion-search");
   o.cover_plane.enabled = !a.has("no-cover-plane");
   o.stereo_desk.enabled = !a.has("no-stereo-desk");
+  o.height_map.enabled = !a.has("no-height-map");
   if (a.has("no-desk-scale")) o.desk_px_per_m = 0;
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");

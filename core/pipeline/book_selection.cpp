@@ -1,6 +1,7 @@
 #include "pipeline/book_selection.h"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 
 #include <opencv2/imgproc.hpp>
@@ -520,6 +521,51 @@ std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const Vi
       }
   }
   return kept;
+}
+
+double surfaceBeyond(const stereo::HeightMap& map, const Quad& q, double tol_m) {
+  // Samples: the interior on a 15 x 15 grid, each side's strip every 5 % of its length and
+  // every 2 px outwards.
+  std::vector<cv::Point2d> pts;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j) {
+      const double u = 0.15 + 0.05 * i, v = 0.15 + 0.05 * j;
+      pts.push_back((q[0] * (1 - u) + q[1] * u) * (1 - v) + (q[3] * (1 - u) + q[2] * u) * v);
+    }
+  const size_t interior = pts.size();
+  const cv::Point2d c = cornerMean(q);
+  std::array<size_t, 5> side_start{};
+  for (int k = 0; k < 4; ++k) {
+    side_start[k] = pts.size();
+    const cv::Point2d a = q[k], b = q[(k + 1) % 4];
+    const cv::Point2d d = b - a;
+    cv::Point2d n(-d.y, d.x);
+    n *= 1.0 / std::max(1e-9, cv::norm(n));
+    if (n.dot(a - c) < 0) n = -n;
+    const double extent = std::abs((0.5 * (q[(k + 2) % 4] + q[(k + 3) % 4]) - 0.5 * (a + b)).dot(n));
+    const double reach = std::max(6.0, 0.25 * extent);
+    for (int i = 0; i < 15; ++i)
+      for (double off = 4.0; off <= reach; off += 2.0) pts.push_back(a + d * (0.15 + 0.05 * i) + n * off);
+  }
+  side_start[4] = pts.size();
+  const std::vector<float> h = map.heightsAt(pts);
+  std::vector<float> inside;
+  for (size_t i = 0; i < interior; ++i)
+    if (h[i] == h[i]) inside.push_back(h[i]);
+  if (inside.size() < 20) return 0.0;
+  std::nth_element(inside.begin(), inside.begin() + static_cast<long>(inside.size() / 2), inside.end());
+  const double top = inside[inside.size() / 2];
+  double most = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    int seen = 0, level = 0;
+    for (size_t i = side_start[k]; i < side_start[k + 1]; ++i) {
+      if (h[i] != h[i]) continue;
+      ++seen;
+      if (std::abs(h[i] - top) < tol_m) ++level;
+    }
+    if (seen >= 10) most = std::max(most, static_cast<double>(level) / seen);
+  }
+  return most;
 }
 
 }  // namespace rovis::pipeline

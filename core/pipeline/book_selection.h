@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pipeline/recognition_chain.h"
+#include "stereo/height_map.h"
 
 namespace rovis::pipeline {
 
@@ -62,6 +63,15 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& matches, const View
                              const std::optional<stereo::Plane>& desk, const ChainOptions& o);
 
 
+
+// Whether the surface of a top outline (left pixels as delivered) runs on beyond its sides: of
+// its four sides the largest fraction of the surface beyond it (from 4 px out to a quarter of
+// the outline's extent across that side, over the side's middle 70 %) that lies within tol_m of
+// the outline's own surface (the median height of its interior, inset by 15 %). A book's top
+// ends at its borders (the desk, a side face or a lower book lies beyond them); a cover part,
+// a printed frame or a title block is surrounded by more of the same cover. 0 when the map has
+// too few heights inside the outline or beyond every side to tell.
+double surfaceBeyond(const stereo::HeightMap& map, const Quad& left_px, double tol_m);
 
 // Parts of one cover (cut by a printed band or the spine) come out as separate coplanar
 // rectangles sharing two collinear opposite sides and touching. Joins them into one book while

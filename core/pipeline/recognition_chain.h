@@ -18,6 +18,7 @@
 #include "segmentation/boundary_segmentation.h"
 #include "stereo/book_stereo.h"
 #include "stereo/cover_plane.h"
+#include "stereo/height_map.h"
 
 namespace rovis::pipeline {
 
@@ -96,6 +97,12 @@ struct ChainOptions {
   // How far a chosen book's side faces are taken to hide what lies below it: down to the desk,
   // but at most this (a book lying on another shows them only down to that one).
   double occluder_max_drop_m = 0.03;
+  // Heights of the surfaces in the pair (stereo/height_map.h), with the desk plane known: an
+  // outline whose surface runs on beyond one of its sides over more than max_surface_beyond of
+  // that side's strip is a part of a larger surface (a cover's print, a part cut by a band), not
+  // a book (book_selection.h, surfaceBeyond; same_plane_m is the tolerance). 1 = off.
+  stereo::HeightMapOptions height_map;
+  double max_surface_beyond = 0.85;
   // Each chosen book's depth from its whole cover (stereo/cover_plane.h): the right corners are
   // the left ones carried over by the plane that correlates the covers best.
   stereo::CoverPlaneOptions cover_plane;

@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "camera/rectification.h"
 #include "common/error.h"
 #include "roi/marker_roi.h"
 
@@ -33,42 +34,6 @@ cv::Matx33d StereoDesk::imageFromPlane(const cv::Matx34d& P) const {
 }
 
 namespace {
-
-// P = K [R | t] with K upper triangular, positive diagonal, K(2,2) = 1.
-struct Pose {
-  cv::Matx33d K, R;
-  cv::Vec3d t;
-};
-
-Pose decompose(cv::Matx34d P) {
-  cv::Matx33d M = P.get_minor<3, 3>(0, 0);
-  if (cv::determinant(M) < 0) {
-    P = -P;
-    M = -M;
-  }
-  cv::Matx33d U, Q;
-  cv::RQDecomp3x3(M, U, Q);
-  for (int i = 0; i < 3; ++i) {
-    if (U(i, i) >= 0) continue;
-    for (int r = 0; r < 3; ++r) U(r, i) = -U(r, i);
-    for (int c = 0; c < 3; ++c) Q(i, c) = -Q(i, c);
-  }
-  Pose p;
-  p.t = U.inv() * cv::Vec3d(P(0, 3), P(1, 3), P(2, 3));
-  p.K = U * (1.0 / U(2, 2));
-  p.R = Q;
-  return p;
-}
-
-// Intrinsics of the image scaled by s (pixel centres at s (x + 0.5) - 0.5).
-cv::Matx33d scaled(const cv::Matx33d& K, double s) {
-  const cv::Matx33d S(s, 0, 0.5 * s - 0.5, 0, s, 0.5 * s - 0.5, 0, 0, 1);
-  return S * K;
-}
-
-cv::Mat lensD(const std::optional<camera::Lens>& lens) {
-  return lens && !lens->D.empty() ? lens->D : cv::Mat::zeros(1, 5, CV_64F);
-}
 
 struct Point3 {
   cv::Vec3d X;      // world
@@ -129,73 +94,23 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
     throw Error(ErrorCode::kBadImage, "the stereo desk needs two images of the calibration's size");
 
   // 1. Rectified, scaled images and their disparities.
-  const Pose L = decompose(calib.P_L), R = decompose(calib.P_R);
-  const double s = std::min(1.0, static_cast<double>(o.working_width_px) / grey_L.cols);
-  const cv::Size size(std::max(16, static_cast<int>(std::lround(grey_L.cols * s))),
-                      std::max(16, static_cast<int>(std::lround(grey_L.rows * s))));
-  cv::Mat small_L, small_R;
-  if (s < 1) {
-    cv::resize(grey_L, small_L, size, 0, 0, cv::INTER_AREA);
-    cv::resize(grey_R, small_R, size, 0, 0, cv::INTER_AREA);
-  } else {
-    small_L = grey_L;
-    small_R = grey_R;
-  }
-  const cv::Matx33d K_L = scaled(L.K, s), K_R = scaled(R.K, s);
-  const cv::Matx33d R_rel = R.R * L.R.t();
-  const cv::Vec3d T_rel = R.t - R_rel * L.t;
-  cv::Mat R1, R2, P1, P2, Q;
-  cv::stereoRectify(cv::Mat(K_L), lensD(calib.lens_L), cv::Mat(K_R), lensD(calib.lens_R), size,
-                    cv::Mat(R_rel), cv::Mat(T_rel), R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0);
-  const double f = P1.at<double>(0, 0);
-  const double tx = P2.at<double>(0, 3), ty = P2.at<double>(1, 3);
-  if (!(std::abs(tx) > 4 * std::abs(ty)) || !(f > 0))
-    throw Error(ErrorCode::kBadCalibration,
-                "the stereo desk needs cameras side by side (rectified epipolar lines along rows)");
-  const double fb = std::abs(tx);  // focal length times baseline, pixels x metres
-  cv::Mat m1, m2, rect_L, rect_R;
-  cv::initUndistortRectifyMap(cv::Mat(K_L), lensD(calib.lens_L), R1, P1, size, CV_16SC2, m1, m2);
-  cv::remap(small_L, rect_L, m1, m2, cv::INTER_LINEAR);
-  cv::initUndistortRectifyMap(cv::Mat(K_R), lensD(calib.lens_R), R2, P2, size, CV_16SC2, m1, m2);
-  cv::remap(small_R, rect_R, m1, m2, cv::INTER_LINEAR);
+  const camera::RectifiedPair rp = camera::rectifyPair(grey_L, grey_R, calib, o.working_width_px);
+  const cv::Size size = rp.size;
+  const double fb = rp.fb;
+  const cv::Mat disp = camera::semiGlobalDisparities(rp, 0.0, std::ceil(fb / o.min_depth_m), o.block_px);
 
-  const int max_disp = static_cast<int>(std::ceil(fb / o.min_depth_m));
-  const int num = std::clamp((max_disp + 15) / 16 * 16, 16, 256);
-  // With the right camera to the left of the left one (tx > 0) disparities are negative.
-  const int min_disp = tx < 0 ? 0 : -num;
-  const int b = o.block_px;
-  auto sgbm = cv::StereoSGBM::create(min_disp, num, b, 8 * b * b, 32 * b * b, 1, 31, 10, 100, 2,
-                                     cv::StereoSGBM::MODE_SGBM_3WAY);
-  // The matcher finds no disparity within its range of the left image's first (or, for
-  // negative disparities, last) columns: both images are padded there by the range.
-  const int pad_l = tx < 0 ? num : 0, pad_r = tx < 0 ? 0 : num;
-  cv::Mat pl, pr, padded;
-  cv::copyMakeBorder(rect_L, pl, 0, 0, pad_l, pad_r, cv::BORDER_REPLICATE);
-  cv::copyMakeBorder(rect_R, pr, 0, 0, pad_l, pad_r, cv::BORDER_REPLICATE);
-  sgbm->compute(pl, pr, padded);  // CV_16S, 16 x disparity
-  const cv::Mat disp = padded.colRange(pad_l, pad_l + size.width);
-
-  // 2. World points. A rectified pixel (x, y) with disparity d lies at depth fb / |d| on the
-  // ray P1^-1 (x, y, 1) of the rectified left camera, whose frame is R1 times the left's.
-  const cv::Matx33d R1m(R1), P1m(P1.colRange(0, 3));
-  const cv::Matx33d P1_inv = P1m.inv();
-  const cv::Matx33d to_cam = R1m.t() * P1_inv;  // rectified pixel -> left camera ray
-  const cv::Matx33d cam_to_world = L.R.t();
-  const cv::Vec3d C_L = -(L.R.t() * L.t);  // left camera centre, world
+  // 2. World points.
+  const cv::Vec3d C_L = rp.centre_L;
   const double half_diag = 0.5 * std::hypot(size.width, size.height);
   std::vector<Point3> pts;
   const int step = 2;
   for (int y = 0; y < disp.rows; y += step)
     for (int x = 0; x < disp.cols; x += step) {
-      const short v = disp.at<short>(y, x);
-      if (v <= (min_disp - 1) * 16) continue;  // no match
-      const double d = std::abs(v / 16.0);
-      if (d < 0.5) continue;
+      const double d = disp.at<float>(y, x);
+      if (!(d >= 0.5)) continue;  // no match (NaN), or at infinity
       const double z = fb / d;
       if (z > o.max_depth_m) continue;  // the room beyond, or no real match
-      cv::Vec3d ray = P1_inv * cv::Vec3d(x, y, 1.0);
-      ray *= 1.0 / ray[2];  // z = 1 in the rectified left camera
-      const cv::Vec3d X = C_L + cam_to_world * (R1m.t() * (ray * z));
+      const cv::Vec3d X = rp.world(x, y, d);
       const double r = std::hypot(x - 0.5 * size.width, y - 0.5 * size.height) / half_diag;
       pts.push_back({X, o.inlier_disparity_px * z * z / fb, 1.0 - 0.75 * r * r, {x, y}});
     }
@@ -361,12 +276,13 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   desk.plane_points = on;
   desk.rms_m = std::sqrt(ss / std::max(1, on));
   // Plane frame: e1 along the rectified rows as seen on the plane.
-  cv::Vec3d row = cam_to_world * (R1m.t() * cv::Vec3d(1, 0, 0));
+  cv::Vec3d row = rp.left_to_world * (rp.rect_to_left * cv::Vec3d(1, 0, 0));
   row -= desk.n * row.dot(desk.n);
   desk.e1 = row * (1.0 / cv::norm(row));
   desk.e2 = desk.n.cross(desk.e1);
+  const cv::Matx33d to_cam = rp.rect_to_left * rp.rect_inv;  // rectified pixel -> left camera ray
   auto onPlane = [&](const cv::Point2d& px, cv::Vec3d* X) {
-    const cv::Vec3d ray = cam_to_world * (to_cam * cv::Vec3d(px.x, px.y, 1.0));
+    const cv::Vec3d ray = rp.left_to_world * (to_cam * cv::Vec3d(px.x, px.y, 1.0));
     const double den = desk.n.dot(ray);
     if (std::abs(den) < 1e-12) return false;
     const double lambda = (desk.d - desk.n.dot(C_L)) / den;

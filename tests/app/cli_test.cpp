@@ -146,6 +146,23 @@ TEST_F(Cli, DemoWithoutTheCoverPlane) {
   EXPECT_LT(e_with, 0.6 * e_without) << with.out << without.out;
 }
 
+TEST_F(Cli, DemoWithoutTheHeightMap) {
+  // Scene 100: a part of a cover is reported as a book unless the dense heights show the cover
+  // running on beyond it.
+  const CliRun with = run("demo --seed 100 --scenes 1");
+  const CliRun without = run("demo --seed 100 --scenes 1 --no-height-map");
+  ASSERT_EQ(with.code, 0) << with.err;
+  ASSERT_EQ(without.code, 0) << without.err;
+  auto falses = [](const std::string& out) {
+    const auto at = out.find(" detections false");
+    if (at == std::string::npos) return -1;
+    const auto of = out.rfind(", ", at);
+    return std::stoi(out.substr(of + 2));
+  };
+  EXPECT_EQ(falses(with.out), 0) << with.out;
+  EXPECT_EQ(falses(without.out), 1) << without.out;
+}
+
 TEST_F(Cli, DemoWithOtherNoiseAndWithoutTheOcclusionSearch) {
   // Scene 58: a book under another one is found only by the search for books under books.
   const CliRun with = run("demo --seed 58 --scenes 1");

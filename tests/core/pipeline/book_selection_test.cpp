@@ -5,7 +5,10 @@
 #include "common/error.h"
 #include "eval/scene_evaluation.h"
 #include "pipeline/book_selection.h"
+#include "segmentation/boundary_segmentation.h"
 #include "sim/desk_scene.h"
+#include "stereo/height_map.h"
+#include "../../support/desk_scenes.h"
 
 namespace rovis::pipeline {
 namespace {
@@ -101,6 +104,50 @@ TEST(SelectBooks, TheCoverBeforeAnOutlineWithASideOnItsPrint) {
   ChainOptions bad;
   bad.nested_tie_fraction = 1.0;
   EXPECT_THROW(bad.check(), Error);
+}
+
+// Each book on its own: beyond its borders lies the desk or its side faces; cut in half across
+// its long sides, the half has the other half of its cover beyond the cut.
+TEST(SurfaceBeyond, TheCoverRunsOnBeyondAPartButNotBeyondTheBook) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  int books = 0;
+  for (int seed : {2, 3, 4, 6, 8}) {
+    const sim::StereoRender r = test::renderDesk(seed);
+    const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+    const stereo::HeightMap map(gl, gr, calib, stereo::Plane{cv::Vec3d(0, 0, 1), 0.0},
+                                cv::Rect(0, 0, gl.cols, gl.rows), stereo::HeightMapOptions());
+    for (const sim::BookTruth& b : r.truth.books) {
+      if (b.occluded_left > 0.02) continue;  // the other half may be hidden
+      const Quad& q = b.corners_left;
+      EXPECT_LT(surfaceBeyond(map, q, 0.006), 0.65) << "scene " << seed << " book " << b.id;
+      const bool long01 = cv::norm(q[1] - q[0]) > cv::norm(q[2] - q[1]);
+      const Quad half = long01 ? Quad{q[0], 0.5 * (q[0] + q[1]), 0.5 * (q[3] + q[2]), q[3]}
+                               : Quad{q[0], q[1], 0.5 * (q[1] + q[2]), 0.5 * (q[0] + q[3])};
+      EXPECT_GT(surfaceBeyond(map, half, 0.006), 0.88) << "scene " << seed << " book " << b.id;
+      ++books;
+    }
+  }
+  EXPECT_GE(books, 10);
+}
+
+// Scene 100's lower book: a cover with a dark block at one end, whose whole outline the chain
+// does not find (a weak border), while the block's is a clean rectangle on the cover.
+TEST(SurfaceBeyond, AChosenPartOfACoverIsNoBook) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(100);
+  ChainOptions o;
+  o.max_surface_beyond = 1.0;
+  const eval::SceneScore without = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, o).books);
+  const eval::SceneScore with = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+  EXPECT_EQ(without.false_detections, 1);
+  EXPECT_EQ(with.false_detections, 0);
+  EXPECT_EQ(with.found, without.found);
+  EXPECT_EQ(with.found, 1);
+  // Options out of range are refused.
+  o.max_surface_beyond = 0;
+  EXPECT_THROW(o.check(), Error);
+  o.max_surface_beyond = 1.5;
+  EXPECT_THROW(o.check(), Error);
 }
 
 }  // namespace

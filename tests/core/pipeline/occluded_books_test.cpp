@@ -14,10 +14,11 @@ struct ChainRun {
   StereoResult result;
 };
 
-ChainRun run(int seed, bool find_occluded) {
+ChainRun run(int seed, bool find_occluded, double max_surface_beyond = ChainOptions().max_surface_beyond) {
   const sim::RigOptions rig;
   ChainOptions o;
   o.find_occluded = find_occluded;
+  o.max_surface_beyond = max_surface_beyond;
   ChainRun r{sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed), {}};
   r.result =
       recognizeStereo(r.render.left, r.render.right, sim::rigCalibration(rig), std::nullopt, o);
@@ -50,18 +51,26 @@ TEST(OccludedBooks, TheHiddenEndOfABookUnderAnother) {
 }
 
 // Scene 18: the seen part of a cover (stopping where the book on it begins) was taken for the
-// book; the whole book replaces it.
+// book; the whole book replaces it. (The part alone is dropped by the height map as well, since
+// the cover runs on beyond it: it is kept here to see the replacement.)
 TEST(OccludedBooks, TheWholeBookReplacesItsSeenPart) {
-  const ChainRun before = run(18, false);
+  const ChainRun before = run(18, false, 1.0);
   EXPECT_EQ(detectionOf(before, 0), nullptr);
   const auto false_before = eval::diagnoseFalseDetections(before.render.truth, before.result.books);
   ASSERT_EQ(false_before.size(), 1u);
   EXPECT_EQ(false_before[0].kind, eval::FalseKind::kInsideBook);
   EXPECT_EQ(false_before[0].truth_id, 0);
-  const ChainRun after = run(18, true);
+  const ChainRun after = run(18, true, 1.0);
   EXPECT_NE(detectionOf(after, 0), nullptr);
   EXPECT_TRUE(eval::diagnoseFalseDetections(after.render.truth, after.result.books).empty());
   EXPECT_EQ(after.result.books.size(), before.result.books.size());
+  // With the height map: no part without the search, the whole book with it.
+  const ChainRun part_dropped = run(18, false);
+  EXPECT_TRUE(eval::diagnoseFalseDetections(part_dropped.render.truth, part_dropped.result.books).empty());
+  EXPECT_EQ(part_dropped.result.books.size(), before.result.books.size() - 1);
+  const ChainRun both = run(18, true);
+  EXPECT_NE(detectionOf(both, 0), nullptr);
+  EXPECT_TRUE(eval::diagnoseFalseDetections(both.render.truth, both.result.books).empty());
 }
 
 // The operator must know that a book lies under another before the arm fetches it.

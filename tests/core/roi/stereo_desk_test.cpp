@@ -148,19 +148,7 @@ TEST(StereoDesk, BadInputGivesClearErrors) {
   EXPECT_THROW(deskFromStereo(p.left, small, calib), Error);
   EXPECT_THROW(deskFromStereo(cv::Mat(), p.right, calib), Error);
   EXPECT_THROW(deskFromStereo(p.render.left, p.render.right, calib), Error);  // colour
-  // One camera above the other (the right one as the left, moved by the baseline across the
-  // baseline and the optical axis): the rectified epipolar lines are columns.
-  camera::StereoCalibration vertical = calib;
-  const cv::Matx33d M = calib.P_L.get_minor<3, 3>(0, 0);
-  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(calib.P_L);
-  const cv::Vec3d baseline = camera::StereoCalibration::cameraCentre(calib.P_R) - C;
-  cv::Vec3d across = baseline.cross(cv::Vec3d(M(2, 0), M(2, 1), M(2, 2)));
-  across *= cv::norm(baseline) / cv::norm(across);
-  const cv::Vec3d t = -(M * (C + across));
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) vertical.P_R(r, c) = M(r, c);
-    vertical.P_R(r, 3) = t[r];
-  }
+  const camera::StereoCalibration vertical = test::verticalRig(calib);
   try {
     deskFromStereo(p.left, p.right, vertical);
     FAIL() << "a vertical rig was accepted";

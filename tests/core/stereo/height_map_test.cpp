@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <opencv2/imgproc.hpp>
+
+#include "camera/rectification.h"
+#include "common/error.h"
+#include "segmentation/boundary_segmentation.h"
+#include "sim/desk_scene.h"
+#include "stereo/height_map.h"
+#include "../../support/desk_scenes.h"
+
+namespace rovis::stereo {
+namespace {
+
+// The simulated desk top is the plane Z = 0 (world = robot base, Z up).
+const Plane kDesk{cv::Vec3d(0, 0, 1), 0.0};
+
+// Points on a grid over the middle of a quad (the fraction `inner` of it).
+std::vector<cv::Point2d> innerGrid(const Quad& q, double inner, int n = 5) {
+  std::vector<cv::Point2d> pts;
+  const double a = 0.5 - inner / 2;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double u = a + inner * i / (n - 1), v = a + inner * j / (n - 1);
+      pts.push_back((q[0] * (1 - u) + q[1] * u) * (1 - v) + (q[3] * (1 - u) + q[2] * u) * v);
+    }
+  return pts;
+}
+
+double median(std::vector<float> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](float x) { return x != x; }), v.end());
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(HeightMap, MeasuresTheDeskAndTheTopsOfTheBooksOnIt) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  int books = 0;
+  for (int seed : {1, 2, 3, 4, 5, 100}) {
+    const sim::StereoRender r = test::renderDesk(seed);
+    const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+    const HeightMap map(gl, gr, calib, kDesk, cv::Rect(0, 0, gl.cols, gl.rows), HeightMapOptions());
+    EXPECT_GT(map.matchedFraction(), 0.3) << "scene " << seed;
+    const Quad marker{r.truth.marker_left[0], r.truth.marker_left[1], r.truth.marker_left[2],
+                      r.truth.marker_left[3]};
+    EXPECT_LT(std::abs(median(map.heightsAt(innerGrid(marker, 0.6)))), 0.004) << "scene " << seed;
+    for (const sim::BookTruth& b : r.truth.books) {
+      if (b.occluded_left > 0.02 || b.in_image_left < 1) continue;
+      double top = 0;
+      for (const cv::Vec3d& X : b.corners_world) top += X[2] / 4;
+      EXPECT_NEAR(median(map.heightsAt(innerGrid(b.corners_left, 0.5))), top, 0.004)
+          << "scene " << seed << " book " << b.id;
+      ++books;
+    }
+  }
+  EXPECT_GE(books, 7);
+}
+
+TEST(HeightMap, MatchesOnlyTheRegionAskedFor) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(1);
+  const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+  const sim::BookTruth& b = r.truth.books[0];
+  std::vector<cv::Point2f> c(b.corners_left.begin(), b.corners_left.end());
+  const cv::Rect box = cv::boundingRect(c);
+  const HeightMap map(gl, gr, calib, kDesk, box, HeightMapOptions());
+  double top = 0;
+  for (const cv::Vec3d& X : b.corners_world) top += X[2] / 4;
+  EXPECT_NEAR(median(map.heightsAt(innerGrid(b.corners_left, 0.5))), top, 0.004);
+  // Far outside the region (the rectified box around it is grown by a few pixels only).
+  const std::vector<float> far = map.heightsAt({cv::Point2d(box.x - 60, box.y - 60),
+                                                cv::Point2d(box.br().x + 60, box.br().y + 60)});
+  EXPECT_TRUE(far[0] != far[0] && far[1] != far[1]);
+}
+
+TEST(HeightMap, RefusesWhatItCannotMatch) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(1);
+  const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+  const cv::Rect all(0, 0, gl.cols, gl.rows);
+  auto code = [&](const cv::Mat& a, const cv::Mat& b, const camera::StereoCalibration& c,
+                  const cv::Rect& region, const HeightMapOptions& o) -> std::optional<ErrorCode> {
+    try {
+      HeightMap(a, b, c, kDesk, region, o);
+    } catch (const Error& e) {
+      return e.code();
+    }
+    return std::nullopt;
+  };
+  cv::Mat small;
+  cv::resize(gr, small, {512, 384});
+  EXPECT_EQ(code(gl, small, calib, all, {}), ErrorCode::kBadImage);
+  EXPECT_EQ(code(r.left, r.right, calib, all, {}), ErrorCode::kBadImage);  // colour
+  EXPECT_EQ(code(cv::Mat(), gr, calib, all, {}), ErrorCode::kBadImage);
+  EXPECT_EQ(code(gl, gr, test::verticalRig(calib), all, {}), ErrorCode::kBadCalibration);
+  EXPECT_EQ(code(gl, gr, calib, cv::Rect(-50, -50, 20, 20), {}), ErrorCode::kBadArgument);
+  HeightMapOptions bad;
+  bad.block_px = 4;
+  EXPECT_EQ(code(gl, gr, calib, all, bad), ErrorCode::kBadArgument);
+  bad = {};
+  bad.max_height_m = bad.min_height_m;
+  EXPECT_EQ(code(gl, gr, calib, all, bad), ErrorCode::kBadArgument);
+  bad = {};
+  bad.working_width_px = 32;
+  EXPECT_EQ(code(gl, gr, calib, all, bad), ErrorCode::kBadArgument);
+}
+
+TEST(RectifiedPair, ItsRaysAndPlaneDisparitiesGiveBackTheWorld) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(2);
+  const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+  const camera::RectifiedPair p = camera::rectifyPair(gl, gr, calib, 512);
+  EXPECT_EQ(p.size, cv::Size(512, 384));
+  for (const sim::BookTruth& b : r.truth.books)
+    for (int k = 0; k < 4; ++k) {
+      const cv::Vec3d X = b.corners_world[k];
+      const cv::Point2d ideal = camera::StereoCalibration::project(calib.P_L, X);
+      const cv::Vec3d q = p.ideal_to_rect * cv::Vec3d(ideal.x, ideal.y, 1.0);
+      const double x = q[0] / q[2], y = q[1] / q[2];
+      // The plane through the corner, level: its disparity there puts the point back.
+      const double d = p.planeDisparity(x, y, cv::Vec3d(0, 0, 1), X[2]);
+      ASSERT_GT(d, 0);
+      EXPECT_LT(cv::norm(p.world(x, y, d) - X), 1e-9);
+    }
+  // The matcher's region: NaN outside it, disparities inside where the desk has texture.
+  const cv::Rect region(100, 150, 200, 100);
+  const cv::Mat d = camera::semiGlobalDisparities(p, 20, 90, 5, region);
+  ASSERT_EQ(d.size(), p.size);
+  cv::Mat outside = d.clone();
+  outside(region).setTo(0);
+  EXPECT_EQ(cv::countNonZero(outside == outside), cv::countNonZero(outside == 0));
+  EXPECT_GT(cv::countNonZero(d(region) == d(region)), region.area() / 2);
+  EXPECT_THROW(camera::semiGlobalDisparities(p, 20, 10, 5), Error);
+  EXPECT_THROW(camera::semiGlobalDisparities(p, 0, 90, 4), Error);
+}
+
+}  // namespace
+}  // namespace rovis::stereo
