@@ -61,6 +61,36 @@ TEST(HeightMap, MeasuresTheDeskAndTheTopsOfTheBooksOnIt) {
   EXPECT_GE(books, 7);
 }
 
+TEST(HeightMap, MeasuresThroughDistortingLenses) {
+  // Barrel distortion in both lenses: the pair is rectified from the delivered (distorted)
+  // images through the lens model and queried at delivered pixels.
+  sim::RigOptions rig;
+  rig.k1 = -0.12;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  ASSERT_TRUE(calib.distortsLeft());
+  int books = 0;
+  for (int seed : {1, 2, 3, 4, 5}) {
+    const sim::StereoRender r = test::renderDesk(seed, true, 500, rig);
+    const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+    const HeightMap map(gl, gr, calib, kDesk, cv::Rect(0, 0, gl.cols, gl.rows), HeightMapOptions());
+    for (const sim::BookTruth& b : r.truth.books) {
+      if (b.occluded_left > 0.02 || b.in_image_left < 1) continue;
+      double top = 0;
+      for (const cv::Vec3d& X : b.corners_world) top += X[2] / 4;
+      // The top up to 10 % from its border: most of it at the top's height.
+      int level = 0, seen = 0;
+      for (const float h : map.heightsAt(innerGrid(b.corners_left, 0.8, 9))) {
+        if (h != h) continue;
+        ++seen;
+        level += std::abs(h - top) < 0.006;
+      }
+      EXPECT_GT(level, 0.8 * seen) << "scene " << seed << " book " << b.id;
+      ++books;
+    }
+  }
+  EXPECT_GE(books, 6);
+}
+
 TEST(HeightMap, MatchesOnlyTheRegionAskedFor) {
   const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
   const sim::StereoRender r = test::renderDesk(1);
