@@ -438,7 +438,8 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     try {
       heights.emplace(grey_L, grey_R, calib, *res.desk_plane, region, o.height_map);
     } catch (const Error&) {
-      // A pair the rectification refuses (cameras not side by side): nothing is dropped.
+      // A pair the rectification refuses (cameras one above the other) or outlines outside the
+      // image: no heights, nothing is dropped.
     }
     if (heights)
       kept_matches.erase(std::remove_if(kept_matches.begin(), kept_matches.end(),
