@@ -44,6 +44,10 @@ void printStereo(const pipeline::StereoResult& r) {
               r.left.segmentation.lines.size(), r.right.segmentation.lines.size(),
               r.left.candidates.size(), r.right.candidates.size(),
               r.desk_plane ? "" : "; desk plane unknown (marker not seen in both views)");
+  if (!r.dropped_parts_left.empty())
+    std::printf("%zu outline(s) not reported: the surface runs on beyond a side (part of a cover; "
+                "--no-height-map keeps them)\n",
+                r.dropped_parts_left.size());
   if (r.stereo_desk)
     std::printf("desk marker not in both views: desk plane measured in the stereo pair (%d of %d "
                 "points on it, %.1f mm RMS)\n",

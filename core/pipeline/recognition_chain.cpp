@@ -441,13 +441,16 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
       // A pair the rectification refuses (cameras one above the other) or outlines outside the
       // image: no heights, nothing is dropped.
     }
-    if (heights)
-      kept_matches.erase(std::remove_if(kept_matches.begin(), kept_matches.end(),
-                                        [&](const StereoMatch& m) {
-                                          return surfaceBeyond(*heights, m.leftCorners(res.left),
-                                                               o.same_plane_m) > o.max_surface_beyond;
-                                        }),
-                         kept_matches.end());
+    if (heights) {
+      std::vector<StereoMatch> whole;
+      for (StereoMatch& m : kept_matches) {
+        if (surfaceBeyond(*heights, m.leftCorners(res.left), o.same_plane_m) > o.max_surface_beyond)
+          res.dropped_parts_left.push_back(m.leftCorners(res.left));
+        else
+          whole.push_back(std::move(m));
+      }
+      kept_matches = std::move(whole);
+    }
   }
   if (o.cover_plane.enabled) refineDepths(&kept_matches, res, grey_L, grey_R, calib, o);
   const auto& PL = res.left.positives;

@@ -156,6 +156,9 @@ struct StereoResult {
   std::optional<roi::StereoDesk> stereo_desk;  // with DeskSource::kStereo (working-scale free)
   int working_width_px = 0;  // the width the chain ran at (chainWorkingWidth; 0 = delivered)
   std::vector<Book3D> books;
+  // Chosen left outlines (delivered pixels) that were not reported because the surface runs on
+  // beyond one of their sides (ChainOptions::max_surface_beyond): parts of a cover.
+  std::vector<Quad> dropped_parts_left;
 };
 
 // The width the chain works at for an image (delivered pixels, grey or BGR): working_width_px,

@@ -37,6 +37,8 @@ nlohmann::json toJson(const StereoResult& r, const cv::Size& size, const ChainOp
   j["desk_source"] = deskSourceName(r.desk_source);
   j["lines"] = {r.left.segmentation.lines.size(), r.right.segmentation.lines.size()};
   j["candidates"] = {r.left.candidates.size(), r.right.candidates.size()};
+  j["dropped_parts_left"] = nlohmann::json::array();
+  for (const Quad& q : r.dropped_parts_left) j["dropped_parts_left"].push_back(quadJson(q));
   j["books"] = nlohmann::json::array();
   for (const auto& b : r.books) {
     nlohmann::json w = nlohmann::json::array();

@@ -181,6 +181,7 @@ void WorkingScale::toDelivered(StereoResult* r) const {
     b.epipolar_px *= px;
     b.reprojection_px *= px;
   }
+  for (Quad& q : r->dropped_parts_left) q = toDelivered(q);
 }
 
 }  // namespace rovis::pipeline

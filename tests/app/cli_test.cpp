@@ -161,6 +161,19 @@ TEST_F(Cli, DemoWithoutTheHeightMap) {
   };
   EXPECT_EQ(falses(with.out), 0) << with.out;
   EXPECT_EQ(falses(without.out), 1) << without.out;
+  // detect says so, and the JSON has the outline it did not report.
+  ASSERT_EQ(run("simulate --seed 100 --out " + tmp("s100")).code, 0);
+  const std::string pair = "detect --calib " + tmp("s100/calib.yml") + " --left " +
+                           tmp("s100/left.png") + " --right " + tmp("s100/right.png");
+  const CliRun d = run(pair + " --json " + tmp("s100/r.json"));
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_NE(d.out.find("1 outline(s) not reported"), std::string::npos) << d.out;
+  const auto j = nlohmann::json::parse(slurp(tmp("s100/r.json")));
+  EXPECT_EQ(j["dropped_parts_left"].size(), 1u);
+  EXPECT_EQ(j["books"].size(), 1u);
+  const CliRun k = run(pair + " --no-height-map --json " + tmp("s100/k.json"));
+  ASSERT_EQ(k.code, 0) << k.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(tmp("s100/k.json")))["books"].size(), 2u);
 }
 
 TEST_F(Cli, DemoWithOtherNoiseAndWithoutTheOcclusionSearch) {

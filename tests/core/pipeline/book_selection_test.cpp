@@ -137,8 +137,14 @@ TEST(SurfaceBeyond, AChosenPartOfACoverIsNoBook) {
   const sim::StereoRender r = test::renderDesk(100);
   ChainOptions o;
   o.max_surface_beyond = 1.0;
-  const eval::SceneScore without = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, o).books);
-  const eval::SceneScore with = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+  const StereoResult kept = recognizeStereo(r.left, r.right, calib, std::nullopt, o);
+  const StereoResult checked = recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions());
+  const eval::SceneScore without = eval::scoreScene(r.truth, kept.books);
+  const eval::SceneScore with = eval::scoreScene(r.truth, checked.books);
+  EXPECT_TRUE(kept.dropped_parts_left.empty());
+  // The part is reported as dropped, where it lay: inside the lower book's top.
+  ASSERT_EQ(checked.dropped_parts_left.size(), 1u);
+  EXPECT_GT(overlapFraction(checked.dropped_parts_left[0], r.truth.books.at(1).corners_left), 0.95);
   EXPECT_EQ(without.false_detections, 1);
   EXPECT_EQ(with.false_detections, 0);
   EXPECT_EQ(with.found, without.found);
