@@ -26,6 +26,7 @@ DE = {
     "Cancel": "Abbrechen",
     "Scanning mode": "Abtastmodus",
     "marker %1": "Marker %1",
+    "cover part": "Teil eines Einbands",
     "Book %1": "Buch %1",
     "Thresholds set on the surface: T_H = %1, T_HG = %2":
         "Schwellen auf der Fläche gesetzt: T_H = %1, T_HG = %2",

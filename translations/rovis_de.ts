@@ -70,6 +70,10 @@
         <translation>Marker %1</translation>
     </message>
     <message>
+        <source>cover part</source>
+        <translation>Teil eines Einbands</translation>
+    </message>
+    <message>
         <source>Book %1</source>
         <translation>Buch %1</translation>
     </message>

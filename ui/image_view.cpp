@@ -139,6 +139,7 @@ void ImageView::setFrame(const ProcessedFrame& frame) {
     if (layers_.edges) drawEdges(v);  // the costly layer is built only when shown
     drawLines(v);
     drawCandidates(v);
+    if (side_ == Side::kLeft) drawDroppedParts(result_->dropped_parts_left);
   }
   ++results_shown_;
 }
@@ -194,6 +195,17 @@ void ImageView::drawCandidates(const pipeline::ViewResult& v) {
   for (int i = 0; i < n; ++i) path.addPolygon(polygon(v.candidates[i].corners)), path.closeSubpath();
   auto* item = new QGraphicsPathItem(path, candidates_);
   item->setPen(cosmetic(QColor(80, 160, 255, 160), 1));
+}
+
+void ImageView::drawDroppedParts(const std::vector<Quad>& parts) {
+  // Outlines chosen as books but not reported: the surface runs on beyond one of their sides
+  // (ChainOptions::max_surface_beyond). Shown with the candidates, for whoever tunes the chain.
+  for (const Quad& q : parts) {
+    auto* p = new QGraphicsPolygonItem(polygon(q), candidates_);
+    p->setPen(cosmetic(QColor(255, 150, 0), 2, Qt::DashLine));
+    // Beside its first corner: a book tracked from earlier frames may still be labelled inside.
+    label(tr("cover part"), QPointF(q[0].x, q[0].y - 14), QColor(255, 150, 0), 10, candidates_);
+  }
 }
 
 void ImageView::setBooks(const std::vector<TrackedBook>& books) {

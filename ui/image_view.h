@@ -52,6 +52,7 @@ class ImageView : public QGraphicsView {
   void drawEdges(const pipeline::ViewResult& v);
   void drawLines(const pipeline::ViewResult& v);
   void drawCandidates(const pipeline::ViewResult& v);
+  void drawDroppedParts(const std::vector<Quad>& parts);
   void drawBooks();
   void applyVisibility();
 
