@@ -390,6 +390,50 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
   }
 }
 
+// A chosen outline whose surface runs on beyond one of its sides is a part of something larger
+// (a cover's print or a part cut off by a band, when the whole cover had no outline of its own):
+// dropped, not replaced, and listed in res->dropped_parts_left (book_selection.h, surfaceBeyond).
+// On demo --scenes 100: 260 / 41 -> 260 / 26 found / false; seeds 101-200 252 / 45 -> 252 / 34;
+// other sensor noise (--noise-seed 1000) 255 / 47 -> 255 / 35; 40 scenes at 60 lx 67 / 38 ->
+// 67 / 27. Taken before the selection instead, other parts and inner outlines of the same book
+// won in their place (262 / 33 on scenes 1-100). Two books of one thickness side by side look
+// like one surface to the matcher at its resolution: 0.85 (at 0.8 one book was lost on each of
+// the first two sets, scene 63's beside another of its thickness).
+void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
+                    const cv::Mat& grey_R, const camera::StereoCalibration& calib,
+                    const ChainOptions& o) {
+  if (!res->desk_plane || !o.height_map.enabled || !(o.max_surface_beyond < 1) || kept->empty())
+    return;
+  // Matched only around the chosen outlines, as far out as surfaceBeyond looks (a quarter of an
+  // outline's extent) and a margin.
+  cv::Rect region;
+  for (const StereoMatch& m : *kept) {
+    std::vector<cv::Point2f> corners;
+    for (const cv::Point2d& c : m.leftCorners(res->left)) corners.emplace_back(c);
+    const cv::Rect box = cv::boundingRect(corners);
+    const int grow = static_cast<int>(0.3 * std::max(box.width, box.height)) + 8;
+    const cv::Rect r(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow);
+    region = region.empty() ? r : (region | r);
+  }
+  std::optional<stereo::HeightMap> heights;
+  try {
+    heights.emplace(grey_L, grey_R, calib, *res->desk_plane, region, o.height_map);
+  } catch (const Error&) {
+    // A pair the rectification refuses (cameras one above the other) or outlines outside the
+    // image: no heights, nothing is dropped.
+    return;
+  }
+  std::vector<StereoMatch> whole;
+  for (StereoMatch& m : *kept) {
+    const Quad& q = m.leftCorners(res->left);
+    if (surfaceBeyond(*heights, q, o.same_plane_m) > o.max_surface_beyond)
+      res->dropped_parts_left.push_back(q);
+    else
+      whole.push_back(std::move(m));
+  }
+  *kept = std::move(whole);
+}
+
 StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o,
@@ -413,45 +457,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     kept_matches.push_back(matches[k]);
   kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
   addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
-  // A chosen outline whose surface runs on beyond one of its sides is a part of something larger
-  // (a cover's print or a part cut off by a band, when the whole cover had no outline of its
-  // own): dropped, not replaced (book_selection.h, surfaceBeyond). On demo --scenes 100:
-  // 260 / 41 -> 260 / 26 found / false; seeds 101-200 252 / 45 -> 252 / 34; other sensor noise
-  // (--noise-seed 1000) 255 / 47 -> 255 / 35; 40 scenes at 60 lx 67 / 38 -> 67 / 27. Taken
-  // before the selection instead, other parts and inner outlines of the same book won in their
-  // place (262 / 33 on scenes 1-100). Two books of one thickness side by side look like one
-  // surface to the matcher at its resolution: 0.85 (at 0.8 one book was lost on each of the
-  // first two sets, scene 63's beside another of its thickness).
-  if (res.desk_plane && o.height_map.enabled && o.max_surface_beyond < 1 && !kept_matches.empty()) {
-    // Matched only around the chosen outlines, as far out as surfaceBeyond looks (a quarter of
-    // an outline's extent) and a margin.
-    cv::Rect region;
-    for (const StereoMatch& m : kept_matches) {
-      std::vector<cv::Point2f> corners;
-      for (const cv::Point2d& c : m.leftCorners(res.left)) corners.emplace_back(c);
-      const cv::Rect box = cv::boundingRect(corners);
-      const int grow = static_cast<int>(0.3 * std::max(box.width, box.height)) + 8;
-      const cv::Rect r(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow);
-      region = region.empty() ? r : (region | r);
-    }
-    std::optional<stereo::HeightMap> heights;
-    try {
-      heights.emplace(grey_L, grey_R, calib, *res.desk_plane, region, o.height_map);
-    } catch (const Error&) {
-      // A pair the rectification refuses (cameras one above the other) or outlines outside the
-      // image: no heights, nothing is dropped.
-    }
-    if (heights) {
-      std::vector<StereoMatch> whole;
-      for (StereoMatch& m : kept_matches) {
-        if (surfaceBeyond(*heights, m.leftCorners(res.left), o.same_plane_m) > o.max_surface_beyond)
-          res.dropped_parts_left.push_back(m.leftCorners(res.left));
-        else
-          whole.push_back(std::move(m));
-      }
-      kept_matches = std::move(whole);
-    }
-  }
+  dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o);
   if (o.cover_plane.enabled) refineDepths(&kept_matches, res, grey_L, grey_R, calib, o);
   const auto& PL = res.left.positives;
   int id = 0;

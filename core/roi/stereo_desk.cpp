@@ -87,13 +87,9 @@ std::optional<PlaneFit> refit(const std::vector<Point3>& pts, const PlaneFit& p,
 StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
                           const camera::StereoCalibration& calib, const StereoDeskOptions& o) {
   o.check();
-  calib.check();
-  if (grey_L.empty() || grey_R.empty() || grey_L.type() != CV_8UC1 || grey_R.type() != CV_8UC1)
-    throw Error(ErrorCode::kBadImage, "the stereo desk needs two 8-bit grey images");
-  if (grey_L.size() != grey_R.size() || grey_L.size() != calib.image_size)
-    throw Error(ErrorCode::kBadImage, "the stereo desk needs two images of the calibration's size");
 
-  // 1. Rectified, scaled images and their disparities.
+  // 1. Rectified, scaled images and their disparities (the calibration and the images are
+  // checked there).
   const camera::RectifiedPair rp = camera::rectifyPair(grey_L, grey_R, calib, o.working_width_px);
   const cv::Size size = rp.size;
   const double fb = rp.fb;

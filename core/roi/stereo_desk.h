@@ -83,8 +83,9 @@ struct StereoDesk {
 
 // Throws rovis::Error(kNotFound) with the reason when no desk plane is found (too little
 // texture to match, no plane that holds enough points, a plane seen edge-on), kBadImage for
-// empty or differently sized images, kBadCalibration for a rig whose cameras are not side by
-// side (rectified epipolar lines must be rows) or whose images are not the calibration's size.
+// images that are empty, not 8-bit grey, or not both of the calibration's size, kBadCalibration
+// for a rig whose cameras are not side by side (rectified epipolar lines must be rows)
+// (camera::rectifyPair).
 StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
                           const camera::StereoCalibration& calib, const StereoDeskOptions& o = {});
 

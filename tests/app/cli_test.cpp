@@ -34,6 +34,13 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// The number after `key` in demo's output (its summary line: "found N of M books (P %), F of D
+// detections false, mean position error E mm, ..."), or -1 without it.
+double demoFigure(const std::string& out, const std::string& key) {
+  const auto at = out.find(key);
+  return at == std::string::npos ? -1.0 : std::stod(out.substr(at + key.size()));
+}
+
 class Cli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -135,13 +142,9 @@ TEST_F(Cli, DemoWithoutTheCoverPlane) {
   const CliRun without = run("demo --seed 1 --scenes 6 --no-cover-plane");
   ASSERT_EQ(with.code, 0) << with.err;
   ASSERT_EQ(without.code, 0) << without.err;
-  auto figure = [](const std::string& out, const std::string& key) {
-    const auto at = out.find(key);
-    return at == std::string::npos ? -1.0 : std::stod(out.substr(at + key.size()));
-  };
-  EXPECT_EQ(figure(with.out, "found "), figure(without.out, "found "));
-  const double e_with = figure(with.out, "mean position error ");
-  const double e_without = figure(without.out, "mean position error ");
+  EXPECT_EQ(demoFigure(with.out, "found "), demoFigure(without.out, "found "));
+  const double e_with = demoFigure(with.out, "mean position error ");
+  const double e_without = demoFigure(without.out, "mean position error ");
   ASSERT_GT(e_with, 0) << with.out;
   EXPECT_LT(e_with, 0.6 * e_without) << with.out << without.out;
 }
@@ -153,14 +156,8 @@ TEST_F(Cli, DemoWithoutTheHeightMap) {
   const CliRun without = run("demo --seed 100 --scenes 1 --no-height-map");
   ASSERT_EQ(with.code, 0) << with.err;
   ASSERT_EQ(without.code, 0) << without.err;
-  auto falses = [](const std::string& out) {
-    const auto at = out.find(" detections false");
-    if (at == std::string::npos) return -1;
-    const auto of = out.rfind(", ", at);
-    return std::stoi(out.substr(of + 2));
-  };
-  EXPECT_EQ(falses(with.out), 0) << with.out;
-  EXPECT_EQ(falses(without.out), 1) << without.out;
+  EXPECT_EQ(demoFigure(with.out, "%), "), 0) << with.out;  // "F of D detections false"
+  EXPECT_EQ(demoFigure(without.out, "%), "), 1) << without.out;
   // detect says so, and the JSON has the outline it did not report.
   ASSERT_EQ(run("simulate --seed 100 --out " + tmp("s100")).code, 0);
   const std::string pair = "detect --calib " + tmp("s100/calib.yml") + " --left " +
@@ -182,11 +179,8 @@ TEST_F(Cli, DemoWithOtherNoiseAndWithoutTheOcclusionSearch) {
   const CliRun without = run("demo --seed 58 --scenes 1 --no-occlusion-search");
   ASSERT_EQ(with.code, 0) << with.err;
   ASSERT_EQ(without.code, 0) << without.err;
-  auto found = [](const std::string& out) {
-    const auto at = out.find("found ");
-    return at == std::string::npos ? -1 : std::stoi(out.substr(at + 6));
-  };
-  EXPECT_EQ(found(with.out), found(without.out) + 1) << with.out << without.out;
+  EXPECT_EQ(demoFigure(with.out, "found "), demoFigure(without.out, "found ") + 1)
+      << with.out << without.out;
   // The same scene with other sensor noise is another render: other poses (times removed).
   const CliRun other = run("demo --seed 58 --scenes 1 --noise-seed 7");
   ASSERT_EQ(other.code, 0) << other.err;
