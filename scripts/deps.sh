@@ -10,7 +10,7 @@ ROVIS_PACKAGES=(
   # The operator GUI (rovis): Qt 6 widgets + OpenGL widgets, lrelease/lupdate for the
   # translations, VTK 9 (its non-Qt modules only are used), and for the GUI tests and
   # screenshots an X server with Mesa's llvmpipe.
-  qt6-base-dev qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools libgl-dev libvtk9-dev
+  qt6-base-dev libqt6opengl6-dev qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools libgl-dev libvtk9-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 python3
 )
 
