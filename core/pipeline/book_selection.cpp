@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/side_faces.h"
+#include "stereo/cover_plane.h"
 
 namespace rovis::pipeline {
 namespace {
@@ -37,6 +38,33 @@ double edgeSupport(const ViewResult& v, const features::FeatureOptions& f, cv::P
     backed += hit;
   }
   return total > 0 ? static_cast<double>(backed) / total : 0.0;
+}
+
+// The top the side-face steps reason about: the match's corners, or, when their heights above
+// the desk lie more than `max_spread_m` apart (a flat top with a corner off in one view), the
+// left corners on the level plane that carries the cover best onto the right view.
+Corners3 sideFaceTop(const StereoMatch& m, const camera::StereoCalibration& calib,
+                     const cv::Mat& grey_L, const cv::Mat& grey_R, const stereo::Plane& desk,
+                     double max_spread_m) {
+  const Corners3& P = m.book.corners_world;
+  double lo = desk.signedDistance(P[0]), hi = lo;
+  for (const cv::Vec3d& X : P) {
+    lo = std::min(lo, desk.signedDistance(X));
+    hi = std::max(hi, desk.signedDistance(X));
+  }
+  if (hi - lo <= max_spread_m) return P;
+  // Between the lowest and the highest corner, 1 cm either way (no lower than the desk).
+  const auto h = stereo::levelCoverHeight(calib, grey_L, grey_R, m.book.left, desk,
+                                          std::max(0.0, lo - 0.01), hi + 0.01);
+  if (!h) return P;
+  const stereo::Plane level{desk.n, desk.d + *h};
+  Corners3 on;
+  for (int i = 0; i < 4; ++i) {
+    const auto X = stereo::backProject(calib.P_L, m.book.left[i], level);
+    if (!X) return P;
+    on[i] = *X;
+  }
+  return on;
 }
 
 }  // namespace
@@ -238,9 +266,10 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     // own (extendToSideFaces; scenes 1-100 248 / 52 -> 249 / 51 found / false, seeds 101-200
     // 241 / 57 -> 243 / 55, 60 lx 65 / 38 -> 65 / 37).
     std::optional<LiftedTop> lifted;
+    const Corners3 top = sideFaceTop(m, calib, grey_L, grey_R, *desk, o.level_cover_spread_m);
     if (!side_face_only(m))
-      lifted = extendToSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
-    if (!lifted) lifted = liftSideFaces(m.book.corners_world, m.book.left, m.book.right, lv, calib, *desk);
+      lifted = extendToSideFaces(top, m.book.left, m.book.right, lv, calib, *desk);
+    if (!lifted) lifted = liftSideFaces(top, m.book.left, m.book.right, lv, calib, *desk);
     if (!lifted) continue;
     const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
     const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));

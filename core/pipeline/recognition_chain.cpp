@@ -32,7 +32,7 @@ void ChainOptions::check() const {
       !(max_height_above_desk_m > min_height_above_desk_m) || !(max_tilt_deg > 0 && max_tilt_deg <= 90) || !(side_face_match_px > 0) ||
       !(rank_tie_fraction >= 0 && rank_tie_fraction < 1) || !(rank_tie_side_margin >= 0) ||
       !(nested_tie_fraction >= 0 && nested_tie_fraction < 1) ||
-      !(repair_max_shift_px >= 0))
+      !(repair_max_shift_px >= 0) || !(level_cover_spread_m > 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
   if (!(working_width_px == 0 || (working_width_px >= 64 && working_width_px <= 8192)))
     throw Error(ErrorCode::kBadArgument, "working width must be 0 or in [64, 8192] pixels");

@@ -73,6 +73,13 @@ struct ChainOptions {
   // larger outline's own box (by this much of sideFaceEvidence): a cover frame inset by about a
   // side face's height would otherwise replace its cover.
   double side_face_margin = 0.2;
+  // The side-face steps (book_selection.cpp: a band moved out to its face bottom, a face bottom
+  // lifted to the top's edge) predict edges from the top's height. A flat top whose corners lie
+  // further apart in height than this has a corner off in one view (a right outline down a side
+  // face triangulates low); those steps then take the height of the plane parallel to the desk
+  // that carries the left cover best onto the right view (stereo/cover_plane.h,
+  // levelCoverHeight). 1 px of disparity is about 1 cm of depth at the desk.
+  double level_cover_spread_m = 0.015;
   // Outlines of one book whose edge evidence (both views) is within this fraction are ordered by
   // their side-face evidence when it differs by more than rank_tie_side_margin
   // (book_selection.cpp).

@@ -314,3 +314,72 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
 }
 
 }  // namespace rovis::stereo
+
+namespace rovis::stereo {
+
+std::optional<double> levelCoverHeight(const camera::StereoCalibration& calib,
+                                       const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                       const Quad& ideal_left, const Plane& desk, double lo_m,
+                                       double hi_m, const LevelCoverOptions& o) {
+  if (grey_L.empty() || grey_R.empty() || grey_L.type() != CV_8UC1 || grey_R.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadImage, "level cover height: grey 8-bit images needed");
+  if (!(o.grid >= 4) || !(o.inset >= 0 && o.inset < 0.5) || !(o.step_m > 0) || !(hi_m >= lo_m) ||
+      !std::isfinite(lo_m) || !std::isfinite(hi_m))
+    throw Error(ErrorCode::kBadArgument, "level cover height: bad options or height range");
+  // The interior's grid in ideal left pixels, and the grey values it samples (delivered pixels).
+  std::vector<cv::Point2f> unit = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, corners;
+  for (const auto& p : ideal_left) corners.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  const cv::Matx33d H(cv::getPerspectiveTransform(unit, corners));
+  std::vector<cv::Point2d> grid;
+  for (int i = 0; i < o.grid; ++i)
+    for (int j = 0; j < o.grid; ++j) {
+      const double u = o.inset + (1 - 2 * o.inset) * (j + 0.5) / o.grid;
+      const double v = o.inset + (1 - 2 * o.inset) * (i + 0.5) / o.grid;
+      const cv::Vec3d x = H * cv::Vec3d(u, v, 1.0);
+      grid.emplace_back(x[0] / x[2], x[1] / x[2]);
+    }
+  const std::vector<cv::Point2d> at_left = calib.distortLeft(grid);
+  std::vector<double> a(grid.size());
+  double mean = 0, var = 0;
+  int n = 0;
+  for (size_t i = 0; i < grid.size(); ++i) {
+    a[i] = bilinear(grey_L, 0, at_left[i].x, at_left[i].y);
+    if (a[i] == a[i]) mean += a[i], var += a[i] * a[i], ++n;
+  }
+  if (n < static_cast<int>(grid.size()) / 2) return std::nullopt;
+  mean /= n;
+  if (std::sqrt(std::max(0.0, var / n - mean * mean)) < o.min_contrast) return std::nullopt;
+  // Correlation with the right view for the plane at height h (left rays met on it, projected).
+  auto ncc = [&](double h) {
+    const Plane top{desk.n, desk.d + h};
+    std::vector<cv::Point2d> right;
+    right.reserve(grid.size());
+    for (const cv::Point2d& x : grid) {
+      const auto X = backProject(calib.P_L, x, top);
+      right.push_back(X ? camera::StereoCalibration::project(calib.P_R, *X) : cv::Point2d(-1e9, -1e9));
+    }
+    const std::vector<cv::Point2d> at_right = calib.distortRight(right);
+    std::vector<double> b(grid.size());
+    for (size_t i = 0; i < grid.size(); ++i) b[i] = bilinear(grey_R, 0, at_right[i].x, at_right[i].y);
+    return sampledNcc(a, b);
+  };
+  const int steps = static_cast<int>(std::floor((hi_m - lo_m) / o.step_m)) + 1;
+  if (steps > 10000) throw Error(ErrorCode::kBadArgument, "level cover height: range too wide for its step");
+  std::vector<double> score(static_cast<size_t>(steps));
+  int best = 0;
+  for (int s = 0; s < steps; ++s) {
+    score[static_cast<size_t>(s)] = ncc(lo_m + s * o.step_m);
+    if (score[static_cast<size_t>(s)] > score[static_cast<size_t>(best)]) best = s;
+  }
+  if (!(score[static_cast<size_t>(best)] >= o.min_ncc)) return std::nullopt;
+  double h = lo_m + best * o.step_m;
+  if (best > 0 && best + 1 < steps) {
+    const double l = score[static_cast<size_t>(best - 1)], c = score[static_cast<size_t>(best)],
+                 r = score[static_cast<size_t>(best + 1)];
+    const double den = l - 2 * c + r;
+    if (den < 0) h += o.step_m * std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+  }
+  return h;
+}
+
+}  // namespace rovis::stereo

@@ -22,6 +22,7 @@
 
 #include "camera/stereo_calibration.h"
 #include "common/quad.h"
+#include "stereo/book_stereo.h"
 
 namespace rovis::stereo {
 
@@ -61,5 +62,29 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
                                            const Quad& ideal_left, const Quad& ideal_right,
                                            const CoverPlaneOptions& options,
                                            const std::vector<std::vector<cv::Point2d>>& hidden_left = {});
+
+}  // namespace rovis::stereo
+
+namespace rovis::stereo {
+
+// Height above `desk` of the plane parallel to it that carries the left view's cover best onto
+// the right view: the normalised correlation of the cover's interior (the fraction `inset` of the
+// outline left out at each border), scanned over [lo_m, hi_m] in steps of step_m and refined by
+// a parabola through the best step and its neighbours. Uses the left outline only, so a right
+// outline with a side on a side face (whose corners triangulate too low) does not bias it.
+// `ideal_left` in ideal pixels of calib. nullopt when the cover is too flat (grey-level standard
+// deviation below min_contrast), too little of it lies inside both images, or the best
+// correlation stays below min_ncc.
+struct LevelCoverOptions {
+  int grid = 20;
+  double inset = 0.15;
+  double step_m = 0.002;
+  double min_contrast = 3.0;
+  double min_ncc = 0.5;
+};
+std::optional<double> levelCoverHeight(const camera::StereoCalibration& calib,
+                                       const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                       const Quad& ideal_left, const Plane& desk,
+                                       double lo_m, double hi_m, const LevelCoverOptions& o = {});
 
 }  // namespace rovis::stereo

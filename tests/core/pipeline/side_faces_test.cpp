@@ -3,6 +3,7 @@
 // there has no contrast, the band's inner edge has).
 #include <gtest/gtest.h>
 
+#include "common/error.h"
 #include "pipeline/recognition_chain.h"
 #include "pipeline/side_faces.h"
 #include "sim/desk_scene.h"
@@ -76,6 +77,37 @@ TEST(SideFaces, ADarkSpineUnderADarkCoverIsFoundAsTopPlusSideFace) {
   // Alone (2D), such an outline is no book.
   for (const auto& b : recognizeView(r.left, std::nullopt, ChainOptions{}).books)
     EXPECT_LT(b.candidate.side_face_side, 0);
+}
+
+}  // namespace
+}  // namespace rovis::pipeline
+
+namespace rovis::pipeline {
+namespace {
+
+// Scene 95, book 2: its right outline runs down a side face, so two of the match's corners
+// triangulate 2-4 cm below the others. From the corners' heights the box model put that side's
+// face bottom elsewhere and "lifted" the wrong side; from the height of the level plane that
+// carries the left cover onto the right view (ChainOptions::level_cover_spread_m) the book is
+// found.
+TEST(SideFaces, ATopWhoseCornersDisagreeInHeightTakesTheCoversLevel) {
+  const sim::RigOptions rig;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(95), rig, {}, {}, 95);
+  const sim::BookTruth& book = r.truth.books.at(2);
+  auto nearest = [&](const ChainOptions& o) {
+    double best = 1e9;
+    for (const auto& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
+      best = std::min(best, maxCornerDistance(b.corners_left, book.corners_left));
+    return best;
+  };
+  EXPECT_LT(nearest(ChainOptions{}), 5.0);
+  ChainOptions corners_only;
+  corners_only.level_cover_spread_m = 1.0;  // never
+  EXPECT_GT(nearest(corners_only), 8.0);
+  ChainOptions bad;
+  bad.level_cover_spread_m = 0;
+  EXPECT_THROW(bad.check(), Error);
 }
 
 }  // namespace

@@ -138,6 +138,68 @@ TEST(CoverPlane, RejectsBadArguments) {
   EXPECT_THROW(o.check(), Error);
 }
 
+// The level plane that carries the left cover onto the right view: the top's height from the
+// left outline alone, also where the right view's corners would put it elsewhere.
+double topHeight(const sim::BookTruth& t) {
+  double h = 0;
+  for (const cv::Vec3d& X : t.corners_world) h += X[2] / 4;
+  return h;
+}
+
+TEST(LevelCoverHeight, FindsTheTopsHeightFromTheLeftOutline) {
+  const Plane desk{{0, 0, 1}, 0.0};  // the simulator's desk top
+  for (const uint64_t seed : {3u, 4u, 5u, 6u}) {
+    const Rendered r = renderScene(seed);
+    ASSERT_NE(r.book, nullptr) << seed;
+    const auto h = levelCoverHeight(r.calib, r.grey_L, r.grey_R, r.book->corners_left, desk, 0.0, 0.12);
+    ASSERT_TRUE(h) << seed;
+    EXPECT_NEAR(*h, topHeight(*r.book), 0.002) << seed;
+    // A range that excludes the top: its best is at the range's end, not the top.
+    if (topHeight(*r.book) < 0.025) continue;
+    const auto low = levelCoverHeight(r.calib, r.grey_L, r.grey_R, r.book->corners_left, desk,
+                                      0.0, topHeight(*r.book) - 0.02);
+    if (low) EXPECT_LT(*low, topHeight(*r.book) - 0.015) << seed;
+  }
+}
+
+TEST(LevelCoverHeight, FindsItThroughADistortingLens) {
+  const Rendered r = renderScene(3, -0.15);
+  ASSERT_NE(r.book, nullptr);
+  ASSERT_TRUE(r.calib.lens_L);
+  const auto v = r.calib.undistortLeft({r.book->corners_left.begin(), r.book->corners_left.end()});
+  Quad il;
+  std::copy(v.begin(), v.end(), il.begin());
+  const auto h = levelCoverHeight(r.calib, r.grey_L, r.grey_R, il, Plane{{0, 0, 1}, 0.0}, 0.0, 0.12);
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(*h, topHeight(*r.book), 0.002);
+}
+
+TEST(LevelCoverHeight, SaysNothingOnAFlatCoverAndRejectsBadArguments) {
+  const Rendered r = renderScene(3);
+  ASSERT_NE(r.book, nullptr);
+  const Quad& q = r.book->corners_left;
+  const Plane desk{{0, 0, 1}, 0.0};
+  const cv::Mat flat(r.grey_L.size(), CV_8UC1, cv::Scalar(128));
+  EXPECT_FALSE(levelCoverHeight(r.calib, flat, flat, q, desk, 0.0, 0.1));
+  // An outline outside both images.
+  Quad away = q;
+  for (auto& p : away) p += cv::Point2d(5000, 0);
+  EXPECT_FALSE(levelCoverHeight(r.calib, r.grey_L, r.grey_R, away, desk, 0.0, 0.1));
+  EXPECT_THROW(levelCoverHeight(r.calib, r.render.left, r.render.right, q, desk, 0.0, 0.1), Error);
+  EXPECT_THROW(levelCoverHeight(r.calib, cv::Mat(), r.grey_R, q, desk, 0.0, 0.1), Error);
+  EXPECT_THROW(levelCoverHeight(r.calib, r.grey_L, r.grey_R, q, desk, 0.1, 0.0), Error);
+  EXPECT_THROW(levelCoverHeight(r.calib, r.grey_L, r.grey_R, q, desk, 0.0, NAN), Error);
+  LevelCoverOptions bad;
+  bad.step_m = 0;
+  EXPECT_THROW(levelCoverHeight(r.calib, r.grey_L, r.grey_R, q, desk, 0.0, 0.1, bad), Error);
+  bad = {};
+  bad.step_m = 1e-7;  // 10^6 steps
+  EXPECT_THROW(levelCoverHeight(r.calib, r.grey_L, r.grey_R, q, desk, 0.0, 0.2, bad), Error);
+  bad = {};
+  bad.inset = 0.5;
+  EXPECT_THROW(levelCoverHeight(r.calib, r.grey_L, r.grey_R, q, desk, 0.0, 0.1, bad), Error);
+}
+
 // In the chain: the books' positions against the simulator's truth, with and without the
 // cover's plane (the left outlines, and so the books found, are the same).
 TEST(CoverPlane, MoreThanHalvesTheChainsPositionError) {
