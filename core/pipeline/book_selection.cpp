@@ -286,8 +286,6 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   return out;
 }
 
-namespace {
-
 // `outer` is `inner` with one side moved outwards: two corners within 2 px of inner's, the other
 // two on a side parallel (within 3 degrees) to inner's, and inner inside outer. Returns that
 // side of inner (from corner i to i + 1), or -1.
@@ -305,6 +303,8 @@ int oneSideMovedOut(const Quad& inner, const Quad& outer) {
   const double sin_angle = std::abs(da.x * db.y - da.y * db.x) / (cv::norm(da) * cv::norm(db));
   return sin_angle < std::sin(3.0 * CV_PI / 180.0) && quadInside(inner, outer, 2.0) ? moved : -1;
 }
+
+namespace {
 
 // Whether the camera at C sees the face below side k of the top `top` (world): C lies outside
 // the vertical plane through that side, i.e. beyond it as seen from the top's centre.
@@ -552,16 +552,41 @@ std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const Vi
   return kept;
 }
 
-double surfaceBeyond(const stereo::HeightMap& map, const Quad& q, double tol_m) {
-  // Samples: the interior on a 15 x 15 grid, each side's strip every 5 % of its length and
-  // every 2 px outwards.
+std::optional<double> interiorHeight(const stereo::HeightMap& map, const Quad& q) {
   std::vector<cv::Point2d> pts;
   for (int i = 0; i < 15; ++i)
     for (int j = 0; j < 15; ++j) {
       const double u = 0.15 + 0.05 * i, v = 0.15 + 0.05 * j;
       pts.push_back((q[0] * (1 - u) + q[1] * u) * (1 - v) + (q[3] * (1 - u) + q[2] * u) * v);
     }
-  const size_t interior = pts.size();
+  std::vector<float> h = map.heightsAt(pts);
+  h.erase(std::remove_if(h.begin(), h.end(), [](float x) { return x != x; }), h.end());
+  if (h.size() < 20) return std::nullopt;
+  std::nth_element(h.begin(), h.begin() + static_cast<long>(h.size() / 2), h.end());
+  return h[h.size() / 2];
+}
+
+namespace {
+
+// Fraction of `h[begin, end)` within tol of `top` (NaN: no height, not counted); NaN when fewer
+// than 10 have one.
+double levelFraction(const std::vector<float>& h, size_t begin, size_t end, double top, double tol) {
+  int seen = 0, level = 0;
+  for (size_t i = begin; i < end; ++i) {
+    if (h[i] != h[i]) continue;
+    ++seen;
+    if (std::abs(h[i] - top) < tol) ++level;
+  }
+  return seen >= 10 ? static_cast<double>(level) / seen : NAN;
+}
+
+}  // namespace
+
+double surfaceBeyond(const stereo::HeightMap& map, const Quad& q, double tol_m) {
+  const std::optional<double> top = interiorHeight(map, q);
+  if (!top) return 0.0;
+  // Each side's strip every 5 % of its length and every 2 px outwards.
+  std::vector<cv::Point2d> pts;
   const cv::Point2d c = cornerMean(q);
   std::array<size_t, 5> side_start{};
   for (int k = 0; k < 4; ++k) {
@@ -578,23 +603,30 @@ double surfaceBeyond(const stereo::HeightMap& map, const Quad& q, double tol_m) 
   }
   side_start[4] = pts.size();
   const std::vector<float> h = map.heightsAt(pts);
-  std::vector<float> inside;
-  for (size_t i = 0; i < interior; ++i)
-    if (h[i] == h[i]) inside.push_back(h[i]);
-  if (inside.size() < 20) return 0.0;
-  std::nth_element(inside.begin(), inside.begin() + static_cast<long>(inside.size() / 2), inside.end());
-  const double top = inside[inside.size() / 2];
   double most = 0.0;
   for (int k = 0; k < 4; ++k) {
-    int seen = 0, level = 0;
-    for (size_t i = side_start[k]; i < side_start[k + 1]; ++i) {
-      if (h[i] != h[i]) continue;
-      ++seen;
-      if (std::abs(h[i] - top) < tol_m) ++level;
-    }
-    if (seen >= 10) most = std::max(most, static_cast<double>(level) / seen);
+    const double f = levelFraction(h, side_start[k], side_start[k + 1], *top, tol_m);
+    if (f == f) most = std::max(most, f);
   }
   return most;
+}
+
+LevelBand bandAtLevel(const stereo::HeightMap& map, const Quad& inner, const Quad& outer, int side,
+                      double top, double tol_m) {
+  int shift = 0;
+  maxCornerDistance(inner, outer, &shift);  // the cyclic correspondence of the corners
+  const cv::Point2d a0 = inner[side], a1 = inner[(side + 1) % 4];
+  const cv::Point2d b0 = outer[(side + shift) % 4], b1 = outer[(side + 1 + shift) % 4];
+  LevelBand band;
+  band.width_px = 0.5 * (cv::norm(b0 - a0) + cv::norm(b1 - a1));
+  std::vector<cv::Point2d> pts;
+  for (int i = 0; i < 15; ++i) {
+    const double t = 0.15 + 0.05 * i;
+    const cv::Point2d a = a0 + (a1 - a0) * t, b = b0 + (b1 - b0) * t;
+    for (const double across : {0.3, 0.5, 0.7}) pts.push_back(a + (b - a) * across);
+  }
+  band.level = levelFraction(map.heightsAt(pts), 0, pts.size(), top, tol_m);
+  return band;
 }
 
 }  // namespace rovis::pipeline

@@ -73,6 +73,26 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& matches, const View
 // too few heights inside the outline or beyond every side to tell.
 double surfaceBeyond(const stereo::HeightMap& map, const Quad& left_px, double tol_m);
 
+// The median height of an outline's interior (the middle 70 % of it, on a 15 x 15 grid);
+// nullopt when fewer than 20 of those pixels have a height.
+std::optional<double> interiorHeight(const stereo::HeightMap& map, const Quad& left_px);
+
+// The band between side `side` of `inner` and the parallel side of `outer` (oneSideMovedOut):
+// its mean width in pixels, and the fraction of it (15 x 3 samples over its middle, along 70 %
+// of its length and at 30, 50 and 70 % across) within tol_m of the height `top`; NaN when fewer
+// than 10 samples have a height.
+struct LevelBand {
+  double width_px = 0;
+  double level = 0;
+};
+LevelBand bandAtLevel(const stereo::HeightMap& map, const Quad& inner, const Quad& outer, int side,
+                      double top, double tol_m);
+
+// `outer` is `inner` with one side moved outwards: two corners within 2 px of inner's, the other
+// two on a side parallel (within 3 degrees) to inner's, and inner inside outer. Returns that
+// side of inner (from corner i to i + 1), or -1.
+int oneSideMovedOut(const Quad& inner, const Quad& outer);
+
 // Parts of one cover (cut by a printed band or the spine) come out as separate coplanar
 // rectangles sharing two collinear opposite sides and touching. Joins them into one book while
 // the union passes the stereo checks; returns the merged list of kept matches.

@@ -390,9 +390,51 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
   }
 }
 
+// A chosen outline with one side on a band printed along the cover (a spine band of the spine's
+// colour, a border printed like the page edges), while the outline with that side moved out to
+// the top's true border was matched too, but lost the selection on edge evidence: the heights
+// tell, since the band between the two sides lies at the chosen outline's level
+// (book_selection.h, bandAtLevel, over more than max_surface_beyond of it). The widest such band
+// wins; an outer outline that overlaps another chosen book by more than max_overlap is not
+// taken. On demo --scenes 100: 262 / 24 -> 265 / 23 found / false; seeds 101-200 252 / 36 ->
+// 253 / 35; --noise-seed 1000 257 / 33 -> 262 / 29; 40 scenes at 60 lx 69 / 25 -> 70 / 24;
+// without the marker 255 / 35 -> 260 / 32. The other way round (a chosen outline whose band
+// inside it lies below its level taken in by one side) lost books: 261 / 27.
+void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoMatch>& all,
+                       const ViewResult& left, const stereo::HeightMap& heights,
+                       const ChainOptions& o) {
+  const double min_band_px = 6.0;
+  for (StereoMatch& m : *kept) {
+    const Quad q = m.leftCorners(left);
+    const std::optional<double> top = interiorHeight(heights, q);
+    if (!top || !m.height) continue;
+    const StereoMatch* widest = nullptr;
+    double widest_px = 0;
+    for (const StereoMatch& n : all) {
+      if (!n.height || std::abs(*n.height - *m.height) > o.same_plane_m) continue;
+      const Quad& outer = n.leftCorners(left);
+      const int side = oneSideMovedOut(q, outer);
+      if (side < 0) continue;
+      const LevelBand band = bandAtLevel(heights, q, outer, side, *top, o.same_plane_m);
+      // A band of a few pixels lies in the matcher's blur across the border (a 5 px window at
+      // half the chain's working width): no height of its own.
+      if (band.width_px < min_band_px || !(band.level > o.max_surface_beyond) || band.width_px <= widest_px)
+        continue;
+      bool overlaps = false;
+      for (const StereoMatch& k : *kept)
+        overlaps = overlaps || (&k != &m && smallerOverlap(k.leftCorners(left), outer) > o.max_overlap);
+      if (overlaps) continue;
+      widest = &n;
+      widest_px = band.width_px;
+    }
+    if (widest) m = *widest;
+  }
+}
+
 // A chosen outline whose surface runs on beyond one of its sides is a part of something larger
 // (a cover's print or a part cut off by a band, when the whole cover had no outline of its own):
-// dropped, not replaced, and listed in res->dropped_parts_left (book_selection.h, surfaceBeyond).
+// first widened where a matched outline ends that surface (widenToLevelBands), else dropped and
+// listed in res->dropped_parts_left (book_selection.h, surfaceBeyond).
 // On demo --scenes 100: 260 / 41 -> 260 / 26 found / false; seeds 101-200 252 / 45 -> 252 / 34;
 // other sensor noise (--noise-seed 1000) 255 / 47 -> 255 / 35; 40 scenes at 60 lx 67 / 38 ->
 // 67 / 27. Taken before the selection instead, other parts and inner outlines of the same book
@@ -401,7 +443,7 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
 // the first two sets, scene 63's beside another of its thickness).
 void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
-                    const ChainOptions& o) {
+                    const ChainOptions& o, const std::vector<StereoMatch>& all) {
   if (!res->desk_plane || !o.height_map.enabled || !(o.max_surface_beyond < 1) || kept->empty())
     return;
   // Matched only around the chosen outlines, as far out as surfaceBeyond looks (a quarter of an
@@ -423,6 +465,7 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
     // image: no heights, nothing is dropped.
     return;
   }
+  widenToLevelBands(kept, all, res->left, *heights, o);
   std::vector<StereoMatch> whole;
   for (StereoMatch& m : *kept) {
     const Quad& q = m.leftCorners(res->left);
@@ -457,7 +500,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     kept_matches.push_back(matches[k]);
   kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
   addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
-  dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o);
+  dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches);
   if (o.cover_plane.enabled) refineDepths(&kept_matches, res, grey_L, grey_R, calib, o);
   const auto& PL = res.left.positives;
   int id = 0;

@@ -88,11 +88,14 @@ TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
 
 // Scenes 34 and 49: a printed line parallel to a border inside the cover gave an outline that
 // tied with the cover's on edge evidence and was reported instead of the book. With the nested
-// near-tie rule the cover comes first.
+// near-tie rule the cover comes first. The heights, which now widen such an outline to the
+// cover's too (BandAtLevel below), are off in both runs: this is the rule alone.
 TEST(SelectBooks, TheCoverBeforeAnOutlineWithASideOnItsPrint) {
   const sim::RigOptions rig;
   const auto calib = sim::rigCalibration(rig);
   ChainOptions with, without;
+  with.height_map.enabled = false;
+  without.height_map.enabled = false;
   without.nested_tie_fraction = 0;
   for (const uint64_t seed : {34u, 49u}) {
     const auto r = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
@@ -154,6 +157,66 @@ TEST(SurfaceBeyond, AChosenPartOfACoverIsNoBook) {
   EXPECT_THROW(o.check(), Error);
   o.max_surface_beyond = 1.5;
   EXPECT_THROW(o.check(), Error);
+}
+
+// Scene 14, book 3 carries a spine band of the spine's colour 18 mm wide along its near side
+// (corners 2 and 3). The band between the band's inner edge and the true border lies mostly at
+// the top's level (two thirds of it here: the matcher blurs the border, which faces the camera);
+// the band from the true border outwards as far again hardly at all (side face, desk).
+TEST(BandAtLevel, ASpineBandIsPartOfTheTopWhatLiesBeyondItsBorderIsNot) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(14);
+  const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+  const stereo::HeightMap map(gl, gr, calib, stereo::Plane{cv::Vec3d(0, 0, 1), 0.0},
+                              cv::Rect(0, 0, gl.cols, gl.rows), stereo::HeightMapOptions());
+  const sim::BookTruth& b = r.truth.books.at(3);
+  const Corners3& T = b.corners_world;
+  auto project = [&](const Corners3& X) {
+    Quad q;
+    for (int i = 0; i < 4; ++i) q[i] = camera::StereoCalibration::project(calib.P_L, X[i]);
+    return q;
+  };
+  auto nearSideMoved = [&](double m) {  // m > 0: inwards
+    Corners3 P = T;
+    const cv::Vec3d in = (T[1] - T[2]) / cv::norm(T[1] - T[2]);
+    P[2] += in * m;
+    P[3] += in * m;
+    return project(P);
+  };
+  const Quad top = project(T), part = nearSideMoved(0.018), beyond = nearSideMoved(-0.018);
+  const std::optional<double> h = interiorHeight(map, part);
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(*h, T[0][2], 0.004);
+  const int side = oneSideMovedOut(part, top);
+  ASSERT_EQ(side, 2);
+  const LevelBand band = bandAtLevel(map, part, top, side, *h, 0.006);
+  EXPECT_GT(band.width_px, 10.0);
+  EXPECT_GT(band.level, 0.6);
+  ASSERT_EQ(oneSideMovedOut(top, beyond), 2);
+  const LevelBand outside = bandAtLevel(map, top, beyond, 2, *h, 0.006);
+  EXPECT_LT(outside.level, 0.2) << outside.level;
+  // Nothing to measure outside the matched region.
+  Quad away = top;
+  for (auto& p : away) p += cv::Point2d(3000, 0);
+  EXPECT_FALSE(interiorHeight(map, away));
+}
+
+// Scene 29's one book: its right border is a light strip printed on the cover that ends in a
+// dark label's edge, and the outline with that side on the label won the selection on edge
+// evidence. The heights put the strip at the top's level: the outline out to the border is taken
+// (widenToLevelBands in recognition_chain.cpp). Without the heights the label's outline is
+// reported.
+TEST(BandAtLevel, TheChainTakesTheOutlineOutToTheBorder) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(29);
+  ChainOptions off;
+  off.height_map.enabled = false;
+  const eval::SceneScore with = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+  const eval::SceneScore without = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, off).books);
+  EXPECT_EQ(with.found, 1);
+  EXPECT_EQ(with.false_detections, 0);
+  EXPECT_EQ(without.found, 0);
+  EXPECT_EQ(without.false_detections, 1);
 }
 
 }  // namespace
