@@ -392,42 +392,84 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
 
 // A chosen outline with one side on a band printed along the cover (a spine band of the spine's
 // colour, a border printed like the page edges), while the outline with that side moved out to
-// the top's true border was matched too, but lost the selection on edge evidence: the heights
-// tell, since the band between the two sides lies at the chosen outline's level
-// (book_selection.h, bandAtLevel, over more than max_surface_beyond of it). The widest such band
-// wins; an outer outline that overlaps another chosen book by more than max_overlap is not
-// taken. On demo --scenes 100: 262 / 24 -> 265 / 23 found / false; seeds 101-200 252 / 36 ->
-// 253 / 35; --noise-seed 1000 257 / 33 -> 262 / 29; 40 scenes at 60 lx 69 / 25 -> 70 / 24;
-// without the marker 255 / 35 -> 260 / 32. The other way round (a chosen outline whose band
-// inside it lies below its level taken in by one side) lost books: 261 / 27.
+// the top's true border lost the selection on edge evidence or found no right partner (the band
+// lost its contrast against the spine in the right view): the heights tell, since the band
+// between the two sides lies at the chosen outline's level (book_selection.h, bandAtLevel, over
+// more than max_surface_beyond of it). The widest such band wins, among the matched outlines
+// first, else among the left view's book outlines, whose right corners then come from the chosen
+// outline's plane, which the band shows they share (the cover's plane refines them later). An
+// outer outline that overlaps another chosen book by more than max_overlap is not taken.
+// Found / false: demo --scenes 100 262 / 24 -> 265 / 23 (matched outlines) -> 269 / 20 (and
+// left ones); seeds 101-200 252 / 36 -> 253 / 35 -> 255 / 33; --noise-seed 1000 257 / 33 ->
+// 262 / 29 -> 263 / 28; 40 scenes at 60 lx 69 / 25 -> 70 / 24 -> 73 / 22; without the marker
+// 255 / 35 -> 260 / 32 -> 261 / 32. The other way round (a chosen outline whose band inside it
+// lies below its level taken in by one side) lost books: 261 / 27.
 void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoMatch>& all,
                        const ViewResult& left, const stereo::HeightMap& heights,
+                       const cv::Mat& grey_L, const cv::Mat& grey_R,
+                       const camera::StereoCalibration& calib, const stereo::Plane& desk,
                        const ChainOptions& o) {
+  // A band of a few pixels lies in the matcher's blur across the border (a 5 px window at half
+  // the chain's working width): no height of its own.
   const double min_band_px = 6.0;
+  const cv::Matx33d F = calib.fundamental();
+  const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
   for (StereoMatch& m : *kept) {
     const Quad q = m.leftCorners(left);
     const std::optional<double> top = interiorHeight(heights, q);
     if (!top || !m.height) continue;
+    // The band's width when `outer` is `q` with one side moved out over a band at its level,
+    // wider than `than` and clear of the other chosen books; else 0.
+    auto levelBand = [&](const Quad& outer, double than) {
+      const int side = oneSideMovedOut(q, outer);
+      if (side < 0) return 0.0;
+      const LevelBand band = bandAtLevel(heights, q, outer, side, *top, o.same_plane_m);
+      if (band.width_px < min_band_px || band.width_px <= than || !(band.level > o.max_surface_beyond))
+        return 0.0;
+      for (const StereoMatch& k : *kept)
+        if (&k != &m && smallerOverlap(k.leftCorners(left), outer) > o.max_overlap) return 0.0;
+      return band.width_px;
+    };
     const StereoMatch* widest = nullptr;
     double widest_px = 0;
     for (const StereoMatch& n : all) {
       if (!n.height || std::abs(*n.height - *m.height) > o.same_plane_m) continue;
-      const Quad& outer = n.leftCorners(left);
-      const int side = oneSideMovedOut(q, outer);
-      if (side < 0) continue;
-      const LevelBand band = bandAtLevel(heights, q, outer, side, *top, o.same_plane_m);
-      // A band of a few pixels lies in the matcher's blur across the border (a 5 px window at
-      // half the chain's working width): no height of its own.
-      if (band.width_px < min_band_px || !(band.level > o.max_surface_beyond) || band.width_px <= widest_px)
-        continue;
-      bool overlaps = false;
-      for (const StereoMatch& k : *kept)
-        overlaps = overlaps || (&k != &m && smallerOverlap(k.leftCorners(left), outer) > o.max_overlap);
-      if (overlaps) continue;
-      widest = &n;
-      widest_px = band.width_px;
+      if (const double w = levelBand(n.leftCorners(left), widest_px); w > 0) {
+        widest = &n;
+        widest_px = w;
+      }
     }
-    if (widest) m = *widest;
+    if (widest) {
+      m = *widest;
+      continue;
+    }
+    const auto plane = stereo::fitPlane({m.book.corners_world.begin(), m.book.corners_world.end()}, C_L);
+    if (!plane) continue;
+    std::optional<StereoMatch> from_left;
+    for (size_t i = 0; i < left.positives.size(); ++i) {
+      const Quad& outer = left.positives[i].corners;
+      const double w = levelBand(outer, widest_px);
+      if (!(w > 0)) continue;
+      const std::vector<cv::Point2d> il = calib.undistortLeft(toVec(outer));
+      std::vector<cv::Point2d> ir;
+      for (const cv::Point2d& x : il)
+        if (const auto X = stereo::backProject(calib.P_L, x, *plane))
+          ir.push_back(camera::StereoCalibration::project(calib.P_R, *X));
+      if (ir.size() != 4) continue;
+      const Quad dr = toQuad(calib.distortRight(ir));
+      const auto book = stereo::reconstructBook(calib, F, toQuad(il), toQuad(ir), grey_L, grey_R,
+                                                outer, dr, o.stereo);
+      if (!book) continue;
+      StereoMatch n = m;  // keeps m's right index: the right view has no outline of its own here
+      n.left = static_cast<int>(i);
+      n.outline_left.reset();
+      n.book = *book;
+      n.image_right = dr;
+      n.height = stereo::meanHeight(desk, book->corners_world);
+      from_left = std::move(n);
+      widest_px = w;
+    }
+    if (from_left) m = *std::move(from_left);
   }
 }
 
@@ -465,7 +507,7 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
     // image: no heights, nothing is dropped.
     return;
   }
-  widenToLevelBands(kept, all, res->left, *heights, o);
+  widenToLevelBands(kept, all, res->left, *heights, grey_L, grey_R, calib, *res->desk_plane, o);
   std::vector<StereoMatch> whole;
   for (StereoMatch& m : *kept) {
     const Quad& q = m.leftCorners(res->left);

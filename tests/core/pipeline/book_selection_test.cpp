@@ -201,23 +201,33 @@ TEST(BandAtLevel, ASpineBandIsPartOfTheTopWhatLiesBeyondItsBorderIsNot) {
   EXPECT_FALSE(interiorHeight(map, away));
 }
 
-// Scene 29's one book: its right border is a light strip printed on the cover that ends in a
-// dark label's edge, and the outline with that side on the label won the selection on edge
-// evidence. The heights put the strip at the top's level: the outline out to the border is taken
-// (widenToLevelBands in recognition_chain.cpp). Without the heights the label's outline is
-// reported.
+// Scenes 29 and 74 have one book each. Scene 29's cover ends in a light strip beyond a dark
+// label, and the outline with its side on the label's edge won the selection on edge evidence;
+// scene 74's cover has a purple band along the purple spine, whose border the right view does
+// not see at all, so the outline out to the border had no right partner. Either way the heights
+// put the band at the chosen outline's level, and the outline out to the border is taken
+// (widenToLevelBands in recognition_chain.cpp: in scene 29 a matched outline, in scene 74 the
+// left one with its right corners from the chosen outline's plane). Without the heights the
+// inner outline is reported.
 TEST(BandAtLevel, TheChainTakesTheOutlineOutToTheBorder) {
   const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
-  const sim::StereoRender r = test::renderDesk(29);
   ChainOptions off;
   off.height_map.enabled = false;
-  const eval::SceneScore with = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
-  const eval::SceneScore without = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, off).books);
-  EXPECT_EQ(with.found, 1);
-  EXPECT_EQ(with.false_detections, 0);
-  EXPECT_EQ(without.found, 0);
-  EXPECT_EQ(without.false_detections, 1);
+  for (const int seed : {29, 74}) {
+    const sim::StereoRender r = test::renderDesk(seed);
+    const StereoResult res = recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions());
+    const eval::SceneScore with = eval::scoreScene(r.truth, res.books);
+    const eval::SceneScore without = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, off).books);
+    EXPECT_EQ(with.found, 1) << seed;
+    EXPECT_EQ(with.false_detections, 0) << seed;
+    EXPECT_EQ(without.found, 0) << seed;
+    EXPECT_EQ(without.false_detections, 1) << seed;
+    // Where it lies: the right corners, in scene 74 from the plane, within 3 px of the truth, the
+    // position within 5 mm.
+    ASSERT_EQ(res.books.size(), 1u) << seed;
+    EXPECT_LT(maxCornerDistance(res.books[0].corners_right, r.truth.books[0].corners_right), 3.0) << seed;
+    EXPECT_LT(cv::norm(res.books[0].frame.origin - r.truth.books[0].centre), 0.005) << seed;
+  }
 }
-
 }  // namespace
 }  // namespace rovis::pipeline

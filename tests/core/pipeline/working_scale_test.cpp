@@ -159,7 +159,7 @@ TEST(WorkingScaleFromTheMarker, AWiderLensIsWorkedAtTheDesksOwnScale) {
   ChainOptions fixed;
   fixed.desk_px_per_m = 0;  // the working width alone
   int required = 0, found_scaled = 0, found_fixed = 0;
-  for (int seed = 1; seed <= 8; ++seed) {
+  for (int seed = 1; seed <= 12; ++seed) {
     const auto r = sim::renderStereo(sim::generateScene(static_cast<uint64_t>(seed)), wide, {}, {},
                                      static_cast<uint64_t>(seed));
     const int w = chainWorkingWidth(r.left, {});
