@@ -447,6 +447,8 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     if (!plane) continue;
     std::optional<StereoMatch> from_left;
     for (size_t i = 0; i < left.positives.size(); ++i) {
+      // "Top + side face" outlines are books only as the lift makes them (book_selection.cpp).
+      if (left.positives[i].candidate.side_face_side >= 0) continue;
       const Quad& outer = left.positives[i].corners;
       const double w = levelBand(outer, widest_px);
       if (!(w > 0)) continue;
@@ -475,8 +477,8 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
 
 // A chosen outline whose surface runs on beyond one of its sides is a part of something larger
 // (a cover's print or a part cut off by a band, when the whole cover had no outline of its own):
-// first widened where a matched outline ends that surface (widenToLevelBands), else dropped and
-// listed in res->dropped_parts_left (book_selection.h, surfaceBeyond).
+// first widened to an outline out to the border where one exists (widenToLevelBands), else
+// dropped and listed in res->dropped_parts_left (book_selection.h, surfaceBeyond).
 // On demo --scenes 100: 260 / 41 -> 260 / 26 found / false; seeds 101-200 252 / 45 -> 252 / 34;
 // other sensor noise (--noise-seed 1000) 255 / 47 -> 255 / 35; 40 scenes at 60 lx 67 / 38 ->
 // 67 / 27. Taken before the selection instead, other parts and inner outlines of the same book
