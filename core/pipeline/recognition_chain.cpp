@@ -410,8 +410,11 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
                        const camera::StereoCalibration& calib, const stereo::Plane& desk,
                        const ChainOptions& o) {
   // A band of a few pixels lies in the matcher's blur across the border (a 5 px window at half
-  // the chain's working width): no height of its own.
-  const double min_band_px = 6.0;
+  // the chain's working width): no height of its own. Found / false over six sets (scenes
+  // 1-100, seeds 101-200, noise seeds 1000 and 2000, 60 lx, without the marker): 4 px against
+  // 6 px +4 / -4, the mean position error 0.00-0.07 mm larger; 3 px +5 / -5 and 0.07-0.11 mm;
+  // 10 px one book fewer and one false detection more on each of the first two.
+  const double min_band_px = 4.0;
   const cv::Matx33d F = calib.fundamental();
   const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
   for (StereoMatch& m : *kept) {
