@@ -9,6 +9,7 @@
 #include "camera/triangulation.h"
 #include "common/error.h"
 #include "pipeline/book_selection.h"
+#include "pipeline/level_surfaces.h"
 #include "pipeline/occluded_books.h"
 #include "pipeline/working_scale.h"
 
@@ -394,7 +395,7 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
 // colour, a border printed like the page edges), while the outline with that side moved out to
 // the top's true border lost the selection on edge evidence or found no right partner (the band
 // lost its contrast against the spine in the right view): the heights tell, since the band
-// between the two sides lies at the chosen outline's level (book_selection.h, bandAtLevel, over
+// between the two sides lies at the chosen outline's level (level_surfaces.h, bandAtLevel, over
 // more than max_surface_beyond of it). The widest such band wins, among the matched outlines
 // first, else among the left view's book outlines, whose right corners then come from the chosen
 // outline's plane, which the band shows they share (the cover's plane refines them later). An
@@ -481,7 +482,7 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
 // A chosen outline whose surface runs on beyond one of its sides is a part of something larger
 // (a cover's print or a part cut off by a band, when the whole cover had no outline of its own):
 // first widened to an outline out to the border where one exists (widenToLevelBands), else
-// dropped and listed in res->dropped_parts_left (book_selection.h, surfaceBeyond).
+// dropped and listed in res->dropped_parts_left (level_surfaces.h, surfaceBeyond).
 // On demo --scenes 100: 260 / 41 -> 260 / 26 found / false; seeds 101-200 252 / 45 -> 252 / 34;
 // other sensor noise (--noise-seed 1000) 255 / 47 -> 255 / 35; 40 scenes at 60 lx 67 / 38 ->
 // 67 / 27. Taken before the selection instead, other parts and inner outlines of the same book

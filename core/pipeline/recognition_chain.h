@@ -107,7 +107,7 @@ struct ChainOptions {
   // Heights of the surfaces in the pair (stereo/height_map.h), with the desk plane known: an
   // outline whose surface runs on beyond one of its sides over more than max_surface_beyond of
   // that side's strip is a part of a larger surface (a cover's print, a part cut by a band), not
-  // a book (book_selection.h, surfaceBeyond; same_plane_m is the tolerance). 1 = off.
+  // a book (level_surfaces.h, surfaceBeyond; same_plane_m is the tolerance). 1 = off.
   stereo::HeightMapOptions height_map;
   double max_surface_beyond = 0.85;
   // Each chosen book's depth from its whole cover (stereo/cover_plane.h): the right corners are

@@ -23,6 +23,24 @@ void CoverPlaneOptions::check() const {
 
 namespace {
 
+// An n x n grid over the quad's interior through the homography from the unit square, the
+// fraction `inset` left out at each border (sample centres, row by row).
+std::vector<cv::Point2d> interiorGrid(const Quad& q, int n, double inset) {
+  std::vector<cv::Point2f> unit = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, corners;
+  for (const auto& p : q) corners.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  const cv::Matx33d H(cv::getPerspectiveTransform(unit, corners));
+  std::vector<cv::Point2d> grid;
+  grid.reserve(static_cast<size_t>(n) * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double u = inset + (1 - 2 * inset) * (j + 0.5) / n;
+      const double v = inset + (1 - 2 * inset) * (i + 0.5) / n;
+      const cv::Vec3d x = H * cv::Vec3d(u, v, 1.0);
+      grid.emplace_back(x[0] / x[2], x[1] / x[2]);
+    }
+  return grid;
+}
+
 using Params = std::array<double, 3>;
 
 // Bounding box of points (at least one).
@@ -211,17 +229,7 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
   CoverFit fit(calib, patch_R, distort_R, il, X0, C_L);
 
   // The cover's interior on a grid, in the left view.
-  std::vector<cv::Point2f> unit = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, dst;
-  for (const auto& p : il) dst.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
-  const cv::Matx33d G(cv::getPerspectiveTransform(unit, dst));
-  std::vector<cv::Point2d> ideal;
-  for (int i = 0; i < o.grid; ++i)
-    for (int j = 0; j < o.grid; ++j) {
-      const double u = o.inset + (1 - 2 * o.inset) * (j + 0.5) / o.grid;
-      const double v = o.inset + (1 - 2 * o.inset) * (i + 0.5) / o.grid;
-      const cv::Vec3d h = G * cv::Vec3d(u, v, 1.0);
-      ideal.emplace_back(h[0] / h[2], h[1] / h[2]);
-    }
+  const std::vector<cv::Point2d> ideal = interiorGrid(il, o.grid, o.inset);
   const std::vector<cv::Point2d> delivered = calib.distortLeft(ideal);
   const Patch patch_L(grey_L, delivered, 1.0, o.smoothing_sigma_px);
   std::vector<cv::Point2d> kept;
@@ -313,10 +321,6 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
   return out;
 }
 
-}  // namespace rovis::stereo
-
-namespace rovis::stereo {
-
 std::optional<double> levelCoverHeight(const camera::StereoCalibration& calib,
                                        const cv::Mat& grey_L, const cv::Mat& grey_R,
                                        const Quad& ideal_left, const Plane& desk, double lo_m,
@@ -327,17 +331,7 @@ std::optional<double> levelCoverHeight(const camera::StereoCalibration& calib,
       !std::isfinite(lo_m) || !std::isfinite(hi_m))
     throw Error(ErrorCode::kBadArgument, "level cover height: bad options or height range");
   // The interior's grid in ideal left pixels, and the grey values it samples (delivered pixels).
-  std::vector<cv::Point2f> unit = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, corners;
-  for (const auto& p : ideal_left) corners.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
-  const cv::Matx33d H(cv::getPerspectiveTransform(unit, corners));
-  std::vector<cv::Point2d> grid;
-  for (int i = 0; i < o.grid; ++i)
-    for (int j = 0; j < o.grid; ++j) {
-      const double u = o.inset + (1 - 2 * o.inset) * (j + 0.5) / o.grid;
-      const double v = o.inset + (1 - 2 * o.inset) * (i + 0.5) / o.grid;
-      const cv::Vec3d x = H * cv::Vec3d(u, v, 1.0);
-      grid.emplace_back(x[0] / x[2], x[1] / x[2]);
-    }
+  const std::vector<cv::Point2d> grid = interiorGrid(ideal_left, o.grid, o.inset);
   const std::vector<cv::Point2d> at_left = calib.distortLeft(grid);
   std::vector<double> a(grid.size());
   double mean = 0, var = 0;

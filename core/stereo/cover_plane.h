@@ -63,10 +63,6 @@ std::optional<CoverPlane> refineCoverPlane(const camera::StereoCalibration& cali
                                            const CoverPlaneOptions& options,
                                            const std::vector<std::vector<cv::Point2d>>& hidden_left = {});
 
-}  // namespace rovis::stereo
-
-namespace rovis::stereo {
-
 // Height above `desk` of the plane parallel to it that carries the left view's cover best onto
 // the right view: the normalised correlation of the cover's interior (the fraction `inset` of the
 // outline left out at each border), scanned over [lo_m, hi_m] in steps of step_m and refined by

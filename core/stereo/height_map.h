@@ -5,7 +5,7 @@
 // disparity search limited to the surfaces between min_height_m and max_height_m above the desk
 // plane. Lines and corners tell where a book's borders may be; this tells which surface lies on
 // which side of them: a top face is one level surface, and beyond a true border the surface
-// drops to the desk or a side face (pipeline/book_selection.h, surfaceBeyond).
+// drops to the desk or a side face (pipeline/level_surfaces.h, surfaceBeyond).
 #include <vector>
 
 #include <opencv2/core.hpp>

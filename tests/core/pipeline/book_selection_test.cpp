@@ -5,6 +5,7 @@
 #include "common/error.h"
 #include "eval/scene_evaluation.h"
 #include "pipeline/book_selection.h"
+#include "pipeline/level_surfaces.h"
 #include "segmentation/boundary_segmentation.h"
 #include "sim/desk_scene.h"
 #include "stereo/height_map.h"

@@ -11,6 +11,15 @@
 namespace rovis::pipeline {
 namespace {
 
+// The largest corner distance of the reported book nearest to `book` in the left view.
+double nearestReported(const sim::StereoRender& r, const camera::StereoCalibration& calib,
+                       const sim::BookTruth& book, const ChainOptions& o) {
+  double best = 1e9;
+  for (const auto& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
+    best = std::min(best, maxCornerDistance(b.corners_left, book.corners_left));
+  return best;
+}
+
 Quad project(const cv::Matx34d& P, const Corners3& X) {
   Quad q;
   for (int i = 0; i < 4; ++i) q[i] = camera::StereoCalibration::project(P, X[i]);
@@ -64,12 +73,7 @@ TEST(SideFaces, ADarkSpineUnderADarkCoverIsFoundAsTopPlusSideFace) {
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
   const sim::StereoRender r = sim::renderStereo(sim::generateScene(14), rig, {}, {}, 14);
   const sim::BookTruth& book = r.truth.books.at(2);
-  auto nearest = [&](const ChainOptions& o) {
-    double best = 1e9;
-    for (const auto& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
-      best = std::min(best, maxCornerDistance(b.corners_left, book.corners_left));
-    return best;
-  };
+  auto nearest = [&](const ChainOptions& o) { return nearestReported(r, calib, book, o); };
   EXPECT_LT(nearest(ChainOptions{}), 3.0);
   ChainOptions off;
   off.features.side_face_outlines = false;
@@ -95,12 +99,7 @@ TEST(SideFaces, ATopWhoseCornersDisagreeInHeightTakesTheCoversLevel) {
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
   const sim::StereoRender r = sim::renderStereo(sim::generateScene(95), rig, {}, {}, 95);
   const sim::BookTruth& book = r.truth.books.at(2);
-  auto nearest = [&](const ChainOptions& o) {
-    double best = 1e9;
-    for (const auto& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
-      best = std::min(best, maxCornerDistance(b.corners_left, book.corners_left));
-    return best;
-  };
+  auto nearest = [&](const ChainOptions& o) { return nearestReported(r, calib, book, o); };
   EXPECT_LT(nearest(ChainOptions{}), 5.0);
   ChainOptions corners_only;
   corners_only.level_cover_spread_m = 1.0;  // never

@@ -158,7 +158,9 @@ TEST(LevelCoverHeight, FindsTheTopsHeightFromTheLeftOutline) {
     if (topHeight(*r.book) < 0.025) continue;
     const auto low = levelCoverHeight(r.calib, r.grey_L, r.grey_R, r.book->corners_left, desk,
                                       0.0, topHeight(*r.book) - 0.02);
-    if (low) EXPECT_LT(*low, topHeight(*r.book) - 0.015) << seed;
+    if (low) {
+      EXPECT_LT(*low, topHeight(*r.book) - 0.015) << seed;
+    }
   }
 }
 

@@ -1,0 +1,37 @@
+#pragma once
+// What the dense heights of the desk's surfaces (stereo/height_map.h) say about a top outline:
+// its own level, whether that surface runs on beyond its sides (a cover part, not a book), and
+// whether a band beside it lies at that level (part of the same top). Used by the chain once
+// the books are chosen (recognition_chain.cpp, dropCoverParts and widenToLevelBands).
+#include <optional>
+
+#include "common/quad.h"
+#include "stereo/height_map.h"
+
+namespace rovis::pipeline {
+
+// Whether the surface of a top outline (left pixels as delivered) runs on beyond its sides: of
+// its four sides the largest fraction of the surface beyond it (from 4 px out to a quarter of
+// the outline's extent across that side, over the side's middle 70 %) that lies within tol_m of
+// the outline's own surface (the median height of its interior, inset by 15 %). A book's top
+// ends at its borders (the desk, a side face or a lower book lies beyond them); a cover part,
+// a printed frame or a title block is surrounded by more of the same cover. 0 when the map has
+// too few heights inside the outline or beyond every side to tell.
+double surfaceBeyond(const stereo::HeightMap& map, const Quad& left_px, double tol_m);
+
+// The median height of an outline's interior (the middle 70 % of it, on a 15 x 15 grid);
+// nullopt when fewer than 20 of those pixels have a height.
+std::optional<double> interiorHeight(const stereo::HeightMap& map, const Quad& left_px);
+
+// The band between side `side` of `inner` and the parallel side of `outer` (oneSideMovedOut, book_selection.h):
+// its mean width in pixels, and the fraction of it (15 x 3 samples over its middle, along 70 %
+// of its length and at 30, 50 and 70 % across) within tol_m of the height `top`; NaN when fewer
+// than 10 samples have a height.
+struct LevelBand {
+  double width_px = 0;
+  double level = 0;
+};
+LevelBand bandAtLevel(const stereo::HeightMap& map, const Quad& inner, const Quad& outer, int side,
+                      double top, double tol_m);
+
+}  // namespace rovis::pipeline
