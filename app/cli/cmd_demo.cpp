@@ -50,6 +50,22 @@ int runDemo(const std::vector<std::string>& argv) {
                "noise-seed"});
   const Args a(argv, keys, chainFlags({"diagnose", "no-marker", "left-only"}));
   std::map<std::string, int> losses, false_kinds;
+  auto diagnose = [&](const std::vector<eval::BookDiagnosis>& books,
+                      const std::vector<eval::FalseDiagnosis>& falses) {
+    for (const auto& d : books) {
+      ++losses[eval::lossName(d.loss)];
+      if (d.loss != eval::Loss::kFound)
+        std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
+    }
+    for (const auto& f : falses) {
+      ++false_kinds[eval::falseKindName(f.kind)];
+      std::printf("  detection %d is no book: %s", f.detection, eval::falseKindName(f.kind));
+      if (f.truth_id >= 0)
+        std::printf(" (book %d: %.0f %% of it on the book, covering %.0f %% of the book)",
+                    f.truth_id, 100 * f.on_book, 100 * f.of_book);
+      std::printf("\n");
+    }
+  };
   const pipeline::ChainOptions o = chainOptions(a);
   const int first = a.integer("seed", 1, 0, 2000000000);
   const int n = a.integer("scenes", 3, 1, 10000);
@@ -111,6 +127,9 @@ int runDemo(const std::vector<std::string>& argv) {
       found += sc.found;
       detections += sc.detections;
       falses += sc.false_detections;
+      if (a.has("diagnose"))
+        diagnose(eval::diagnoseView(r.truth, v, match, 3.0 * rig.image_size.width / 1024.0),
+                 eval::diagnoseFalseDetections(r.truth, eval::withoutPose(v.books), match));
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
@@ -144,21 +163,9 @@ int runDemo(const std::vector<std::string>& argv) {
       sum_psi += e.psi_error_deg;
       ++matched;
     }
-    if (a.has("diagnose")) {
-      for (const auto& d : eval::diagnoseScene(r.truth, res, match, 3.0 * rig.image_size.width / 1024.0)) {
-        ++losses[eval::lossName(d.loss)];
-        if (d.loss != eval::Loss::kFound)
-          std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
-      }
-      for (const auto& f : eval::diagnoseFalseDetections(r.truth, res.books, match)) {
-        ++false_kinds[eval::falseKindName(f.kind)];
-        std::printf("  detection %d is no book: %s", f.detection, eval::falseKindName(f.kind));
-        if (f.truth_id >= 0)
-          std::printf(" (book %d: %.0f %% of it on the book, covering %.0f %% of the book)",
-                      f.truth_id, 100 * f.on_book, 100 * f.of_book);
-        std::printf("\n");
-      }
-    }
+    if (a.has("diagnose"))
+      diagnose(eval::diagnoseScene(r.truth, res, match, 3.0 * rig.image_size.width / 1024.0),
+               eval::diagnoseFalseDetections(r.truth, res.books, match));
     if (res.stereo_desk) {
       // The simulated desk top is the plane Z = top_z: the measured plane's tilt from it, and its
       // height above it at the desk's centre.
@@ -180,11 +187,19 @@ int runDemo(const std::vector<std::string>& argv) {
     detections += sc.detections;
     falses += sc.false_detections;
   }
+  auto printDiagnosis = [&] {
+    if (!a.has("diagnose")) return;
+    std::printf("where the books that had to be found went:\n");
+    for (const auto& [name, count] : losses) std::printf("  %-30s %d\n", name.c_str(), count);
+    std::printf("what the false detections are:\n");
+    for (const auto& [name, count] : false_kinds) std::printf("  %-44s %d\n", name.c_str(), count);
+  };
   if (a.has("left-only")) {
     std::printf("\nsummary over %d scene(s) at %.0f lx, left image alone: found %d of %d books "
                 "(%.1f %%), %d of %d detections false, %.1f ms per image\n",
                 n, light.lux, found, required, required ? 100.0 * found / required : 100.0, falses,
                 detections, n > failed ? sum_ms / (n - failed) : 0.0);
+    printDiagnosis();
     return 0;
   }
   std::printf("\nsummary over %d scene(s) at %.0f lx: found %d of %d books (%.1f %%), %d of %d "
@@ -199,12 +214,7 @@ int runDemo(const std::vector<std::string>& argv) {
                 "%.2f), %.1f mm off in height at its centre (at most %.1f)\n",
                 stereo_desks, sum_tilt / stereo_desks, max_tilt, 1000 * sum_dz / stereo_desks,
                 1000 * max_dz);
-  if (a.has("diagnose")) {
-    std::printf("where the books that had to be found went:\n");
-    for (const auto& [name, count] : losses) std::printf("  %-30s %d\n", name.c_str(), count);
-    std::printf("what the false detections are:\n");
-    for (const auto& [name, count] : false_kinds) std::printf("  %-44s %d\n", name.c_str(), count);
-  }
+  printDiagnosis();
   return 0;
 }
 

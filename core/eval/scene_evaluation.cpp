@@ -6,15 +6,21 @@
 
 namespace rovis::eval {
 
+namespace {
+
+bool mustBeFound(const sim::BookTruth& t, const MatchOptions& o) {
+  return std::max(t.occluded_left, t.occluded_right) < o.max_occlusion &&
+         std::min(t.in_image_left, t.in_image_right) >= o.min_in_image;
+}
+
+}  // namespace
+
 SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::Book3D>& books,
                       const MatchOptions& o) {
   SceneScore s;
   s.detections = static_cast<int>(books.size());
   std::vector<bool> truth_used(truth.books.size(), false);
-  auto required = [&](const sim::BookTruth& t) {
-    return std::max(t.occluded_left, t.occluded_right) < o.max_occlusion &&
-           std::min(t.in_image_left, t.in_image_right) >= o.min_in_image;
-  };
+  auto required = [&](const sim::BookTruth& t) { return mustBeFound(t, o); };
   for (const auto& t : truth.books)
     if (required(t)) ++s.required;
   for (size_t d = 0; d < books.size(); ++d) {
@@ -50,11 +56,15 @@ SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::
 
 SceneScore scoreView(const sim::SceneTruth& truth, const std::vector<pipeline::Book2D>& books,
                      const MatchOptions& o) {
-  std::vector<pipeline::Book3D> as3d(books.size());
-  for (size_t i = 0; i < books.size(); ++i) as3d[i].corners_left = books[i].corners;
-  SceneScore s = scoreScene(truth, as3d, o);
+  SceneScore s = scoreScene(truth, withoutPose(books), o);
   s.errors.clear();  // 3D errors of books without a pose mean nothing
   return s;
+}
+
+std::vector<pipeline::Book3D> withoutPose(const std::vector<pipeline::Book2D>& books) {
+  std::vector<pipeline::Book3D> as3d(books.size());
+  for (size_t i = 0; i < books.size(); ++i) as3d[i].corners_left = books[i].corners;
+  return as3d;
 }
 
 const char* falseKindName(FalseKind k) {
@@ -125,34 +135,57 @@ const char* lossName(Loss l) {
   return "?";
 }
 
+namespace {
+
+double nearestTo(const auto& items, const Quad& q, auto corners) {
+  double best = 1e300;
+  for (const auto& it : items) best = std::min(best, maxCornerDistance(corners(it), q));
+  return best;
+}
+
+// The left view's stages: a candidate, then a positive of the classifier; kNotSelected past them.
+Loss leftViewLoss(const sim::BookTruth& t, const pipeline::ViewResult& left, double candidate_px) {
+  const auto cand = [](const features::Candidate& c) { return c.corners; };
+  const auto pos = [](const pipeline::Book2D& b) { return b.corners; };
+  if (nearestTo(left.candidates, t.corners_left, cand) > candidate_px) return Loss::kNoCandidate;
+  if (nearestTo(left.positives, t.corners_left, pos) > candidate_px) return Loss::kNotClassified;
+  return Loss::kNotSelected;
+}
+
+}  // namespace
+
 std::vector<BookDiagnosis> diagnoseScene(const sim::SceneTruth& truth,
                                          const pipeline::StereoResult& res, const MatchOptions& o,
                                          double candidate_px) {
   std::vector<BookDiagnosis> out;
-  auto nearest = [](const auto& items, const Quad& q, auto corners) {
-    double best = 1e300;
-    for (const auto& it : items) best = std::min(best, maxCornerDistance(corners(it), q));
-    return best;
-  };
+  const auto pos = [](const pipeline::Book2D& b) { return b.corners; };
+  const auto book = [](const pipeline::Book3D& b) { return b.corners_left; };
   for (const auto& t : truth.books) {
-    if (std::max(t.occluded_left, t.occluded_right) >= o.max_occlusion ||
-        std::min(t.in_image_left, t.in_image_right) < o.min_in_image)
-      continue;
+    if (!mustBeFound(t, o)) continue;
     BookDiagnosis d;
     d.truth_id = t.id;
-    const auto cand = [](const features::Candidate& c) { return c.corners; };
-    const auto pos = [](const pipeline::Book2D& b) { return b.corners; };
-    const auto book = [](const pipeline::Book3D& b) { return b.corners_left; };
-    if (nearest(res.books, t.corners_left, book) <= o.max_corner_px)
+    if (nearestTo(res.books, t.corners_left, book) <= o.max_corner_px)
       d.loss = Loss::kFound;
-    else if (nearest(res.left.candidates, t.corners_left, cand) > candidate_px)
-      d.loss = Loss::kNoCandidate;
-    else if (nearest(res.left.positives, t.corners_left, pos) > candidate_px)
-      d.loss = Loss::kNotClassified;
-    else if (nearest(res.right.positives, t.corners_right, pos) > candidate_px)
+    else if ((d.loss = leftViewLoss(t, res.left, candidate_px)) == Loss::kNotSelected &&
+             nearestTo(res.right.positives, t.corners_right, pos) > candidate_px)
       d.loss = Loss::kNoRightOutline;
-    else
-      d.loss = Loss::kNotSelected;
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::vector<BookDiagnosis> diagnoseView(const sim::SceneTruth& truth,
+                                        const pipeline::ViewResult& left, const MatchOptions& o,
+                                        double candidate_px) {
+  std::vector<BookDiagnosis> out;
+  const auto pos = [](const pipeline::Book2D& b) { return b.corners; };
+  for (const auto& t : truth.books) {
+    if (!mustBeFound(t, o)) continue;
+    BookDiagnosis d;
+    d.truth_id = t.id;
+    d.loss = nearestTo(left.books, t.corners_left, pos) <= o.max_corner_px
+                 ? Loss::kFound
+                 : leftViewLoss(t, left, candidate_px);
     out.push_back(d);
   }
   return out;

@@ -89,4 +89,15 @@ std::vector<BookDiagnosis> diagnoseScene(const sim::SceneTruth& truth,
                                          const MatchOptions& options = {},
                                          double candidate_px = 3.0);
 
+// The same for the 2D recognition of the left image alone: found, no candidate, rejected by the
+// classifier, or another outline reported (kNoRightOutline does not occur).
+std::vector<BookDiagnosis> diagnoseView(const sim::SceneTruth& truth,
+                                        const pipeline::ViewResult& left,
+                                        const MatchOptions& options = {},
+                                        double candidate_px = 3.0);
+
+// The books of a 2D result as detections without a pose (corners_left only), as scoreView()
+// matches them.
+std::vector<pipeline::Book3D> withoutPose(const std::vector<pipeline::Book2D>& books);
+
 }  // namespace rovis::eval

@@ -479,6 +479,48 @@ bool collinear(const Quad& a, int i, const Quad& b, int j, double tol_px) {
 
 }  // namespace
 
+std::vector<PartsUnion> adjoiningUnions(const Quad& qa, const Quad& qb) {
+  std::vector<PartsUnion> out;
+  for (int i = 0; i < 2; ++i)
+    for (int jj = 0; jj < 4; ++jj) {
+      // Sides i and i+2 of A on the lines of sides jj and jj+2 of B (either direction).
+      if (!collinear(qa, i, qb, jj, 2.5) || !collinear(qa, i + 2, qb, (jj + 2) % 4, 2.5)) continue;
+      // Extremes along the shared direction, corner by corner.
+      const cv::Point2d d = qa[(i + 1) % 4] - qa[i];
+      const auto at = [&](PartsUnion::Corner c) { return (c.first == 0 ? qa : qb)[c.second]; };
+      // Line 1 holds A[i], A[i+1], B[jj], B[jj+1]; line 2 A[i+2], A[i+3], B[jj+2], B[jj+3].
+      auto extreme = [&](const std::array<PartsUnion::Corner, 4>& cand, bool lowest) {
+        PartsUnion::Corner best = cand[0];
+        double bv = 0;
+        for (size_t k = 0; k < cand.size(); ++k) {
+          const double v = at(cand[k]).dot(d);
+          if (k == 0 || (lowest ? v < bv : v > bv)) bv = v, best = cand[k];
+        }
+        return best;
+      };
+      const std::array<PartsUnion::Corner, 4> l1 = {{{0, i}, {0, (i + 1) % 4}, {1, jj}, {1, (jj + 1) % 4}}};
+      const std::array<PartsUnion::Corner, 4> l2 = {{{0, (i + 2) % 4}, {0, (i + 3) % 4}, {1, (jj + 2) % 4}, {1, (jj + 3) % 4}}};
+      PartsUnion u;
+      u.from = {extreme(l1, true), extreme(l1, false), extreme(l2, false), extreme(l2, true)};
+      // The parts must touch: the union is barely longer than the two together.
+      const double len_a = std::abs((qa[(i + 1) % 4] - qa[i]).dot(d)) / cv::norm(d);
+      const double len_b = std::abs((qb[(jj + 1) % 4] - qb[jj]).dot(d)) / cv::norm(d);
+      const double len_u = std::abs((at(u.from[1]) - at(u.from[0])).dot(d)) / cv::norm(d);
+      if (len_u > len_a + len_b + 10.0) continue;
+      for (int k = 0; k < 4; ++k) u.corners[k] = at(u.from[k]);
+      if (!isConvex(u.corners)) continue;
+      if (signedArea(u.corners) < 0) {
+        std::reverse(u.corners.begin(), u.corners.end());
+        std::reverse(u.from.begin(), u.from.end());
+      }
+      const int shift = topLeftShift(u.corners);
+      const PartsUnion v = u;
+      for (int k = 0; k < 4; ++k) u.corners[k] = v.corners[(k + shift) % 4], u.from[k] = v.from[(k + shift) % 4];
+      out.push_back(u);
+    }
+  return out;
+}
+
 std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const ViewResult& lv,
                                          const cv::Mat& grey_L, const cv::Mat& grey_R,
                                          const camera::StereoCalibration& calib,
@@ -494,59 +536,23 @@ std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const Vi
         const cv::Matx33d& R = A.book.frame.R;
         const cv::Vec3d nA(R(0, 2), R(1, 2), R(2, 2));
         if (std::abs(nA.dot(B.book.frame.origin - A.book.frame.origin)) > o.same_plane_m) continue;
-        const Quad& qa = A.leftCorners(lv);
-        const Quad& qb = B.leftCorners(lv);
-        for (int i = 0; i < 2 && !merged; ++i)
-          for (int j = 0; j < 4 && !merged; ++j) {
-            // Sides i and i+2 of A on the lines of sides j and j+2 of B (either direction).
-            int jj = -1;
-            if (collinear(qa, i, qb, j, 2.5) && collinear(qa, i + 2, qb, (j + 2) % 4, 2.5)) jj = j;
-            if (jj < 0) continue;
-            // Extremes along the shared direction, corner by corner (left and right views alike).
-            const cv::Point2d d = qa[(i + 1) % 4] - qa[i];
-            // Line 1 holds A[i], A[i+1], B[j], B[j+1]; line 2 A[i+2], A[i+3], B[j+2], B[j+3].
-            auto extreme = [&](const std::array<std::pair<int, int>, 4>& cand, bool lowest) {
-              std::pair<int, int> best = cand[0];
-              double bv = 0;
-              for (size_t k = 0; k < cand.size(); ++k) {
-                const Quad& q = cand[k].first == 0 ? qa : qb;
-                const double v = q[cand[k].second].dot(d);
-                if (k == 0 || (lowest ? v < bv : v > bv)) bv = v, best = cand[k];
-              }
-              return best;
-            };
-            const std::array<std::pair<int, int>, 4> l1 = {{{0, i}, {0, (i + 1) % 4}, {1, jj}, {1, (jj + 1) % 4}}};
-            const std::array<std::pair<int, int>, 4> l2 = {{{0, (i + 2) % 4}, {0, (i + 3) % 4}, {1, (jj + 2) % 4}, {1, (jj + 3) % 4}}};
-            const std::array<std::pair<int, int>, 4> pick = {extreme(l1, true), extreme(l1, false), extreme(l2, false), extreme(l2, true)};
-            // The parts must touch: the union is barely longer than the two together.
-            const double len_a = std::abs((qa[(i + 1) % 4] - qa[i]).dot(d)) / cv::norm(d);
-            const double len_b = std::abs((qb[(jj + 1) % 4] - qb[jj]).dot(d)) / cv::norm(d);
-            const auto corner = [&](std::pair<int, int> c, bool right) {
-              const StereoMatch& s = c.first == 0 ? A : B;
-              return right ? s.image_right[c.second] : (c.first == 0 ? qa : qb)[c.second];
-            };
-            const double len_u = std::abs((corner(pick[1], false) - corner(pick[0], false)).dot(d)) / cv::norm(d);
-            if (len_u > len_a + len_b + 10.0) continue;
-            Quad ul, ur;
-            for (int k = 0; k < 4; ++k) ul[k] = corner(pick[k], false), ur[k] = corner(pick[k], true);
-            if (!isConvex(ul)) continue;
-            const int s = signedArea(ul) < 0 ? 1 : 0;
-            if (s) std::reverse(ul.begin(), ul.end()), std::reverse(ur.begin(), ur.end());
-            const int shift = topLeftShift(ul);
-            Quad ol, orr;
-            for (int k = 0; k < 4; ++k) ol[k] = ul[(k + shift) % 4], orr[k] = ur[(k + shift) % 4];
-            const Quad il = toQuad(calib.undistortLeft(toVec(ol)));
-            const Quad ir = toQuad(calib.undistortRight(toVec(orr)));
-            auto book = stereo::reconstructBook(calib, F, il, ir, grey_L, grey_R, ol, orr, o.stereo);
-            if (!book) continue;
-            StereoMatch u = A;
-            u.book = *book;
-            u.image_right = orr;
-            u.outline_left = ol;
-            kept[a] = u;
-            kept.erase(kept.begin() + static_cast<long>(b));
-            merged = true;
-          }
+        for (const PartsUnion& u : adjoiningUnions(A.leftCorners(lv), B.leftCorners(lv))) {
+          // The right view's corners that correspond to the union's left ones.
+          Quad ur;
+          for (int k = 0; k < 4; ++k) ur[k] = (u.from[k].first == 0 ? A : B).image_right[u.from[k].second];
+          const Quad il = toQuad(calib.undistortLeft(toVec(u.corners)));
+          const Quad ir = toQuad(calib.undistortRight(toVec(ur)));
+          auto book = stereo::reconstructBook(calib, F, il, ir, grey_L, grey_R, u.corners, ur, o.stereo);
+          if (!book) continue;
+          StereoMatch m = A;
+          m.book = *book;
+          m.image_right = ur;
+          m.outline_left = u.corners;
+          kept[a] = m;
+          kept.erase(kept.begin() + static_cast<long>(b));
+          merged = true;
+          break;
+        }
       }
   }
   return kept;

@@ -66,6 +66,16 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& matches, const View
 // side of inner (from corner i to i + 1), or -1.
 int oneSideMovedOut(const Quad& inner, const Quad& outer);
 
+// Two outlines of one view whose opposite sides lie on the same two lines (within 2.5 px and 3
+// degrees) and that touch along them (the union at most 10 px longer than both together): the
+// outline that joins them. Every way the sides pair up gives one (usually the same outline).
+struct PartsUnion {
+  using Corner = std::pair<int, int>;  // (0: the first outline, 1: the second; its corner)
+  Quad corners;                        // top-left first, clockwise
+  std::array<Corner, 4> from{};        // where corner k comes from
+};
+std::vector<PartsUnion> adjoiningUnions(const Quad& a, const Quad& b);
+
 // Parts of one cover (cut by a printed band or the spine) come out as separate coplanar
 // rectangles sharing two collinear opposite sides and touching. Joins them into one book while
 // the union passes the stereo checks; returns the merged list of kept matches.

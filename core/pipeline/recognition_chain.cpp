@@ -11,6 +11,7 @@
 #include "pipeline/book_selection.h"
 #include "pipeline/level_surfaces.h"
 #include "pipeline/occluded_books.h"
+#include "pipeline/view_books.h"
 #include "pipeline/working_scale.h"
 
 namespace rovis::pipeline {
@@ -29,6 +30,9 @@ void ChainOptions::check() const {
   if (!(roi_margin_px >= 0)) throw Error(ErrorCode::kBadArgument, "ROI margin must be >= 0");
   if (!(max_overlap > 0 && max_overlap <= 1))
     throw Error(ErrorCode::kBadArgument, "max overlap must be in (0, 1]");
+  if (!(view_side_face_min_px >= 0 && view_side_face_max_px > view_side_face_min_px))
+    throw Error(ErrorCode::kBadArgument, "a side face's extent in the image must be a range "
+                                         "of pixels, 0 <= min < max");
   if (!(same_plane_m > 0) || !(min_height_above_desk_m >= 0) ||
       !(max_height_above_desk_m > min_height_above_desk_m) || !(max_tilt_deg > 0 && max_tilt_deg <= 90) || !(side_face_match_px > 0) ||
       !(rank_tie_fraction >= 0 && rank_tie_fraction < 1) || !(rank_tie_side_margin >= 0) ||
@@ -220,7 +224,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o,
                               const std::optional<roi::MarkerDetection>* known_left);
 
-// The 2D recognition in an ROI already found (options checked).
+// The classified outlines of one view in an ROI already found (options checked).
 ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::MarkerDetection> marker,
                        const ChainOptions& o) {
   ViewResult v;
@@ -229,19 +233,6 @@ ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::Ma
   v.segmentation = segmentation::segment(image, v.roi, o.boundary);
   v.candidates = features::findCandidates(v.segmentation, o.features, &v.candidates_truncated);
   appendPositives(&v, v.candidates, o);
-  // 2D result: most edge evidence first (as in book_selection.cpp), an outline
-  // mostly inside an accepted one is suppressed (a cover's inner frames, a title block).
-  std::vector<int> order(v.positives.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto rank = [&](int i) { return v.positives[i].candidate.evidence(); };
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
-  for (int i : order) {
-    // "Top + side face" outlines are books only where stereo lifts them to the top.
-    bool keep = v.positives[i].candidate.side_face_side < 0;
-    for (const auto& b : v.books)
-      if (smallerOverlap(b.corners, v.positives[i].corners) > o.max_overlap) keep = false;
-    if (keep) v.books.push_back(v.positives[i]);
-  }
   return v;
 }
 
@@ -282,6 +273,7 @@ ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& ex
                          const ChainOptions& o) {
   const WorkingView w = workingView(image, explicit_roi, o);
   ViewResult v = recognizeIn(w.image, w.roi, w.marker, o);
+  v.books = viewBooks(v, o);
   w.scale.toDelivered(&v);
   return v;
 }

@@ -60,6 +60,14 @@ struct ChainOptions {
   // (inner cover frames, duplicates) unless stereo puts them on different planes.
   double max_overlap = 0.5;
   double same_plane_m = 0.006;     // planes closer than this are the same surface
+  // The 2D recognition of one view (recognizeView, pipeline/view_books.h): an outline is a book
+  // only where the view shows a side face below it, a parallel edge view_side_face_min_px to
+  // view_side_face_max_px beyond one of its sides to which its lateral borders run on. Simulated
+  // scenes 1-40, books found of 112 / false detections: 74 / 57 without the test, 80 / 36 with
+  // it (docs/paper-notes.md). Off for objects seen straight from above.
+  bool view_needs_side_face = true;
+  double view_side_face_min_px = 3.0;
+  double view_side_face_max_px = 80.0;
   // Books have thickness: with the desk plane known (marker seen in both views), every top-face
   // corner must lie at least this high above it. Rejects sheets of paper, shadows and outlines
   // that run down a book's side face to the desk.
@@ -131,7 +139,7 @@ struct ViewResult {
   std::vector<features::Candidate> candidates;  // all of N_#
   bool candidates_truncated = false;
   std::vector<Book2D> positives;  // classified as books, duplicates removed
-  std::vector<Book2D> books;      // 2D result: positives after overlap suppression
+  std::vector<Book2D> books;      // 2D result (recognizeView only; view_books.h)
 };
 
 struct Book3D {
