@@ -37,7 +37,7 @@ std::string chainUsage() {
          "                         level (dense stereo, ChainOptions::height_map)\n"
          "  --no-side-face-test    the 2D recognition (--left alone) also reports outlines\n"
          "                         without a side face beyond them (flat objects, a desk seen\n"
-         "                         straight from above; ChainOptions::view_needs_side_face)\n"
+         "                         straight from above; ChainOptions::view_side_face)\n"
          "  --no-desk-scale        keep the working width whatever size the marker is seen at\n"
          "                         (ChainOptions::desk_px_per_m = 0)\n"
          "  --no-stereo-desk       without the marker in both views, fail (or, with --roi, run\n"
@@ -58,7 +58,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.cover_plane.enabled = !a.has("no-cover-plane");
   o.stereo_desk.enabled = !a.has("no-stereo-desk");
   o.height_map.enabled = !a.has("no-height-map");
-  o.view_needs_side_face = !a.has("no-side-face-test");
+  o.view_side_face.enabled = !a.has("no-side-face-test");
   if (a.has("no-desk-scale")) o.desk_px_per_m = 0;
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");

@@ -30,9 +30,7 @@ void ChainOptions::check() const {
   if (!(roi_margin_px >= 0)) throw Error(ErrorCode::kBadArgument, "ROI margin must be >= 0");
   if (!(max_overlap > 0 && max_overlap <= 1))
     throw Error(ErrorCode::kBadArgument, "max overlap must be in (0, 1]");
-  if (!(view_side_face_min_px >= 0 && view_side_face_max_px > view_side_face_min_px))
-    throw Error(ErrorCode::kBadArgument, "a side face's extent in the image must be a range "
-                                         "of pixels, 0 <= min < max");
+  view_side_face.check();
   if (!(same_plane_m > 0) || !(min_height_above_desk_m >= 0) ||
       !(max_height_above_desk_m > min_height_above_desk_m) || !(max_tilt_deg > 0 && max_tilt_deg <= 90) || !(side_face_match_px > 0) ||
       !(rank_tie_fraction >= 0 && rank_tie_fraction < 1) || !(rank_tie_side_margin >= 0) ||

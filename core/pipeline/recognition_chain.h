@@ -22,6 +22,16 @@
 
 namespace rovis::pipeline {
 
+// How the 2D result of one view tells a book's top from a flat outline (view_books.h).
+struct ViewSideFaceOptions {
+  bool enabled = true;
+  double min_px = 3.0;     // the face's bottom edge lies this far beyond the top's side ...
+  double max_px = 80.0;    // ... at most (working pixels: a thick book seen steeply)
+  double contrast = 0.35;  // its gradient at least this fraction of the side's own (median)
+  double support = 0.7;    // over this fraction of the side's middle 70 %
+  void check() const;      // throws rovis::Error(kBadArgument)
+};
+
 struct ChainOptions {
   segmentation::BoundaryOptions boundary;
   features::FeatureOptions features;
@@ -60,14 +70,11 @@ struct ChainOptions {
   // (inner cover frames, duplicates) unless stereo puts them on different planes.
   double max_overlap = 0.5;
   double same_plane_m = 0.006;     // planes closer than this are the same surface
-  // The 2D recognition of one view (recognizeView, pipeline/view_books.h): an outline is a book
-  // only where the view shows a side face below it, a parallel edge view_side_face_min_px to
-  // view_side_face_max_px beyond one of its sides to which its lateral borders run on. Simulated
-  // scenes 1-40, books found of 112 / false detections: 74 / 57 without the test, 80 / 36 with
-  // it (docs/paper-notes.md). Off for objects seen straight from above.
-  bool view_needs_side_face = true;
-  double view_side_face_min_px = 3.0;
-  double view_side_face_max_px = 80.0;
+  // The 2D recognition of one view (recognizeView): an outline is a book only where the view
+  // shows a side face beyond it (pipeline/view_books.h, hasSideFace). Simulated scenes 1-40,
+  // books found of 112 / false detections: 74 / 57 without the test, 82 / 37 with it; at 60 lx
+  // 68 / 58 and 68 / 43 (docs/paper-notes.md). Off for objects seen straight from above.
+  ViewSideFaceOptions view_side_face;
   // Books have thickness: with the desk plane known (marker seen in both views), every top-face
   // corner must lie at least this high above it. Rejects sheets of paper, shadows and outlines
   // that run down a book's side face to the desk.

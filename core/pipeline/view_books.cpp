@@ -1,26 +1,63 @@
 #include "pipeline/view_books.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
-#include "pipeline/book_selection.h"
+#include "common/error.h"
 
 namespace rovis::pipeline {
 
-bool hasSideFace(const Quad& top, const std::vector<features::Candidate>& candidates,
-                 double min_px, double max_px) {
-  const cv::Point2d centre = (top[0] + top[1] + top[2] + top[3]) * 0.25;
-  for (const auto& c : candidates) {
-    const int k = oneSideMovedOut(top, c.corners);
-    if (k < 0) continue;
-    const cv::Point2d a = top[k], b = top[(k + 1) % 4], d = b - a;
-    cv::Point2d out(-d.y, d.x);
-    out *= 1.0 / std::max(1e-9, cv::norm(out));
-    if (out.dot((a + b) * 0.5 - centre) < 0) out = -out;
-    // How far the moved side lies beyond the top's side (its farther end).
-    double beyond = 0;
-    for (const auto& p : c.corners) beyond = std::max(beyond, (p - a).dot(out));
-    if (beyond >= min_px && beyond <= max_px) return true;
+void ViewSideFaceOptions::check() const {
+  if (!(min_px >= 0 && max_px > min_px && max_px <= 1000) || !(contrast > 0) ||
+      !(support > 0 && support <= 1))
+    throw Error(ErrorCode::kBadArgument, "side face test: 0 <= min < max pixels, a positive "
+                                         "contrast and a support in (0, 1] needed");
+}
+
+bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
+                 const ViewSideFaceOptions& o) {
+  const cv::Rect& roi = seg.roi.rect;
+  // Gradient across unit direction n at full-image point q (nearest pixel); -1 outside the ROI.
+  auto across = [&](const cv::Point2d& q, const cv::Point2d& n) {
+    const int x = cvRound(q.x) - roi.x, y = cvRound(q.y) - roi.y;
+    if (x < 0 || y < 0 || x >= seg.dx.cols || y >= seg.dx.rows) return -1.0;
+    return std::abs(seg.dx.at<short>(y, x) * n.x + seg.dy.at<short>(y, x) * n.y);
+  };
+  const cv::Point2d centre = cornerMean(top);
+  const int first = static_cast<int>(std::ceil(o.min_px)), last = static_cast<int>(std::floor(o.max_px));
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d a = top[k], b = top[(k + 1) % 4];
+    const double len = cv::norm(b - a);
+    if (len < 10) continue;
+    const cv::Point2d d = (b - a) / len;
+    cv::Point2d n(-d.y, d.x);
+    if (n.dot((a + b) * 0.5 - centre) < 0) n = -n;
+    // Each sample's profile across the side, one value per pixel outwards from 2 px inside it:
+    // profile[i] at offset i - 2.
+    std::vector<std::vector<double>> profiles;
+    for (double t = 0.15 * len; t <= 0.85 * len; t += 2.0) {
+      std::vector<double> g(static_cast<size_t>(last + 5));
+      for (size_t i = 0; i < g.size(); ++i) g[i] = across(a + d * t + n * (static_cast<double>(i) - 2), n);
+      profiles.push_back(std::move(g));
+    }
+    std::vector<double> own;  // the side's contrast: the largest within 1 px of it
+    for (const auto& g : profiles)
+      if (const double m = std::max({g[1], g[2], g[3]}); m >= 0) own.push_back(m);
+    if (own.size() < 5) continue;
+    std::nth_element(own.begin(), own.begin() + static_cast<long>(own.size() / 2), own.end());
+    const double floor_g = o.contrast * own[own.size() / 2];
+    if (!(floor_g > 0)) continue;
+    for (int off = first; off <= last; ++off) {
+      int backed = 0;
+      for (const auto& g : profiles) {
+        bool ridge = false;  // a local maximum along the normal within 1 px of the offset
+        for (int i = off + 1; i <= off + 3 && !ridge; ++i)
+          ridge = g[i] >= floor_g && g[i] >= g[i - 1] && g[i] >= g[i + 1] && g[i] > g[i - 2];
+        backed += ridge;
+      }
+      if (backed >= o.support * static_cast<double>(profiles.size())) return true;
+    }
   }
   return false;
 }
@@ -33,18 +70,13 @@ std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o) {
     return P[a].candidate.evidence() > P[b].candidate.evidence();
   });
   std::vector<Book2D> books;
-  auto overlapsKept = [&](const Quad& q) {
-    for (const Book2D& b : books)
-      if (smallerOverlap(b.corners, q) > o.max_overlap) return true;
-    return false;
-  };
   for (int i : order) {
     // "Top + side face" outlines are books only where stereo lifts them to the top.
     if (P[i].candidate.side_face_side >= 0) continue;
-    if (overlapsKept(P[i].corners)) continue;
-    if (o.view_needs_side_face &&
-        !hasSideFace(P[i].corners, v.candidates, o.view_side_face_min_px, o.view_side_face_max_px))
-      continue;
+    bool overlaps = false;
+    for (const Book2D& b : books) overlaps = overlaps || smallerOverlap(b.corners, P[i].corners) > o.max_overlap;
+    if (overlaps) continue;
+    if (o.view_side_face.enabled && !hasSideFace(P[i].corners, v.segmentation, o.view_side_face)) continue;
     books.push_back(P[i]);
   }
   return books;

@@ -5,22 +5,25 @@
 #include <vector>
 
 #include "common/quad.h"
-#include "features/book_candidates.h"
 #include "pipeline/recognition_chain.h"
+#include "segmentation/boundary_segmentation.h"
 
 namespace rovis::pipeline {
 
-// Whether the view shows a side face below `top`: one of `candidates` is `top` with one side
-// moved outwards (book_selection.h, oneSideMovedOut) by min_px to max_px, the face's bottom edge
-// on the desk with the top's lateral borders running on down to it. A book has a thickness;
-// a sheet of paper, a printed frame inside a cover or the desk's own border have none.
-bool hasSideFace(const Quad& top, const std::vector<features::Candidate>& candidates,
-                 double min_px, double max_px);
+// Whether the view shows a side face beyond one of the sides of `top` (full-image pixels of
+// the segmentation's image): an edge parallel to that side, min_px to max_px outwards, where
+// the gradient across the side has a ridge of its own (a local maximum along the normal, not
+// the side's own blurred flank) of at least `contrast` times the side's median contrast, at
+// `support` of the samples (every 2 px along the side's middle 70 %, within 1 px of the offset).
+// A book has a thickness, and a camera that looks at a desk obliquely sees the bottom edge of a
+// face below its top; a sheet of paper, a shadow or the desk's own border shows none.
+bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
+                 const ViewSideFaceOptions& options);
 
 // The books of one view from its positives: most edge evidence first; "top + side face"
-// outlines are not books alone; with ChainOptions::view_needs_side_face only outlines with a
-// side face (hasSideFace); an outline overlapping an accepted one by more than max_overlap of
-// the smaller is the same object.
+// outlines are not books alone; an outline overlapping an accepted one by more than
+// max_overlap of the smaller is the same object; with view_side_face.enabled only outlines with
+// a side face (hasSideFace) are accepted, and one without does not suppress others.
 std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o);
 
 }  // namespace rovis::pipeline

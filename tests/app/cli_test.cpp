@@ -117,14 +117,7 @@ TEST_F(Cli, DemoWithoutTheMarkerAndOfTheLeftImageAlone) {
   ASSERT_EQ(left.code, 0) << left.err;
   EXPECT_NE(left.out.find("where the books that had to be found went:"), std::string::npos) << left.out;
   EXPECT_NE(left.out.find("what the false detections are:"), std::string::npos) << left.out;
-  // Three of them there: the fourth book's own outline has no side face among the candidates
-  // (its face's bottom edge makes no outline with its lateral borders), a frame printed inside
-  // its cover does (view_books.h).
-  int found_left = -1;
-  const size_t at = left.out.find("left image alone: found ");
-  ASSERT_NE(at, std::string::npos) << left.out;
-  ASSERT_EQ(std::sscanf(left.out.c_str() + at, "left image alone: found %d of 4 books", &found_left), 1);
-  EXPECT_GE(found_left, 3) << left.out;
+  EXPECT_NE(left.out.find("left image alone: found 4 of 4 books"), std::string::npos) << left.out;
   // detect on such a pair says where its desk came from; without the stereo desk it is the
   // paper's error.
   const CliRun sim = run("simulate --seed 11 --no-marker --out " + tmp("nomarker"));

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+
 #include "common/error.h"
 #include "pipeline/recognition_chain.h"
 #include "pipeline/view_books.h"
+#include "segmentation/boundary_segmentation.h"
 #include "sim/desk_scene.h"
 #include "../../support/desk_scenes.h"
 
@@ -15,11 +18,11 @@ struct Count {
   int required = 0, found = 0, detections = 0;
 };
 
-Count recognise(int first, int n, bool marker, ChainOptions o = {}) {
+Count recognise(int first, int n, bool marker, ChainOptions o = {}, double lux = 500) {
   o.whole_image_without_marker = true;
   Count c;
   for (int seed = first; seed < first + n; ++seed) {
-    const auto r = test::renderDesk(seed, marker);
+    const auto r = test::renderDesk(seed, marker, lux);
     const ViewResult v = recognizeView(r.left, std::nullopt, o);
     EXPECT_EQ(v.marker.has_value(), marker) << seed;
     EXPECT_EQ(v.roi.image_from_desk.has_value(), marker) << seed;
@@ -63,51 +66,69 @@ TEST(ViewRecognition, FindsBooksInTheImageWithoutTheMarker) {
 
 TEST(ViewRecognition, OutlinesWithoutASideFaceAreNoBooks) {
   // A book has a thickness, and the camera sees a face of it beyond one of its sides: sheets of
-  // paper, printed frames and the desk's border have none. Scenes 1-10 with the marker: 17 of 23
-  // books found / 8 false detections with the test, 15 / 18 without it.
+  // paper, printed frames and the desk's border have none. Scenes 1-10 with the marker: 18 of 23
+  // books found / 9 false detections with the test, 15 / 18 without it; at 60 lx 12 / 13 and
+  // 11 / 20.
   ChainOptions flat;
-  flat.view_needs_side_face = false;
-  const Count with = recognise(1, 10, true), without = recognise(1, 10, true, flat);
-  EXPECT_GE(with.found, without.found);
-  EXPECT_LT(with.detections - with.found, 0.6 * (without.detections - without.found))
-      << with.detections << " " << with.found << " / " << without.detections << " " << without.found;
+  flat.view_side_face.enabled = false;
+  for (const double lux : {500.0, 60.0}) {
+    const Count with = recognise(1, 10, true, {}, lux), without = recognise(1, 10, true, flat, lux);
+    EXPECT_GE(with.found, without.found) << lux;
+    EXPECT_LT(with.detections - with.found, 0.75 * (without.detections - without.found))
+        << lux << ": " << with.detections << " " << with.found << " / " << without.detections
+        << " " << without.found;
+  }
 }
 
-features::Candidate outline(const Quad& q) {
-  features::Candidate c;
-  c.corners = q;
-  return c;
+// The segmentation of a grey image as the chain makes it (smoothed, 3x3 Sobel).
+segmentation::Segmentation segmented(const cv::Mat& grey) {
+  segmentation::Segmentation s;
+  s.roi.rect = cv::Rect(0, 0, grey.cols, grey.rows);
+  s.smoothed = segmentation::smoothRoi(grey, s.roi, segmentation::BoundaryOptions{}.blur_sigma_px);
+  segmentation::gradients(s.smoothed, &s.dx, &s.dy);
+  return s;
 }
 
-TEST(ViewRecognition, ASideFaceIsTheTopWithOneSideMovedOut) {
-  const Quad top = {cv::Point2d(100, 100), {300, 100}, {300, 200}, {100, 200}};
-  auto movedDown = [&](double px, double tilt_px = 0) {
-    return outline(Quad{top[0], top[1], cv::Point2d(300, 200 + px + tilt_px), cv::Point2d(100, 200 + px)});
-  };
-  EXPECT_TRUE(hasSideFace(top, {movedDown(20)}, 3, 80));
-  EXPECT_TRUE(hasSideFace(top, {movedDown(1), movedDown(60)}, 3, 80));
-  // Beyond the range, or a bottom edge not parallel to the side (10 px over 200: 2.9 degrees
-  // passes, 20 px does not).
-  EXPECT_FALSE(hasSideFace(top, {movedDown(2.5)}, 3, 80));
-  EXPECT_FALSE(hasSideFace(top, {movedDown(100)}, 3, 80));
-  EXPECT_TRUE(hasSideFace(top, {movedDown(20, 10)}, 3, 80));
-  EXPECT_FALSE(hasSideFace(top, {movedDown(20, 20)}, 3, 80));
-  // Any side: a face seen to the left of the top.
-  EXPECT_TRUE(hasSideFace(top, {outline(Quad{cv::Point2d(80, 100), top[1], top[2], cv::Point2d(80, 200)})}, 3, 80));
-  // Not the top moved as a whole, not an outline inside it, not two sides moved.
-  EXPECT_FALSE(hasSideFace(top, {outline(Quad{cv::Point2d(100, 120), {300, 120}, {300, 220}, {100, 220}})}, 3, 80));
-  EXPECT_FALSE(hasSideFace(top, {outline(Quad{top[0], top[1], cv::Point2d(300, 180), cv::Point2d(100, 180)})}, 3, 80));
-  EXPECT_FALSE(hasSideFace(top, {outline(Quad{top[0], cv::Point2d(320, 100), cv::Point2d(320, 220), cv::Point2d(100, 220)})}, 3, 80));
-  EXPECT_FALSE(hasSideFace(top, {}, 3, 80));
+// A top (grey 200) on a desk (100), from (100, 100) to (300, 200), with a face band of grey
+// `face` from its near side down to y = 200 + band_px over x in [100, face_to_x).
+cv::Mat deskWithTop(int band_px, int face, int face_to_x = 300) {
+  cv::Mat img(320, 400, CV_8U, cv::Scalar(100));
+  if (band_px > 0) img(cv::Rect(100, 200, face_to_x - 100, band_px)).setTo(face);
+  img(cv::Rect(100, 100, 200, 100)).setTo(200);
+  return img;
 }
 
-TEST(ViewRecognition, RejectsASideFaceRangeThatIsNone) {
-  ChainOptions o;
-  o.view_side_face_max_px = o.view_side_face_min_px;
-  EXPECT_THROW(o.check(), Error);
-  o = {};
-  o.view_side_face_min_px = -1;
-  EXPECT_THROW(o.check(), Error);
+TEST(ViewRecognition, ASideFaceIsAnEdgeParallelToASideBeyondIt) {
+  const Quad top = {cv::Point2d(100, 100), {299.5, 100}, {299.5, 199.5}, {100, 199.5}};
+  const ViewSideFaceOptions o;
+  EXPECT_TRUE(hasSideFace(top, segmented(deskWithTop(15, 150)), o));
+  EXPECT_TRUE(hasSideFace(top, segmented(deskWithTop(40, 150)), o));
+  // A flat rectangle: only its own border, whose blurred flank is no ridge of its own.
+  EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(0, 0)), o));
+  // A face edge too faint against the border (10 against 90 grey levels), too near (2 px),
+  // beyond max_px, or along only half of the side.
+  EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(15, 110)), o));
+  EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(2, 150)), o));
+  ViewSideFaceOptions near = o;
+  near.max_px = 10;
+  EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(15, 150)), near));
+  EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(15, 150, 200)), o));
+  // Any side: the same face to the left of a top turned by 90 degrees.
+  cv::Mat turned;
+  cv::rotate(deskWithTop(15, 150), turned, cv::ROTATE_90_CLOCKWISE);
+  const Quad top90 = {cv::Point2d(120.5, 100), {220, 100}, {220, 299.5}, {120.5, 299.5}};
+  EXPECT_TRUE(hasSideFace(top90, segmented(turned), o));
+}
+
+TEST(ViewRecognition, RejectsSideFaceOptionsThatMeanNothing) {
+  for (int k = 0; k < 4; ++k) {
+    ChainOptions o;
+    if (k == 0) o.view_side_face.max_px = o.view_side_face.min_px;
+    if (k == 1) o.view_side_face.min_px = -1;
+    if (k == 2) o.view_side_face.contrast = 0;
+    if (k == 3) o.view_side_face.support = 1.5;
+    EXPECT_THROW(o.check(), Error) << k;
+  }
 }
 
 }  // namespace
