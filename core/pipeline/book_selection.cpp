@@ -268,8 +268,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     std::optional<LiftedTop> lifted;
     const Corners3 top = sideFaceTop(m, calib, grey_L, grey_R, *desk, o.level_cover_spread_m);
     if (!side_face_only(m))
-      lifted = extendToSideFaces(top, m.book.left, m.book.right, lv, calib, *desk);
-    if (!lifted) lifted = liftSideFaces(top, m.book.left, m.book.right, lv, calib, *desk);
+      lifted = extendToSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces);
+    if (!lifted) lifted = liftSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces);
     if (!lifted) continue;
     const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
     const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));
@@ -328,7 +328,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // most matches are never compared by it.
   std::vector<double> side(n, -1.0);
   auto sideEvidence = [&](size_t i) {
-    if (side[i] < 0) side[i] = desk ? sideFaceEvidence(m[i].book.corners_world, lv, calib, *desk) : 1.0;
+    if (side[i] < 0) side[i] = desk ? sideFaceEvidence(m[i].book.corners_world, lv, calib, *desk, o.side_faces) : 1.0;
     return side[i];
   };
   // An outline that the box of another outline's top face explains as "top + side face(s)" is
@@ -339,7 +339,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   for (size_t b = 0; b < n; ++b) centre[b] = cornerMean(PL[m[b].left].corners);
   if (desk)
     for (size_t a = 0; a < n; ++a) {
-      const auto outlines = sideFaceOutlines(m[a].book.corners_world, m[a].leftCorners(lv), calib, *desk);
+      const auto outlines = sideFaceOutlines(m[a].book.corners_world, m[a].leftCorners(lv), calib, *desk, o.side_faces);
       std::vector<cv::Point2d> oc;
       for (const Quad& q : outlines) oc.push_back(cornerMean(q));
       for (size_t b = 0; b < n; ++b) {
@@ -454,7 +454,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         const StereoMatch& low = i_upper ? m[k] : m[i];
         stereo::Plane support = *desk;
         support.d += desk->signedDistance(low.book.frame.origin);
-        if (sideFaceEvidence(up.book.corners_world, lv, calib, support) < o.min_stack_evidence) {
+        if (sideFaceEvidence(up.book.corners_world, lv, calib, support, o.side_faces) < o.min_stack_evidence) {
           keep = false;
           break;
         }

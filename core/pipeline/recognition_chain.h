@@ -22,6 +22,29 @@
 
 namespace rovis::pipeline {
 
+// The box model of a book on the desk (pipeline/side_faces.h): how its side faces are judged.
+struct SideFaceOptions {
+  double min_band_px = 3.0;   // a side face thinner than this in the image says nothing
+  double search_px = 1.5;     // the bottom edge must be within this of its prediction
+  double search_fraction = 0.15; // ... or within this fraction of the face's image height
+  double min_gradient = 6.0;  // grey levels per pixel across the bottom edge
+  // liftSideFaces: the box's vertical edges must be backed over this fraction, the desk below
+  // the supposed bottom edge over at most that one.
+  double min_lift_evidence = 0.6;
+  double max_below_evidence = 0.3;
+  // ... judged on vertical edges at least this long: a 2 cm book's are 8-10 px at the desk
+  // (found / false with 10 px instead: scenes 1-100 270 / 19 against 271 / 18, seeds 101-200
+  // 255 / 33 against 257 / 31; docs/paper-notes.md).
+  double min_vertical_px = 5.0;
+  // extendToSideFaces: how far a side may move out (world, in the top's plane), in steps of
+  // extend_step_m; the moved side's face bottom must be backed over min_extend_evidence, and the
+  // lateral sides' extensions over min_lateral_evidence.
+  double max_extend_m = 0.06;
+  double extend_step_m = 0.002;
+  double min_extend_evidence = 0.7;
+  double min_lateral_evidence = 0.6;
+};
+
 // How the 2D result of one view tells a book's top from a flat outline (view_books.h).
 struct ViewSideFaceOptions {
   bool enabled = true;
@@ -75,6 +98,8 @@ struct ChainOptions {
   // books found of 112 / false detections: 74 / 57 without the test, 82 / 37 with it; at 60 lx
   // 68 / 58 and 68 / 43 (docs/paper-notes.md). Off for objects seen straight from above.
   ViewSideFaceOptions view_side_face;
+  // The side faces of the books' boxes, in the stereo selection (pipeline/side_faces.h).
+  SideFaceOptions side_faces;
   // Books have thickness: with the desk plane known (marker seen in both views), every top-face
   // corner must lie at least this high above it. Rejects sheets of paper, shadows and outlines
   // that run down a book's side face to the desk.

@@ -181,7 +181,8 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left
       const cv::Point2d foot = camera::StereoCalibration::project(calib.P_L, *X - desk.n * h);
       const auto px = calib.distortLeft({moved[0][e], foot});
       int t = 0;
-      vb += backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[0], px[1], so, &t);
+      vb += backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[0], px[1], so, &t,
+                          so.min_vertical_px);
       vt += t;
     }
     const auto [bb, bt] = sideBottom(P, k, lv, calib, desk, so);

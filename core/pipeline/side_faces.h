@@ -18,24 +18,6 @@
 
 namespace rovis::pipeline {
 
-struct SideFaceOptions {
-  double min_band_px = 3.0;   // a side face thinner than this in the image says nothing
-  double search_px = 1.5;     // the bottom edge must be within this of its prediction
-  double search_fraction = 0.15; // ... or within this fraction of the face's image height
-  double min_gradient = 6.0;  // grey levels per pixel across the bottom edge
-  // liftSideFaces: the box's vertical edges must be backed over this fraction, the desk below
-  // the supposed bottom edge over at most that one.
-  double min_lift_evidence = 0.6;
-  double max_below_evidence = 0.3;
-  // extendToSideFaces: how far a side may move out (world, in the top's plane), in steps of
-  // extend_step_m; the moved side's face bottom must be backed over min_extend_evidence, and the
-  // lateral sides' extensions over min_lateral_evidence.
-  double max_extend_m = 0.06;
-  double extend_step_m = 0.002;
-  double min_extend_evidence = 0.7;
-  double min_lateral_evidence = 0.6;
-};
-
 // Fraction of the predicted side-face bottom edges (visible sides of the box whose top is
 // `top`, standing on `desk`) backed by an image edge in the left view; 1 when no side face is
 // visible enough to judge.

@@ -89,6 +89,20 @@ TEST(SideFaces, ADarkSpineUnderADarkCoverIsFoundAsTopPlusSideFace) {
 namespace rovis::pipeline {
 namespace {
 
+// Scene 143, book 0 (2.3 cm thick): the chosen outline runs down its near side face to the
+// desk, and the lift to the top's edge is judged on the box's vertical edges at the lifted
+// corners, 9-10 px long here. Judged only from 10 px on, the outline is reported 11 px off.
+TEST(SideFaces, AThinBooksShortVerticalEdgesLiftItsTop) {
+  const sim::RigOptions rig;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(143), rig, {}, {}, 143);
+  const sim::BookTruth& book = r.truth.books.at(0);
+  EXPECT_LT(nearestReported(r, calib, book, ChainOptions{}), 6.0);
+  ChainOptions long_edges;
+  long_edges.side_faces.min_vertical_px = 10;
+  EXPECT_GT(nearestReported(r, calib, book, long_edges), 8.0);
+}
+
 // Scene 95, book 2: its right outline runs down a side face, so two of the match's corners
 // triangulate 2-4 cm below the others. From the corners' heights the box model put that side's
 // face bottom elsewhere and "lifted" the wrong side; from the height of the level plane that
@@ -100,8 +114,13 @@ TEST(SideFaces, ATopWhoseCornersDisagreeInHeightTakesTheCoversLevel) {
   const sim::StereoRender r = sim::renderStereo(sim::generateScene(95), rig, {}, {}, 95);
   const sim::BookTruth& book = r.truth.books.at(2);
   auto nearest = [&](const ChainOptions& o) { return nearestReported(r, calib, book, o); };
+  // The lift judged on short vertical edges (AThinBooksShortVerticalEdgesLiftItsTop) also finds
+  // this book without the level height: judged from 10 px on, to see this rule alone.
+  ChainOptions level;
+  level.side_faces.min_vertical_px = 10;
+  EXPECT_LT(nearest(level), 5.0);
   EXPECT_LT(nearest(ChainOptions{}), 5.0);
-  ChainOptions corners_only;
+  ChainOptions corners_only = level;
   corners_only.level_cover_spread_m = 1.0;  // never
   EXPECT_GT(nearest(corners_only), 8.0);
   ChainOptions bad;
