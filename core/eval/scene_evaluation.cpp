@@ -137,7 +137,8 @@ const char* lossName(Loss l) {
 
 namespace {
 
-double nearestTo(const auto& items, const Quad& q, auto corners) {
+template <typename Items, typename Corners>
+double nearestTo(const Items& items, const Quad& q, Corners corners) {
   double best = 1e300;
   for (const auto& it : items) best = std::min(best, maxCornerDistance(corners(it), q));
   return best;

@@ -95,8 +95,8 @@ struct ChainOptions {
   double same_plane_m = 0.006;     // planes closer than this are the same surface
   // The 2D recognition of one view (recognizeView): an outline is a book only where the view
   // shows a side face beyond it (pipeline/view_books.h, hasSideFace). Simulated scenes 1-40,
-  // books found of 112 / false detections: 74 / 57 without the test, 82 / 37 with it; at 60 lx
-  // 68 / 58 and 68 / 43 (docs/paper-notes.md). Off for objects seen straight from above.
+  // books found of 112 / false detections: 76 / 55 without the test, 84 / 35 with it; at 60 lx
+  // 70 / 56 and 70 / 41 (docs/paper-notes.md). Off for objects seen straight from above.
   ViewSideFaceOptions view_side_face;
   // The side faces of the books' boxes, in the stereo selection (pipeline/side_faces.h).
   SideFaceOptions side_faces;
@@ -127,7 +127,7 @@ struct ChainOptions {
   double rank_tie_side_margin = 0.2;
   // An outline and the one with a side moved outwards, parallel (a printed band inside a cover
   // and the border beyond it), within this fraction of edge evidence: the larger one first
-  // (book_selection.cpp). 0 = off.
+  // (book_selection.cpp; in the 2D result view_books.h, nestedTiesLargerFirst). 0 = off.
   double nested_tie_fraction = 0.05;
   // Two overlapping books on different planes are a stack only if the upper one's side faces are
   // seen ending on the lower one's top over at least this fraction (see book_selection.cpp).

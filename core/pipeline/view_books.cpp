@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "common/error.h"
+#include "pipeline/book_selection.h"
 
 namespace rovis::pipeline {
 
@@ -62,6 +63,39 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
   return false;
 }
 
+void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::vector<int>* order) {
+  if (!(fraction > 0)) return;
+  auto rank = [&](int i) { return P[static_cast<size_t>(i)].candidate.evidence(); };
+  // b is a with a side moved out, that side not one facing the bottom of the image.
+  auto nests = [&](int a, int b) {
+    const Quad& qa = P[static_cast<size_t>(a)].corners;
+    const Quad& qb = P[static_cast<size_t>(b)].corners;
+    if (!(area(qa) > 0.8 * area(qb))) return false;
+    const int side = oneSideMovedOut(qa, qb);
+    if (side < 0) return false;
+    const cv::Point2d d = qa[(side + 1) % 4] - qa[side];
+    cv::Point2d n(-d.y, d.x);
+    n *= 1.0 / std::max(1e-9, cv::norm(n));
+    if (n.dot((qa[side] + qa[(side + 1) % 4]) * 0.5 - cornerMean(qa)) < 0) n = -n;
+    return n.y <= 0.3;
+  };
+  // As in the stereo selection: every outline within the tie window below it, each moving up
+  // at most once.
+  std::vector<bool> moved(P.size(), false);
+  for (size_t k = 0; k + 1 < order->size(); ++k) {
+    const int a = (*order)[k];
+    for (size_t l = k + 1; l < order->size(); ++l) {
+      const int b = (*order)[l];
+      if (!(rank(a) - rank(b) <= fraction * std::abs(rank(a)))) break;
+      if (moved[static_cast<size_t>(b)] || !nests(a, b)) continue;
+      std::rotate(order->begin() + static_cast<long>(k), order->begin() + static_cast<long>(l),
+                  order->begin() + static_cast<long>(l) + 1);  // b now at k, a at k + 1
+      moved[static_cast<size_t>(b)] = true;
+      break;
+    }
+  }
+}
+
 std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o) {
   const auto& P = v.positives;
   std::vector<int> order(P.size());
@@ -69,6 +103,7 @@ std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o) {
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return P[a].candidate.evidence() > P[b].candidate.evidence();
   });
+  nestedTiesLargerFirst(P, o.nested_tie_fraction, &order);
   std::vector<Book2D> books;
   for (int i : order) {
     // "Top + side face" outlines are books only where stereo lifts them to the top.

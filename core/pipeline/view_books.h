@@ -20,7 +20,16 @@ namespace rovis::pipeline {
 bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
                  const ViewSideFaceOptions& options);
 
-// The books of one view from its positives: most edge evidence first; "top + side face"
+// Reorders `order` (indices into P, most edge evidence first) so that an outline and the one
+// with a side moved outwards, parallel, within `fraction` of its edge evidence (a band printed
+// inside a cover and the cover's border beyond it) come larger first, as the stereo selection
+// does with ChainOptions::nested_tie_fraction. Not for a side facing the bottom of the image:
+// beyond the near side of a book seen from above and in front, the outer line can be its side
+// face's bottom edge (the stereo selection asks the box model there; one image cannot).
+void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::vector<int>* order);
+
+// The books of one view from its positives: most edge evidence first, nested near-ties larger
+// first (nestedTiesLargerFirst, ChainOptions::nested_tie_fraction); "top + side face"
 // outlines are not books alone; an outline overlapping an accepted one by more than
 // max_overlap of the smaller is the same object; with view_side_face.enabled only outlines with
 // a side face (hasSideFace) are accepted, and one without does not suppress others.

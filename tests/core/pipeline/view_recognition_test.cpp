@@ -120,6 +120,40 @@ TEST(ViewRecognition, ASideFaceIsAnEdgeParallelToASideBeyondIt) {
   EXPECT_TRUE(hasSideFace(top90, segmented(turned), o));
 }
 
+// A 2D outline with edge evidence `evidence` (Candidate::evidence: every side backed alike).
+Book2D outlineWithEvidence(const Quad& q, double evidence) {
+  Book2D b;
+  b.corners = q;
+  b.candidate.corners = q;
+  double perimeter = 0;
+  for (int k = 0; k < 4; ++k) perimeter += cv::norm(q[(k + 1) % 4] - q[k]);
+  b.candidate.side_support.fill(0.5 * (1 + evidence / perimeter));
+  return b;
+}
+
+TEST(ViewRecognition, ABandInsideACoverGivesWayToTheBorderBeyondIt) {
+  const Quad inner = {cv::Point2d(100, 100), {300, 100}, {300, 200}, {100, 200}};
+  const Quad up = {cv::Point2d(100, 80), {300, 80}, {300, 200}, {100, 200}};     // far side out
+  const Quad down = {cv::Point2d(100, 100), {300, 100}, {300, 220}, {100, 220}};  // near side out
+  auto reordered = [](const std::vector<Book2D>& P, double fraction) {
+    std::vector<int> order = {0, 1};
+    nestedTiesLargerFirst(P, fraction, &order);
+    return order;
+  };
+  EXPECT_NEAR(outlineWithEvidence(up, 590).candidate.evidence(), 590, 1e-9);
+  // Within 5 % of the inner outline's evidence: the larger first.
+  EXPECT_EQ(reordered({outlineWithEvidence(inner, 600), outlineWithEvidence(up, 590)}, 0.05),
+            (std::vector<int>{1, 0}));
+  // Not beyond the lower side (there the outer line can be a side face's bottom), not outside
+  // the tie window, not with the rule off.
+  EXPECT_EQ(reordered({outlineWithEvidence(inner, 600), outlineWithEvidence(down, 590)}, 0.05),
+            (std::vector<int>{0, 1}));
+  EXPECT_EQ(reordered({outlineWithEvidence(inner, 600), outlineWithEvidence(up, 540)}, 0.05),
+            (std::vector<int>{0, 1}));
+  EXPECT_EQ(reordered({outlineWithEvidence(inner, 600), outlineWithEvidence(up, 590)}, 0.0),
+            (std::vector<int>{0, 1}));
+}
+
 TEST(ViewRecognition, RejectsSideFaceOptionsThatMeanNothing) {
   for (int k = 0; k < 4; ++k) {
     ChainOptions o;
