@@ -50,6 +50,10 @@ struct ViewSideFaceOptions {
   bool enabled = true;
   double min_px = 3.0;     // the face's bottom edge lies this far beyond the top's side ...
   double max_px = 80.0;    // ... at most (working pixels: a thick book seen steeply)
+  // ... and at most this fraction of the top's extent across that side: a book is at most
+  // about a third as thick as it is deep, which a view from 30 degrees above the desk or higher
+  // shows at most half as high.
+  double max_fraction = 0.5;
   double contrast = 0.35;  // its gradient at least this fraction of the side's own (median)
   double support = 0.7;    // over this fraction of the side's middle 70 %
   void check() const;      // throws rovis::Error(kBadArgument)
@@ -95,8 +99,8 @@ struct ChainOptions {
   double same_plane_m = 0.006;     // planes closer than this are the same surface
   // The 2D recognition of one view (recognizeView): an outline is a book only where the view
   // shows a side face beyond it (pipeline/view_books.h, hasSideFace). Simulated scenes 1-40,
-  // books found of 112 / false detections: 76 / 55 without the test, 84 / 35 with it; at 60 lx
-  // 70 / 56 and 70 / 41 (docs/paper-notes.md). Off for objects seen straight from above.
+  // books found of 112 / false detections: 76 / 55 without the test, 84 / 34 with it; at 60 lx
+  // 70 / 56 and 70 / 39 (docs/paper-notes.md). Off for objects seen straight from above.
   ViewSideFaceOptions view_side_face;
   // The side faces of the books' boxes, in the stereo selection (pipeline/side_faces.h).
   SideFaceOptions side_faces;

@@ -11,9 +11,9 @@ namespace rovis::pipeline {
 
 void ViewSideFaceOptions::check() const {
   if (!(min_px >= 0 && max_px > min_px && max_px <= 1000) || !(contrast > 0) ||
-      !(support > 0 && support <= 1))
+      !(support > 0 && support <= 1) || !(max_fraction > 0))
     throw Error(ErrorCode::kBadArgument, "side face test: 0 <= min < max pixels, a positive "
-                                         "contrast and a support in (0, 1] needed");
+                                         "contrast and fraction, a support in (0, 1] needed");
 }
 
 bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
@@ -49,7 +49,11 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
     std::nth_element(own.begin(), own.begin() + static_cast<long>(own.size() / 2), own.end());
     const double floor_g = o.contrast * own[own.size() / 2];
     if (!(floor_g > 0)) continue;
-    for (int off = first; off <= last; ++off) {
+    // A face no higher than a fraction of the top's extent across this side: a book is far
+    // thinner than it is wide (a parallel border far beyond a sheet is the desk's own).
+    const double extent = std::abs((0.5 * (top[(k + 2) % 4] + top[(k + 3) % 4]) - 0.5 * (a + b)).dot(n));
+    const int until = std::min(last, static_cast<int>(o.max_fraction * extent));
+    for (int off = first; off <= until; ++off) {
       int backed = 0;
       for (const auto& g : profiles) {
         bool ridge = false;  // a local maximum along the normal within 1 px of the offset

@@ -67,7 +67,7 @@ TEST(ViewRecognition, FindsBooksInTheImageWithoutTheMarker) {
 TEST(ViewRecognition, OutlinesWithoutASideFaceAreNoBooks) {
   // A book has a thickness, and the camera sees a face of it beyond one of its sides: sheets of
   // paper, printed frames and the desk's border have none. Scenes 1-10 with the marker: 18 of 23
-  // books found / 9 false detections with the test, 15 / 18 without it; at 60 lx 12 / 13 and
+  // books found / 8 false detections with the test, 15 / 18 without it; at 60 lx 12 / 12 and
   // 11 / 20.
   ChainOptions flat;
   flat.view_side_face.enabled = false;
@@ -113,6 +113,12 @@ TEST(ViewRecognition, ASideFaceIsAnEdgeParallelToASideBeyondIt) {
   near.max_px = 10;
   EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(15, 150)), near));
   EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(15, 150, 200)), o));
+  // An edge 60 px beyond a top 100 px high is more than half its extent: no face of this top
+  // (a sheet of paper near the desk's border), unless any fraction is allowed.
+  EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(60, 150)), o));
+  ViewSideFaceOptions any_height = o;
+  any_height.max_fraction = 1.0;
+  EXPECT_TRUE(hasSideFace(top, segmented(deskWithTop(60, 150)), any_height));
   // Any side: the same face to the left of a top turned by 90 degrees.
   cv::Mat turned;
   cv::rotate(deskWithTop(15, 150), turned, cv::ROTATE_90_CLOCKWISE);
@@ -155,12 +161,13 @@ TEST(ViewRecognition, ABandInsideACoverGivesWayToTheBorderBeyondIt) {
 }
 
 TEST(ViewRecognition, RejectsSideFaceOptionsThatMeanNothing) {
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 5; ++k) {
     ChainOptions o;
     if (k == 0) o.view_side_face.max_px = o.view_side_face.min_px;
     if (k == 1) o.view_side_face.min_px = -1;
     if (k == 2) o.view_side_face.contrast = 0;
     if (k == 3) o.view_side_face.support = 1.5;
+    if (k == 4) o.view_side_face.max_fraction = 0;
     EXPECT_THROW(o.check(), Error) << k;
   }
 }
