@@ -11,11 +11,11 @@
 namespace rovis::pipeline {
 
 // Whether the view shows a side face beyond one of the sides of `top` (full-image pixels of
-// the segmentation's image): an edge parallel to that side, min_px to max_px outwards (and at
-// most max_fraction of the top's extent across that side), where
-// the gradient across the side has a ridge of its own (a local maximum along the normal, not
-// the side's own blurred flank) of at least `contrast` times the side's median contrast, at
-// `support` of the samples (every 2 px along the side's middle 70 %, within 1 px of the offset).
+// the segmentation's image): an edge parallel to that side, min_px to max_px outwards and at
+// most max_fraction of the top's extent across that side, where the gradient across the side
+// has a ridge of its own (a local maximum along the normal, not the side's own blurred flank)
+// of at least `contrast` times the side's median contrast, at `support` of the samples (every
+// 2 px along the side's middle 70 %, within 1 px of the offset).
 // A book has a thickness, and a camera that looks at a desk obliquely sees the bottom edge of a
 // face below its top; a sheet of paper, a shadow or the desk's own border shows none.
 bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
