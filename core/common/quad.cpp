@@ -87,6 +87,19 @@ int topLeftShift(const Quad& q) {
   return best;
 }
 
+cv::Point2d outwardNormal(const Quad& q, int k) {
+  const cv::Point2d a = q[k], b = q[(k + 1) % 4];
+  const double len = std::max(1e-9, cv::norm(b - a));
+  cv::Point2d n(-(b.y - a.y) / len, (b.x - a.x) / len);
+  if (n.dot((a + b) * 0.5 - cornerMean(q)) < 0) n = -n;
+  return n;
+}
+
+double extentAcross(const Quad& q, int k) {
+  return std::abs((0.5 * (q[(k + 2) % 4] + q[(k + 3) % 4]) - 0.5 * (q[k] + q[(k + 1) % 4]))
+                      .dot(outwardNormal(q, k)));
+}
+
 cv::Point2d diagonalIntersection(const Quad& q) {
   const cv::Point2d p = q[0], r = q[2] - q[0];
   const cv::Point2d s0 = q[1], s = q[3] - q[1];

@@ -56,6 +56,13 @@ double maxCornerDistance(const Quad& a, const Quad& b, int* best_shift = nullptr
 // maxCornerDistance.
 inline cv::Point2d cornerMean(const Quad& q) { return (q[0] + q[1] + q[2] + q[3]) * 0.25; }
 
+// The unit normal of side k (corners k, k + 1) of the convex quad q, pointing out of q.
+cv::Point2d outwardNormal(const Quad& q, int k);
+
+// How far q extends across its side k: from that side's midpoint to the opposite side's, along
+// outwardNormal(q, k).
+double extentAcross(const Quad& q, int k);
+
 // Homogeneous image line through a and b, and where two such lines meet (false: parallel).
 cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b);
 bool meetLines(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p);

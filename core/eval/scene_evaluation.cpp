@@ -20,9 +20,8 @@ SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::
   SceneScore s;
   s.detections = static_cast<int>(books.size());
   std::vector<bool> truth_used(truth.books.size(), false);
-  auto required = [&](const sim::BookTruth& t) { return mustBeFound(t, o); };
   for (const auto& t : truth.books)
-    if (required(t)) ++s.required;
+    if (mustBeFound(t, o)) ++s.required;
   for (size_t d = 0; d < books.size(); ++d) {
     int best = -1, best_shift = 0;
     double best_px = o.max_corner_px;
@@ -38,7 +37,7 @@ SceneScore scoreScene(const sim::SceneTruth& truth, const std::vector<pipeline::
     }
     truth_used[best] = true;
     const auto& t = truth.books[best];
-    if (required(t)) ++s.found;
+    if (mustBeFound(t, o)) ++s.found;
     BookError e;
     e.truth_id = t.id;
     e.detection = static_cast<int>(d);

@@ -286,6 +286,23 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   return out;
 }
 
+void promoteNestedTies(std::vector<int>* order, const std::function<double(int)>& rank,
+                       double fraction, const std::function<bool(int, int)>& nests) {
+  std::vector<bool> moved(order->size(), false);
+  for (size_t k = 0; k + 1 < order->size(); ++k) {
+    const int a = (*order)[k];
+    for (size_t l = k + 1; l < order->size(); ++l) {
+      const int b = (*order)[l];
+      if (!(rank(a) - rank(b) <= fraction * std::abs(rank(a)))) break;
+      if (moved[static_cast<size_t>(b)] || !nests(a, b)) continue;
+      std::rotate(order->begin() + static_cast<long>(k), order->begin() + static_cast<long>(l),
+                  order->begin() + static_cast<long>(l) + 1);  // b now at k, a at k + 1
+      moved[static_cast<size_t>(b)] = true;
+      break;
+    }
+  }
+}
+
 // `outer` is `inner` with one side moved outwards: two corners within 2 px of inner's, the other
 // two on a side parallel (within 3 degrees) to inner's, and inner inside outer. Returns that
 // side of inner (from corner i to i + 1), or -1.
@@ -401,21 +418,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   };
   // Every outline within the tie window below it, not only its neighbour in the rank: other
   // outlines of the same book often lie in between. Each outline moves up at most once.
-  if (o.nested_tie_fraction > 0) {
-    std::vector<bool> moved(n, false);
-    for (size_t k = 0; k + 1 < order.size(); ++k) {
-      const int a = order[k];
-      for (size_t l = k + 1; l < order.size(); ++l) {
-        const int b = order[l];
-        if (!(rank(a) - rank(b) <= o.nested_tie_fraction * std::abs(rank(a)))) break;
-        if (moved[b] || !nests(a, b)) continue;
-        std::rotate(order.begin() + static_cast<long>(k), order.begin() + static_cast<long>(l),
-                    order.begin() + static_cast<long>(l) + 1);  // b now at k, a at k + 1
-        moved[b] = true;
-        break;
-      }
-    }
-  }
+  if (o.nested_tie_fraction > 0) promoteNestedTies(&order, rank, o.nested_tie_fraction, nests);
   std::vector<int> kept;
   for (int i : order) {
     if (dropped[i]) continue;

@@ -2,6 +2,7 @@
 // From classified outlines in both views to the books: stereo correspondence, physical checks
 // against the desk plane, and suppression of outlines that describe the same book.
 #include <optional>
+#include <functional>
 #include <vector>
 
 #include "pipeline/recognition_chain.h"
@@ -60,6 +61,14 @@ std::optional<RepairedPair> repairOneSide(const Quad& ideal_left, const Quad& id
 std::vector<int> selectBooks(const std::vector<StereoMatch>& matches, const ViewResult& left,
                              const ViewResult& right, const camera::StereoCalibration& calib,
                              const std::optional<stereo::Plane>& desk, const ChainOptions& o);
+
+// Nested near-ties: in `order` (a permutation of 0 .. n - 1, most edge evidence first by
+// `rank`), an outline b that
+// nests(a, b) (a with a side moved outwards, by the caller's rule) and lies within `fraction` of
+// a's rank (> 0), below a, is moved up to just before a; every b within that window is tried, and each
+// moves at most once. Used by selectBooks and by the 2D result (view_books.h).
+void promoteNestedTies(std::vector<int>* order, const std::function<double(int)>& rank,
+                       double fraction, const std::function<bool(int, int)>& nests);
 
 // `outer` is `inner` with one side moved outwards: two corners within 2 px of inner's, the other
 // two on a side parallel (within 3 degrees) to inner's, and inner inside outer. Returns that

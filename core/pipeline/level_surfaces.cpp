@@ -42,17 +42,12 @@ double surfaceBeyond(const stereo::HeightMap& map, const Quad& q, double tol_m) 
   if (!top) return 0.0;
   // Each side's strip every 5 % of its length and every 2 px outwards.
   std::vector<cv::Point2d> pts;
-  const cv::Point2d c = cornerMean(q);
   std::array<size_t, 5> side_start{};
   for (int k = 0; k < 4; ++k) {
     side_start[k] = pts.size();
-    const cv::Point2d a = q[k], b = q[(k + 1) % 4];
-    const cv::Point2d d = b - a;
-    cv::Point2d n(-d.y, d.x);
-    n *= 1.0 / std::max(1e-9, cv::norm(n));
-    if (n.dot(a - c) < 0) n = -n;
-    const double extent = std::abs((0.5 * (q[(k + 2) % 4] + q[(k + 3) % 4]) - 0.5 * (a + b)).dot(n));
-    const double reach = std::max(6.0, 0.25 * extent);
+    const cv::Point2d a = q[k], d = q[(k + 1) % 4] - a;
+    const cv::Point2d n = outwardNormal(q, k);
+    const double reach = std::max(6.0, 0.25 * extentAcross(q, k));
     for (int i = 0; i < 15; ++i)
       for (double off = 4.0; off <= reach; off += 2.0) pts.push_back(a + d * (0.15 + 0.05 * i) + n * off);
   }

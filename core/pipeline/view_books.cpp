@@ -25,20 +25,22 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
     if (x < 0 || y < 0 || x >= seg.dx.cols || y >= seg.dx.rows) return -1.0;
     return std::abs(seg.dx.at<short>(y, x) * n.x + seg.dy.at<short>(y, x) * n.y);
   };
-  const cv::Point2d centre = cornerMean(top);
   const int first = static_cast<int>(std::ceil(o.min_px)), last = static_cast<int>(std::floor(o.max_px));
   for (int k = 0; k < 4; ++k) {
     const cv::Point2d a = top[k], b = top[(k + 1) % 4];
     const double len = cv::norm(b - a);
     if (len < 10) continue;
+    // A face no higher than a fraction of the top's extent across this side: a book is far
+    // thinner than it is wide (a parallel border far beyond a sheet is the desk's own).
+    const int until = std::min(last, static_cast<int>(o.max_fraction * extentAcross(top, k)));
+    if (until < first) continue;
     const cv::Point2d d = (b - a) / len;
-    cv::Point2d n(-d.y, d.x);
-    if (n.dot((a + b) * 0.5 - centre) < 0) n = -n;
+    const cv::Point2d n = outwardNormal(top, k);
     // Each sample's profile across the side, one value per pixel outwards from 2 px inside it:
-    // profile[i] at offset i - 2.
+    // profile[i] at offset i - 2, as far as the ridge test reads.
     std::vector<std::vector<double>> profiles;
     for (double t = 0.15 * len; t <= 0.85 * len; t += 2.0) {
-      std::vector<double> g(static_cast<size_t>(last + 5));
+      std::vector<double> g(static_cast<size_t>(until + 5));
       for (size_t i = 0; i < g.size(); ++i) g[i] = across(a + d * t + n * (static_cast<double>(i) - 2), n);
       profiles.push_back(std::move(g));
     }
@@ -49,10 +51,6 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
     std::nth_element(own.begin(), own.begin() + static_cast<long>(own.size() / 2), own.end());
     const double floor_g = o.contrast * own[own.size() / 2];
     if (!(floor_g > 0)) continue;
-    // A face no higher than a fraction of the top's extent across this side: a book is far
-    // thinner than it is wide (a parallel border far beyond a sheet is the desk's own).
-    const double extent = std::abs((0.5 * (top[(k + 2) % 4] + top[(k + 3) % 4]) - 0.5 * (a + b)).dot(n));
-    const int until = std::min(last, static_cast<int>(o.max_fraction * extent));
     for (int off = first; off <= until; ++off) {
       int backed = 0;
       for (const auto& g : profiles) {
@@ -76,28 +74,9 @@ void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::v
     const Quad& qb = P[static_cast<size_t>(b)].corners;
     if (!(area(qa) > 0.8 * area(qb))) return false;
     const int side = oneSideMovedOut(qa, qb);
-    if (side < 0) return false;
-    const cv::Point2d d = qa[(side + 1) % 4] - qa[side];
-    cv::Point2d n(-d.y, d.x);
-    n *= 1.0 / std::max(1e-9, cv::norm(n));
-    if (n.dot((qa[side] + qa[(side + 1) % 4]) * 0.5 - cornerMean(qa)) < 0) n = -n;
-    return n.y <= 0.3;
+    return side >= 0 && outwardNormal(qa, side).y <= 0.3;
   };
-  // As in the stereo selection: every outline within the tie window below it, each moving up
-  // at most once.
-  std::vector<bool> moved(P.size(), false);
-  for (size_t k = 0; k + 1 < order->size(); ++k) {
-    const int a = (*order)[k];
-    for (size_t l = k + 1; l < order->size(); ++l) {
-      const int b = (*order)[l];
-      if (!(rank(a) - rank(b) <= fraction * std::abs(rank(a)))) break;
-      if (moved[static_cast<size_t>(b)] || !nests(a, b)) continue;
-      std::rotate(order->begin() + static_cast<long>(k), order->begin() + static_cast<long>(l),
-                  order->begin() + static_cast<long>(l) + 1);  // b now at k, a at k + 1
-      moved[static_cast<size_t>(b)] = true;
-      break;
-    }
-  }
+  promoteNestedTies(order, rank, fraction, nests);
 }
 
 std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o) {
