@@ -17,8 +17,10 @@ namespace rovis::cli {
 namespace {
 const char* kHelp =
     "usage: rovis-cli calibrate --dir DIR --out CALIB.yml [options]\n"
-    "Calibrates the stereo rig from chessboard pairs: DIR/<left-prefix>NAME and\n"
-    "DIR/<right-prefix>NAME (png, jpg, bmp, tif) with the same NAME are one pair. Writes P_L,\n"
+    "Calibrates the stereo rig from chessboard pairs (png, jpg, bmp, tif): DIR/<left-prefix>NAME\n"
+    "and DIR/<right-prefix>NAME with the same NAME are one pair; or, when DIR has no such files,\n"
+    "DIR/<left-prefix>/NAME and DIR/<right-prefix>/NAME (folders such as left/ and right/), or\n"
+    "DIR/NAME<left-prefix>.EXT and DIR/NAME<right-prefix>.EXT (01_left.png, 01_right.png). Writes P_L,\n"
     "P_R, image_width, image_height, K_L, D_L, K_R, D_R (the format detect --calib reads) and\n"
     "prints the reprojection and epipolar errors and the baseline.\n"
     "  --board WxH         inner corners of the chessboard (default 9x6)\n"
@@ -51,11 +53,16 @@ int runCalibrate(const std::vector<std::string>& argv) {
   std::optional<cv::Matx44d> world_from_left;
   if (a.has("world-from-left")) world_from_left = camera::loadRigidTransform(a.str("world-from-left"), "world_from_left");
   const ImagePairListing listing = listImagePairs(dir, lp, rp);
+  if (listing.layout == ImagePairListing::Layout::kTwoFolders)
+    std::printf("pairs from the folders %s/ and %s/\n", lp.c_str(), rp.c_str());
+  else if (listing.layout == ImagePairListing::Layout::kSuffixes)
+    std::printf("pairs from file names ending with %s and %s\n", lp.c_str(), rp.c_str());
   for (const auto& u : listing.unmatched) std::printf("%s: no partner, not used\n", u.c_str());
   std::vector<camera::ChessboardPair> pairs;
   for (const auto& p : listing.pairs) pairs.push_back({p.name, loadImage(p.left, "left"), loadImage(p.right, "right")});
   if (pairs.empty())
-    throw Error(ErrorCode::kFileNotFound, "no image pairs " + lp + "NAME / " + rp + "NAME in " + dir);
+    throw Error(ErrorCode::kFileNotFound, "no image pairs " + lp + "NAME / " + rp + "NAME, " + lp + "/NAME / " + rp +
+                                              "/NAME or NAME" + lp + " / NAME" + rp + " in " + dir);
 
   const camera::ChessboardCalibration c = camera::calibrateChessboard(pairs, o, world_from_left);
   for (const auto& s : c.skipped) std::printf("pair %s: board not found in both images, not used\n", s.c_str());

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   QCommandLineOption select("select", "with --screenshot: highlight the next book N times", "N", "0");
   QCommandLineOption fps("measure-fps", "measure the live view rate, open then closed loop, S seconds each; then quit", "S");
   QCommandLineOption fresh("no-settings", "ignore saved settings (layout, thresholds, language)");
-  QCommandLineOption replay("replay", "replay recorded stereo pairs DIR/leftNAME, DIR/rightNAME with DIR/calib.yml instead of the simulated rig", "DIR");
+  QCommandLineOption replay("replay", "replay recorded stereo pairs DIR/leftNAME, DIR/rightNAME (or DIR/left/NAME, DIR/right/NAME) with DIR/calib.yml instead of the simulated rig", "DIR");
   QCommandLineOption replay_calib("replay-calib", "calibration of the replayed pairs (default DIR/calib.yml)", "FILE");
   QCommandLineOption replay_interval("replay-interval", "time between replayed pairs (default 50)", "MS", "50");
   QCommandLineOption cam("camera", "a live stereo camera: the left lens' source (device index, /dev/videoN, file or URL), or one source delivering both images side by side", "SRC");

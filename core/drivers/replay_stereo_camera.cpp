@@ -34,7 +34,8 @@ ReplayStereoCamera::ReplayStereoCamera(const std::string& dir, const ReplayOptio
   const ImagePairListing listing = listImagePairs(dir, o.left_prefix, o.right_prefix);
   if (listing.pairs.empty())
     throw Error(ErrorCode::kFileNotFound, "no stereo pairs " + o.left_prefix + "NAME / " + o.right_prefix +
-                                              "NAME in " + dir);
+                                              "NAME (or in " + o.left_prefix + "/ and " + o.right_prefix +
+                                              "/ folders) in " + dir);
   for (const auto& p : listing.pairs) {
     names_.push_back(p.name);
     left_.push_back(p.left);

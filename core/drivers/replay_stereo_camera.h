@@ -4,7 +4,8 @@
 // photographs of other desks, behind the same interface as the simulated camera.
 //
 // Folder layout: DIR/<left_prefix>NAME and DIR/<right_prefix>NAME (png, jpg, bmp, tif) with
-// the same NAME are one pair, in the order of NAME; DIR/calib.yml (or `calibration`) holds the
+// the same NAME are one pair, in the order of NAME, or the other layouts of
+// common/image_pairs.h (left/ and right/ folders, names ending with the prefixes); DIR/calib.yml (or `calibration`) holds the
 // calibration (camera/stereo_calibration.h). The head does not move: pan/tilt are reported as 0.
 #include <string>
 #include <vector>

@@ -316,6 +316,18 @@ TEST_F(Cli, CalibrateWritesACalibrationDetectReads) {
   const CliRun d = run("detect --calib " + tmp("boards.yml") + " --left " + tmp("boards/left0.png") +
                        " --right " + tmp("boards/right0.png") + " --roi 10,10,600,450");
   EXPECT_EQ(d.code, 0) << d.err;
+  // The same pairs in left/ and right/ folders (MATLAB's and many rigs' layout): the same rig.
+  for (size_t i = 0; i < rig.views.size(); ++i) {
+    fs::create_directories(tmp("folders/Left"));
+    fs::create_directories(tmp("folders/Right"));
+    fs::copy_file(tmp("boards/left" + std::to_string(i) + ".png"), tmp("folders/Left/" + std::to_string(i) + ".png"));
+    fs::copy_file(tmp("boards/right" + std::to_string(i) + ".png"), tmp("folders/Right/" + std::to_string(i) + ".png"));
+  }
+  const CliRun folders = run("calibrate --dir " + tmp("folders") + " --square 0.03 --out " + tmp("folders.yml"));
+  ASSERT_EQ(folders.code, 0) << folders.err;
+  EXPECT_NE(folders.out.find("pairs from the folders left/ and right/"), std::string::npos) << folders.out;
+  EXPECT_NE(folders.out.find("8 of 8 pairs used"), std::string::npos) << folders.out;
+  EXPECT_NE(folders.out.find(r.out.substr(at, 20)), std::string::npos) << folders.out;
 
   // Bad input, and the existing file is kept.
   const std::string before = slurp(tmp("boards.yml"));
