@@ -66,6 +66,8 @@ int runCalibrate(const std::vector<std::string>& argv) {
 
   const camera::ChessboardCalibration c = camera::calibrateChessboard(pairs, o, world_from_left);
   for (const auto& s : c.skipped) std::printf("pair %s: board not found in both images, not used\n", s.c_str());
+  for (const auto& s : c.reordered)
+    std::printf("pair %s: the right image's corners came from the board's other end, turned to match\n", s.c_str());
   std::printf("%zu of %zu pairs used, %dx%d pixels\n", c.used.size(), pairs.size(), c.calib.image_size.width,
               c.calib.image_size.height);
   std::printf("reprojection RMS: left %.3f px, right %.3f px, stereo %.3f px\n", c.rms_left_px,

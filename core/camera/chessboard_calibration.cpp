@@ -52,6 +52,14 @@ bool findChessboard(const cv::Mat& g, cv::Size board, std::vector<cv::Point2f>* 
   return true;
 }
 
+bool matchBoardOrder(const std::vector<cv::Point2f>& left, std::vector<cv::Point2f>* right) {
+  if (left.size() < 2 || left.size() != right->size()) return false;
+  const cv::Point2f a = left.back() - left.front(), b = right->back() - right->front();
+  if (a.dot(b) >= 0) return false;
+  std::reverse(right->begin(), right->end());
+  return true;
+}
+
 namespace {
 
 bool finite(const cv::Mat& m) { return cv::checkRange(m); }
@@ -132,6 +140,7 @@ ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pai
       out.skipped.push_back(p.name);
       continue;
     }
+    if (matchBoardOrder(cl, &cr)) out.reordered.push_back(p.name);
     object.push_back(board);
     left.push_back(cl);
     right.push_back(cr);

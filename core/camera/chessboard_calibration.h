@@ -41,11 +41,20 @@ struct ChessboardCalibration {
   std::vector<PairError> per_pair;
   std::vector<std::string> used;     // pairs with the board found in both images
   std::vector<std::string> skipped;  // pairs without it in one of them
+  std::vector<std::string> reordered;  // used pairs whose right corners came turned (matchBoardOrder)
 };
 
 // The board's inner corners in one 8-bit grey image, refined to sub-pixel, row by row from the
 // first corner OpenCV reports; false when the whole board is not found.
 bool findChessboard(const cv::Mat& grey, cv::Size inner_corners, std::vector<cv::Point2f>* corners);
+
+// OpenCV reports a board's corners row by row from either end: the same board can come out
+// turned by 180 degrees in the other image of a pair, which makes the stereo calibration
+// nonsense. With both cameras upright (a stereo rig), the first-to-last corner directions of
+// the two views agree; where they point more away from each other than along, the right view's
+// order is reversed (a 180 degree turn maps a board that is not square onto itself). True when
+// it was reversed.
+bool matchBoardOrder(const std::vector<cv::Point2f>& left, std::vector<cv::Point2f>* right);
 
 // Throws rovis::Error: kBadArgument for bad options or fewer than 3 pairs with the board in both
 // images (naming how many had it), kBadImage for empty images or sizes that differ, and

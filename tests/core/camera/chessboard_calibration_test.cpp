@@ -91,6 +91,29 @@ TEST(ChessboardCalibration, PerPairErrorsMakeUpTheOverallOne) {
   EXPECT_NEAR(std::sqrt(ss_r / n), c.rms_right_px, 1e-6);
 }
 
+// The same board reported from the other end in the right image (OpenCV may start either way)
+// is turned back; one reported alike is left as it is. On the real sample no pair needs it.
+TEST(ChessboardCalibration, TheRightViewsCornersFollowTheLeftOnes) {
+  const SyntheticRig rig;
+  const ChessboardOptions o;
+  for (const ChessboardPair& p : rig.pairs) {
+    ASSERT_EQ(p.left.type(), CV_8UC1);
+    std::vector<cv::Point2f> cl, cr;
+    ASSERT_TRUE(findChessboard(p.left, o.inner_corners, &cl));
+    ASSERT_TRUE(findChessboard(p.right, o.inner_corners, &cr));
+    std::vector<cv::Point2f> same = cr, turned(cr.rbegin(), cr.rend());
+    EXPECT_FALSE(matchBoardOrder(cl, &same)) << p.name;
+    EXPECT_EQ(same, cr);
+    EXPECT_TRUE(matchBoardOrder(cl, &turned)) << p.name;
+    EXPECT_EQ(turned, cr);
+    // Corresponding corners are then near each other (the rig's disparity is below 200 px).
+    for (size_t k = 0; k < cl.size(); ++k) EXPECT_LT(cv::norm(cl[k] - turned[k]), 200.0);
+  }
+  std::vector<cv::Point2f> none, one{{1, 2}};
+  EXPECT_FALSE(matchBoardOrder(none, &one));
+  EXPECT_EQ(one.size(), 1u);
+}
+
 TEST(ChessboardCalibration, BadInput) {
   const SyntheticRig rig;
   ChessboardOptions o;
@@ -180,6 +203,7 @@ TEST(ChessboardCalibration, OpenCvStereoSample) {
   o.fix_aspect_ratio = true;
   const ChessboardCalibration c = calibrateChessboard(pairs, o);
   EXPECT_EQ(c.used.size(), 13u);
+  EXPECT_TRUE(c.reordered.empty());
   EXPECT_LT(c.rms_left_px, 0.5);
   EXPECT_LT(c.rms_stereo_px, 0.7);
   EXPECT_LT(c.mean_epipolar_px, 0.5);
