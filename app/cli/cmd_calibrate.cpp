@@ -28,6 +28,7 @@ const char* kHelp =
     "  --left-prefix P     (default left)\n"
     "  --right-prefix P    (default right)\n"
     "  --fix-aspect        fx = fy\n"
+    "  --rational          OpenCV's rational distortion model (8 coefficients; wide-angle lenses)\n"
     "  --world-from-left F the left camera's pose in the robot base (4x4 rigid transform under\n"
     "                      key world_from_left in a YAML/XML file, from a hand-eye\n"
     "                      calibration); without it the world is the left camera's frame\n"
@@ -42,11 +43,12 @@ int runCalibrate(const std::vector<std::string>& argv) {
   }
   namespace fs = std::filesystem;
   const Args a(argv, {"dir", "out", "board", "square", "left-prefix", "right-prefix", "world-from-left"},
-               {"fix-aspect"});
+               {"fix-aspect", "rational"});
   camera::ChessboardOptions o;
   o.inner_corners = a.size("board", o.inner_corners, 2, 100);
   o.square_m = a.number("square", o.square_m, 1e-4, 10);
   o.fix_aspect_ratio = a.has("fix-aspect");
+  o.rational_model = a.has("rational");
   o.check();
   const std::string dir = a.str("dir"), out = a.str("out");
   const std::string lp = a.str("left-prefix", "left"), rp = a.str("right-prefix", "right");

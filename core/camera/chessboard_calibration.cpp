@@ -157,14 +157,19 @@ ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pai
                     std::to_string(pairs.size()) + " pairs; at least 3 are needed" + hint);
   }
 
-  const int flags = o.fix_aspect_ratio ? cv::CALIB_FIX_ASPECT_RATIO : 0;
+  const int flags = (o.fix_aspect_ratio ? cv::CALIB_FIX_ASPECT_RATIO : 0) | (o.rational_model ? cv::CALIB_RATIONAL_MODEL : 0);
   cv::Mat K1, D1, K2, D2, R, T, E, F;
   if (o.fix_aspect_ratio) K1 = cv::Mat::eye(3, 3, CV_64F), K2 = cv::Mat::eye(3, 3, CV_64F);
   std::vector<cv::Mat> rv_L, tv_L, rv_R, tv_R;
   out.rms_left_px = cv::calibrateCamera(object, left, size, K1, D1, rv_L, tv_L, flags);
   out.rms_right_px = cv::calibrateCamera(object, right, size, K2, D2, rv_R, tv_R, flags);
+
   out.rms_stereo_px = cv::stereoCalibrate(object, left, right, K1, D1, K2, D2, size, R, T, E, F,
-                                          cv::CALIB_FIX_INTRINSIC);
+                                          cv::CALIB_FIX_INTRINSIC | (o.rational_model ? cv::CALIB_RATIONAL_MODEL : 0));
+  // OpenCV hands the rational model back with 14 coefficients, the thin-prism and tilt terms 0:
+  // k1 k2 p1 p2 k3 k4 k5 k6 are the model.
+  for (cv::Mat* D : {&D1, &D2})
+    if (o.rational_model && D->total() > 8) *D = D->reshape(1, 1).colRange(0, 8).clone();
   if (!finite(K1) || !finite(K2) || !finite(D1) || !finite(D2) || !finite(R) || !finite(T) ||
       !std::isfinite(out.rms_stereo_px))
     throw Error(ErrorCode::kBadCalibration, "the calibration did not converge (non-finite result)");

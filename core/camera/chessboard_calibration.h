@@ -18,6 +18,9 @@ struct ChessboardOptions {
   cv::Size inner_corners{9, 6};  // corners where four squares meet, along x and y
   double square_m = 0.025;       // side of one square
   bool fix_aspect_ratio = false; // fx = fy (cameras with square pixels and few views)
+  // OpenCV's rational model (k1..k6, p1, p2: 8 coefficients) instead of k1 k2 p1 p2 k3: for
+  // wide-angle lenses, given views that reach the image corners.
+  bool rational_model = false;
   void check() const;            // throws rovis::Error(kBadArgument)
 };
 

@@ -328,6 +328,12 @@ TEST_F(Cli, CalibrateWritesACalibrationDetectReads) {
   EXPECT_NE(folders.out.find("pairs from the folders left/ and right/"), std::string::npos) << folders.out;
   EXPECT_NE(folders.out.find("8 of 8 pairs used"), std::string::npos) << folders.out;
   EXPECT_NE(folders.out.find(r.out.substr(at, 20)), std::string::npos) << folders.out;
+  const CliRun rational = run("calibrate --dir " + tmp("folders") + " --square 0.03 --rational --out " + tmp("r.yml"));
+  ASSERT_EQ(rational.code, 0) << rational.err;
+  cv::FileStorage fr(tmp("r.yml"), cv::FileStorage::READ);
+  cv::Mat D8;
+  fr["D_R"] >> D8;
+  EXPECT_EQ(D8.total(), 8u);
 
   // Bad input, and the existing file is kept.
   const std::string before = slurp(tmp("boards.yml"));

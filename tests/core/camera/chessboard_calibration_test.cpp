@@ -91,6 +91,25 @@ TEST(ChessboardCalibration, PerPairErrorsMakeUpTheOverallOne) {
   EXPECT_NEAR(std::sqrt(ss_r / n), c.rms_right_px, 1e-6);
 }
 
+// The rational model: 8 coefficients per lens, the same rig, and a file that reads back.
+TEST(ChessboardCalibration, RationalModel) {
+  const SyntheticRig rig;
+  ChessboardOptions o;
+  o.square_m = kSquare;
+  o.rational_model = true;
+  const ChessboardCalibration c = calibrateChessboard(rig.pairs, o);
+  ASSERT_TRUE(c.calib.lens_L && c.calib.lens_R);
+  EXPECT_EQ(c.calib.lens_L->D.total(), 8u);
+  EXPECT_EQ(c.calib.lens_R->D.total(), 8u);
+  EXPECT_LT(c.rms_stereo_px, 0.3);
+  EXPECT_NEAR(c.baseline_m, cv::norm(rig.t_rl), 0.002);
+  const test::TempDir t("rational");
+  saveCalibration(c.calib, t.file("c.yml"));
+  const StereoCalibration back = loadCalibration(t.file("c.yml"));
+  ASSERT_TRUE(back.lens_L);
+  EXPECT_EQ(cv::norm(back.lens_L->D, c.calib.lens_L->D, cv::NORM_INF), 0);
+}
+
 // The same board reported from the other end in the right image (OpenCV may start either way)
 // is turned back; one reported alike is left as it is. On the real sample no pair needs it.
 TEST(ChessboardCalibration, TheRightViewsCornersFollowTheLeftOnes) {
