@@ -31,6 +31,10 @@ std::string helpText() {
          "  --extra-blur S    blur both images with a Gaussian of S px first, [0, 10] (default 0)\n"
          "  --focal-px F   the lenses' focal length in pixels after --image-size (default 820\n"
          "                 at 1024x768): another field of view, books larger or smaller\n"
+         "  --tilt DEG     the head's tilt, [-90, 0] (default -50; -90 looks straight down)\n"
+         "  --head-x X     the head's distance ahead of the robot base in m (default 0; over\n"
+         "                 the desk's middle at 0.7)\n"
+         "  --baseline B   the distance of the two cameras in m (default 0.12)\n"
          "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
          "                 a book counts as found within 8 px per 1024 px of width)\n"
          "  --no-marker    desks without the marker (the chain measures the desk in stereo)\n"
@@ -47,7 +51,7 @@ int runDemo(const std::vector<std::string>& argv) {
   }
   std::set<std::string> keys = chainKeys();
   keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "focal-px", "jpeg-quality", "extra-blur",
-               "noise-seed"});
+               "noise-seed", "tilt", "head-x", "baseline"});
   const Args a(argv, keys, chainFlags({"diagnose", "no-marker", "left-only"}));
   std::map<std::string, int> losses, false_kinds;
   auto diagnose = [&](const std::vector<eval::BookDiagnosis>& books,
@@ -77,6 +81,11 @@ int runDemo(const std::vector<std::string>& argv) {
       a.size("image-size", sim::RigOptions().image_size, 16, 8192));
   // Another lens on the same sensor: the books look larger or smaller.
   rig.focal_px = a.number("focal-px", rig.focal_px, 100, 20000);
+  // Another view of the desk: steeper, up to straight from above (with the head over the desk).
+  rig.tilt_deg = a.number("tilt", rig.tilt_deg, -90, 0);
+  rig.head_position[0] = a.number("head-x", rig.head_position[0], -2, 2);
+  rig.baseline_m = a.number("baseline", rig.baseline_m, 0.01, 2);
+  rig.check();
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
   const int jpeg = a.integer("jpeg-quality", 0, 1, 100);
   const double blur = a.number("extra-blur", 0, 0, 10);

@@ -20,7 +20,9 @@ const char* kHelp =
     "  --lux L         mean illuminance on the desk, [1, 100000] (default 500)\n"
     "  --daylight F    share of window daylight, [0, 1] (default 0: artificial light)\n"
     "  --min-books N, --max-books N   number of books, [1, 5] (default 1..5)\n"
-    "  --pan DEG, --tilt DEG          pan-tilt head angles (default 0, -50)\n"
+    "  --pan DEG, --tilt DEG          pan-tilt head angles (default 0, -50; -90 looks straight down)\n"
+    "  --head-x X      the head's distance ahead of the robot base in m (default 0; 0.7 is over\n"
+    "                  the desk's middle, for a view from above)\n"
     "  --k1 K          radial lens distortion of both cameras (default 0: none, no K/D written)\n"
     "  --image-size WxH  sensor size in pixels, same field of view (default 1024x768)\n"
     "  --no-marker     a desk without its marker (detect then measures the desk in stereo;\n"
@@ -32,7 +34,7 @@ int runSimulate(const std::vector<std::string>& argv) {
     std::cout << kHelp;
     return 0;
   }
-  const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "k1", "image-size"},
+  const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "head-x", "k1", "image-size"},
                {"no-marker"});
   const int seed = a.integer("seed", 1, 0, 2000000000);
   sim::Illumination light;
@@ -46,7 +48,8 @@ int runSimulate(const std::vector<std::string>& argv) {
   sim::RigOptions rig = sim::RigOptions().withImageSize(
       a.size("image-size", sim::RigOptions().image_size, 16, 8192));
   rig.pan_deg = a.number("pan", rig.pan_deg, -170, 170);
-  rig.tilt_deg = a.number("tilt", rig.tilt_deg, -89, 30);
+  rig.tilt_deg = a.number("tilt", rig.tilt_deg, -90, 30);
+  rig.head_position[0] = a.number("head-x", rig.head_position[0], -2, 2);
   rig.k1 = a.number("k1", 0, -1, 1);
   const std::string out = a.str("out");
   std::error_code ec;

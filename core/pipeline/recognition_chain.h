@@ -100,7 +100,9 @@ struct ChainOptions {
   // The 2D recognition of one view (recognizeView): an outline is a book only where the view
   // shows a side face beyond it (pipeline/view_books.h, hasSideFace). Simulated scenes 1-40,
   // books found of 112 / false detections: 76 / 55 without the test, 84 / 34 with it; at 60 lx
-  // 70 / 56 and 70 / 39 (docs/paper-notes.md). Off for objects seen straight from above.
+  // 70 / 56 and 70 / 39 (docs/paper-notes.md). Off for flat objects, and for a desk seen
+  // straight from above with the marker in view (README, "other views of the desk"); without
+  // the marker the desk's own border is then an outline without a side face.
   ViewSideFaceOptions view_side_face;
   // The side faces of the books' boxes, in the stereo selection (pipeline/side_faces.h).
   SideFaceOptions side_faces;

@@ -279,6 +279,16 @@ TEST_F(Cli, OtherImageSizeIsReportedInItsOwnPixels) {
   expectCleanFailure("simulate --seed 1 --image-size 640 --out " + tmp("x"), "WxH");
   expectCleanFailure("demo --scenes 1 --image-size 640x-480", "WxH");
   expectCleanFailure("demo --scenes 1 --jpeg-quality 0", "jpeg-quality");
+  expectCleanFailure("demo --scenes 1 --tilt 10", "tilt");
+  expectCleanFailure("simulate --seed 1 --head-x 3 --out " + tmp("x"), "head-x");
+  // The desk seen straight from above, the head over its middle: books are still found.
+  const CliRun above = run("demo --scenes 2 --tilt -90 --head-x 0.7");
+  ASSERT_EQ(above.code, 0) << above.err;
+  int found_above = 0;
+  const size_t at_found = above.out.find("found ");
+  ASSERT_NE(at_found, std::string::npos) << above.out;
+  ASSERT_EQ(std::sscanf(above.out.c_str() + at_found, "found %d", &found_above), 1);
+  EXPECT_GE(found_above, 2) << above.out;
   expectCleanFailure("demo --scenes 1 --extra-blur -1", "extra-blur");
   // A real camera's artefacts on the simulator's images: the demo runs through them.
   const CliRun degraded = run("demo --scenes 1 --jpeg-quality 80 --extra-blur 0.5");
