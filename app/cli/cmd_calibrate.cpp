@@ -29,6 +29,8 @@ const char* kHelp =
     "  --right-prefix P    (default right)\n"
     "  --fix-aspect        fx = fy\n"
     "  --rational          OpenCV's rational distortion model (8 coefficients; wide-angle lenses)\n"
+    "  --keep-all-pairs    do not leave out pairs whose stereo error is more than 3 times the\n"
+    "                      median and 1 px (the board moved between the two exposures)\n"
     "  --world-from-left F the left camera's pose in the robot base (4x4 rigid transform under\n"
     "                      key world_from_left in a YAML/XML file, from a hand-eye\n"
     "                      calibration); without it the world is the left camera's frame\n"
@@ -43,12 +45,13 @@ int runCalibrate(const std::vector<std::string>& argv) {
   }
   namespace fs = std::filesystem;
   const Args a(argv, {"dir", "out", "board", "square", "left-prefix", "right-prefix", "world-from-left"},
-               {"fix-aspect", "rational"});
+               {"fix-aspect", "rational", "keep-all-pairs"});
   camera::ChessboardOptions o;
   o.inner_corners = a.size("board", o.inner_corners, 2, 100);
   o.square_m = a.number("square", o.square_m, 1e-4, 10);
   o.fix_aspect_ratio = a.has("fix-aspect");
   o.rational_model = a.has("rational");
+  o.drop_outlier_pairs = !a.has("keep-all-pairs");
   o.check();
   const std::string dir = a.str("dir"), out = a.str("out");
   const std::string lp = a.str("left-prefix", "left"), rp = a.str("right-prefix", "right");
@@ -70,6 +73,10 @@ int runCalibrate(const std::vector<std::string>& argv) {
   for (const auto& s : c.skipped) std::printf("pair %s: board not found in both images, not used\n", s.c_str());
   for (const auto& s : c.reordered)
     std::printf("pair %s: the right image's corners came from the board's other end, turned to match\n", s.c_str());
+  for (const auto& d : c.dropped)
+    std::printf("pair %s: stereo reprojection RMS %.3f px, far above the others: left out (--keep-all-pairs "
+                "keeps it)\n",
+                d.name.c_str(), d.stereo_px);
   std::printf("%zu of %zu pairs used, %dx%d pixels\n", c.used.size(), pairs.size(), c.calib.image_size.width,
               c.calib.image_size.height);
   std::printf("reprojection RMS: left %.3f px, right %.3f px, stereo %.3f px\n", c.rms_left_px,
@@ -77,13 +84,13 @@ int runCalibrate(const std::vector<std::string>& argv) {
   std::printf("mean epipolar error %.3f px, baseline %.4f m\n", c.mean_epipolar_px, c.baseline_m);
   // Per pair, with the ones far above the rest marked: the pairs to look at or to leave out.
   std::vector<double> worst;
-  for (const auto& e : c.per_pair) worst.push_back(std::max(e.left_px, e.right_px));
+  for (const auto& e : c.per_pair) worst.push_back(std::max({e.left_px, e.right_px, e.stereo_px}));
   std::vector<double> sorted = worst;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
   const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
   for (size_t i = 0; i < c.per_pair.size(); ++i)
-    std::printf("pair %s: reprojection RMS left %.3f px, right %.3f px%s\n", c.per_pair[i].name.c_str(),
-                c.per_pair[i].left_px, c.per_pair[i].right_px,
+    std::printf("pair %s: reprojection RMS left %.3f px, right %.3f px, stereo %.3f px%s\n", c.per_pair[i].name.c_str(),
+                c.per_pair[i].left_px, c.per_pair[i].right_px, c.per_pair[i].stereo_px,
                 worst[i] > 2 * median && worst[i] > 0.3 ? "  <- more than twice the median: check this pair" : "");
   const cv::Matx33d& KL = c.calib.lens_L->K;
   const cv::Matx33d& KR = c.calib.lens_R->K;

@@ -21,6 +21,8 @@ void ChessboardOptions::check() const {
                 "chessboard with as many inner corners along x as along y: its orientation is "
                 "ambiguous between views; use a board like 9x6");
   if (!(square_m > 0 && square_m < 10)) throw Error(ErrorCode::kBadArgument, "square size must be in (0, 10) metres");
+  if (!(outlier_factor >= 1 && outlier_factor < 1e6) || !(outlier_min_px >= 0 && outlier_min_px < 1e6))
+    throw Error(ErrorCode::kBadArgument, "outlier pair limits must be a factor >= 1 and a non-negative pixel count");
 }
 
 namespace {
@@ -158,32 +160,67 @@ ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pai
   }
 
   const int flags = (o.fix_aspect_ratio ? cv::CALIB_FIX_ASPECT_RATIO : 0) | (o.rational_model ? cv::CALIB_RATIONAL_MODEL : 0);
-  cv::Mat K1, D1, K2, D2, R, T, E, F;
-  if (o.fix_aspect_ratio) K1 = cv::Mat::eye(3, 3, CV_64F), K2 = cv::Mat::eye(3, 3, CV_64F);
-  std::vector<cv::Mat> rv_L, tv_L, rv_R, tv_R;
-  out.rms_left_px = cv::calibrateCamera(object, left, size, K1, D1, rv_L, tv_L, flags);
-  out.rms_right_px = cv::calibrateCamera(object, right, size, K2, D2, rv_R, tv_R, flags);
-
-  out.rms_stereo_px = cv::stereoCalibrate(object, left, right, K1, D1, K2, D2, size, R, T, E, F,
-                                          cv::CALIB_FIX_INTRINSIC | (o.rational_model ? cv::CALIB_RATIONAL_MODEL : 0));
-  // OpenCV hands the rational model back with 14 coefficients, the thin-prism and tilt terms 0:
-  // k1 k2 p1 p2 k3 k4 k5 k6 are the model.
-  for (cv::Mat* D : {&D1, &D2})
-    if (o.rational_model && D->total() > 8) *D = D->reshape(1, 1).colRange(0, 8).clone();
-  if (!finite(K1) || !finite(K2) || !finite(D1) || !finite(D2) || !finite(R) || !finite(T) ||
-      !std::isfinite(out.rms_stereo_px))
-    throw Error(ErrorCode::kBadCalibration, "the calibration did not converge (non-finite result)");
-  auto viewRms = [&](const std::vector<cv::Point2f>& seen, const cv::Mat& rv, const cv::Mat& tv,
-                     const cv::Mat& K, const cv::Mat& D) {
-    std::vector<cv::Point2f> proj;
-    cv::projectPoints(board, rv, tv, K, D, proj);
-    double ss = 0;
-    for (size_t k = 0; k < proj.size(); ++k) ss += cv::norm(proj[k] - seen[k]) * cv::norm(proj[k] - seen[k]);
-    return std::sqrt(ss / static_cast<double>(proj.size()));
+  cv::Mat K1, D1, K2, D2, R, T, E, F, stereo_errors;
+  auto solve = [&] {
+    K1.release(), D1.release(), K2.release(), D2.release();
+    if (o.fix_aspect_ratio) K1 = cv::Mat::eye(3, 3, CV_64F), K2 = cv::Mat::eye(3, 3, CV_64F);
+    std::vector<cv::Mat> rv_L, tv_L, rv_R, tv_R;
+    out.rms_left_px = cv::calibrateCamera(object, left, size, K1, D1, rv_L, tv_L, flags);
+    out.rms_right_px = cv::calibrateCamera(object, right, size, K2, D2, rv_R, tv_R, flags);
+    out.rms_stereo_px = cv::stereoCalibrate(object, left, right, K1, D1, K2, D2, size, R, T, E, F, stereo_errors,
+                                            cv::CALIB_FIX_INTRINSIC | (o.rational_model ? cv::CALIB_RATIONAL_MODEL : 0));
+    // OpenCV hands the rational model back with 14 coefficients, the thin-prism and tilt terms 0:
+    // k1 k2 p1 p2 k3 k4 k5 k6 are the model.
+    for (cv::Mat* D : {&D1, &D2})
+      if (o.rational_model && D->total() > 8) *D = D->reshape(1, 1).colRange(0, 8).clone();
+    if (!finite(K1) || !finite(K2) || !finite(D1) || !finite(D2) || !finite(R) || !finite(T) ||
+        !std::isfinite(out.rms_stereo_px))
+      throw Error(ErrorCode::kBadCalibration, "the calibration did not converge (non-finite result)");
+    auto viewRms = [&](const std::vector<cv::Point2f>& seen, const cv::Mat& rv, const cv::Mat& tv,
+                       const cv::Mat& K, const cv::Mat& D) {
+      std::vector<cv::Point2f> proj;
+      cv::projectPoints(board, rv, tv, K, D, proj);
+      double ss = 0;
+      for (size_t k = 0; k < proj.size(); ++k) ss += cv::norm(proj[k] - seen[k]) * cv::norm(proj[k] - seen[k]);
+      return std::sqrt(ss / static_cast<double>(proj.size()));
+    };
+    out.per_pair.clear();
+    for (size_t i = 0; i < object.size(); ++i) {
+      const double se = std::max(stereo_errors.at<double>(static_cast<int>(i), 0),
+                                 stereo_errors.at<double>(static_cast<int>(i), 1));
+      out.per_pair.push_back({out.used[i], viewRms(left[i], rv_L[i], tv_L[i], K1, D1),
+                              viewRms(right[i], rv_R[i], tv_R[i], K2, D2), se});
+    }
   };
-  for (size_t i = 0; i < object.size(); ++i)
-    out.per_pair.push_back({out.used[i], viewRms(left[i], rv_L[i], tv_L[i], K1, D1),
-                            viewRms(right[i], rv_R[i], tv_R[i], K2, D2)});
+  solve();
+  // A pair whose two images do not show the board in one pose (cameras not triggered together,
+  // the board moved between the exposures; a wrong detection in one image) fits each camera
+  // alone but not the pair: its stereo error stands out. Such pairs are left out once.
+  if (o.drop_outlier_pairs) {
+    std::vector<double> e;
+    for (const auto& p : out.per_pair) e.push_back(p.stereo_px);
+    std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+    const double limit = std::max(o.outlier_min_px, o.outlier_factor * e[e.size() / 2]);
+    std::vector<size_t> keep;
+    for (size_t i = 0; i < out.per_pair.size(); ++i)
+      if (out.per_pair[i].stereo_px <= limit) keep.push_back(i);
+    if (keep.size() < out.per_pair.size() && keep.size() >= 3) {
+      std::vector<std::vector<cv::Point3f>> o2;
+      std::vector<std::vector<cv::Point2f>> l2, r2;
+      std::vector<std::string> u2;
+      size_t next = 0;
+      for (size_t i = 0; i < out.per_pair.size(); ++i) {
+        if (next < keep.size() && keep[next] == i) {
+          o2.push_back(object[i]), l2.push_back(left[i]), r2.push_back(right[i]), u2.push_back(out.used[i]);
+          ++next;
+        } else {
+          out.dropped.push_back(out.per_pair[i]);
+        }
+      }
+      object = std::move(o2), left = std::move(l2), right = std::move(r2), out.used = std::move(u2);
+      solve();
+    }
+  }
 
   // Left camera from world: the identity (world = left camera) or the inverse of its pose.
   cv::Matx44d left_from_world = cv::Matx44d::eye();

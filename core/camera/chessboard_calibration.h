@@ -21,6 +21,13 @@ struct ChessboardOptions {
   // OpenCV's rational model (k1..k6, p1, p2: 8 coefficients) instead of k1 k2 p1 p2 k3: for
   // wide-angle lenses, given views that reach the image corners.
   bool rational_model = false;
+  // A pair whose stereo reprojection RMS exceeds outlier_factor times the median and
+  // outlier_min_px is left out, and the rig calibrated again without it (once, while 3 pairs
+  // remain): a pair whose images show the board in two poses (cameras not triggered together)
+  // or a wrong detection.
+  bool drop_outlier_pairs = true;
+  double outlier_factor = 3.0;
+  double outlier_min_px = 1.0;
   void check() const;            // throws rovis::Error(kBadArgument)
 };
 
@@ -40,8 +47,10 @@ struct ChessboardCalibration {
   struct PairError {
     std::string name;
     double left_px = 0, right_px = 0;
+    double stereo_px = 0;  // in stereoCalibrate, the worse of the two images
   };
   std::vector<PairError> per_pair;
+  std::vector<PairError> dropped;    // left out as outliers (ChessboardOptions::drop_outlier_pairs)
   std::vector<std::string> used;     // pairs with the board found in both images
   std::vector<std::string> skipped;  // pairs without it in one of them
   std::vector<std::string> reordered;  // used pairs whose right corners came turned (matchBoardOrder)

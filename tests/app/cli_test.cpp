@@ -338,6 +338,21 @@ TEST_F(Cli, CalibrateWritesACalibrationDetectReads) {
   EXPECT_NE(folders.out.find("pairs from the folders left/ and right/"), std::string::npos) << folders.out;
   EXPECT_NE(folders.out.find("8 of 8 pairs used"), std::string::npos) << folders.out;
   EXPECT_NE(folders.out.find(r.out.substr(at, 20)), std::string::npos) << folders.out;
+  // One pair whose right image shows the board elsewhere (cameras not triggered together).
+  fs::copy(tmp("folders"), tmp("moved"), fs::copy_options::recursive);
+  fs::copy_file(tmp("folders/Right/6.png"), tmp("moved/Right/3.png"), fs::copy_options::overwrite_existing);
+  const CliRun moved = run("calibrate --dir " + tmp("moved") + " --square 0.03 --out " + tmp("moved.yml"));
+  ASSERT_EQ(moved.code, 0) << moved.err;
+  EXPECT_NE(moved.out.find("pair 3.png: stereo reprojection RMS"), std::string::npos) << moved.out;
+  EXPECT_NE(moved.out.find("7 of 8 pairs used"), std::string::npos) << moved.out;
+  double moved_baseline = 0;
+  const size_t at_moved = moved.out.find("baseline ");
+  ASSERT_NE(at_moved, std::string::npos) << moved.out;
+  ASSERT_EQ(std::sscanf(moved.out.c_str() + at_moved, "baseline %lf", &moved_baseline), 1);
+  EXPECT_NEAR(moved_baseline, cv::norm(rig.t_rl), 0.002);
+  const CliRun all = run("calibrate --dir " + tmp("moved") + " --square 0.03 --keep-all-pairs --out " + tmp("moved.yml"));
+  ASSERT_EQ(all.code, 0) << all.err;
+  EXPECT_NE(all.out.find("8 of 8 pairs used"), std::string::npos) << all.out;
   const CliRun rational = run("calibrate --dir " + tmp("folders") + " --square 0.03 --rational --out " + tmp("r.yml"));
   ASSERT_EQ(rational.code, 0) << rational.err;
   cv::FileStorage fr(tmp("r.yml"), cv::FileStorage::READ);

@@ -91,6 +91,37 @@ TEST(ChessboardCalibration, PerPairErrorsMakeUpTheOverallOne) {
   EXPECT_NEAR(std::sqrt(ss_r / n), c.rms_right_px, 1e-6);
 }
 
+// A pair whose right image shows the board in another pose (cameras not triggered together):
+// each camera alone fits it, the pair does not. It is left out and the rig is the same as
+// without it; kept, it spoils the baseline.
+TEST(ChessboardCalibration, APairWithTheBoardMovedBetweenItsImagesIsLeftOut) {
+  const SyntheticRig rig;
+  std::vector<ChessboardPair> pairs = rig.pairs;
+  pairs[3].right = rig.pairs[6].right;
+  ChessboardOptions o;
+  o.square_m = kSquare;
+  const ChessboardCalibration c = calibrateChessboard(pairs, o);
+  ASSERT_EQ(c.dropped.size(), 1u);
+  EXPECT_EQ(c.dropped[0].name, "3");
+  EXPECT_GT(c.dropped[0].stereo_px, 5.0);
+  EXPECT_EQ(c.used.size(), pairs.size() - 1);
+  EXPECT_EQ(std::count(c.used.begin(), c.used.end(), "3"), 0);
+  EXPECT_LT(c.rms_stereo_px, 0.3);
+  EXPECT_NEAR(c.baseline_m, cv::norm(rig.t_rl), 0.002);
+  for (const auto& p : c.per_pair) EXPECT_LT(p.stereo_px, 0.5) << p.name;
+
+  o.drop_outlier_pairs = false;
+  const ChessboardCalibration kept = calibrateChessboard(pairs, o);
+  EXPECT_TRUE(kept.dropped.empty());
+  EXPECT_EQ(kept.used.size(), pairs.size());
+  EXPECT_GT(kept.rms_stereo_px, 1.0);
+  // Good pairs are never left out: the exact rig keeps all of them.
+  o.drop_outlier_pairs = true;
+  EXPECT_TRUE(calibrateChessboard(rig.pairs, o).dropped.empty());
+  o.outlier_factor = 0.5;
+  EXPECT_THROW(calibrateChessboard(rig.pairs, o), Error);
+}
+
 // The rational model: 8 coefficients per lens, the same rig, and a file that reads back.
 TEST(ChessboardCalibration, RationalModel) {
   const SyntheticRig rig;
@@ -223,6 +254,7 @@ TEST(ChessboardCalibration, OpenCvStereoSample) {
   const ChessboardCalibration c = calibrateChessboard(pairs, o);
   EXPECT_EQ(c.used.size(), 13u);
   EXPECT_TRUE(c.reordered.empty());
+  EXPECT_TRUE(c.dropped.empty());
   EXPECT_LT(c.rms_left_px, 0.5);
   EXPECT_LT(c.rms_stereo_px, 0.7);
   EXPECT_LT(c.mean_epipolar_px, 0.5);
