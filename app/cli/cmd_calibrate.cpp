@@ -23,7 +23,8 @@ const char* kHelp =
     "DIR/NAME<left-prefix>.EXT and DIR/NAME<right-prefix>.EXT (01_left.png, 01_right.png). Writes P_L,\n"
     "P_R, image_width, image_height, K_L, D_L, K_R, D_R (the format detect --calib reads) and\n"
     "prints the reprojection and epipolar errors and the baseline.\n"
-    "  --board WxH         inner corners of the chessboard (default 9x6)\n"
+    "  --board WxH         inner corners of the chessboard (default 9x6; without --board,\n"
+    "                      images of another board are calibrated with the board they hold)\n"
     "  --square M          side of a square in metres (default 0.025)\n"
     "  --left-prefix P     (default left)\n"
     "  --right-prefix P    (default right)\n"
@@ -52,6 +53,7 @@ int runCalibrate(const std::vector<std::string>& argv) {
   o.fix_aspect_ratio = a.has("fix-aspect");
   o.rational_model = a.has("rational");
   o.drop_outlier_pairs = !a.has("keep-all-pairs");
+  o.find_board_size = !a.has("board");
   o.check();
   const std::string dir = a.str("dir"), out = a.str("out");
   const std::string lp = a.str("left-prefix", "left"), rp = a.str("right-prefix", "right");
@@ -70,6 +72,10 @@ int runCalibrate(const std::vector<std::string>& argv) {
                                               "/NAME or NAME" + lp + " / NAME" + rp + " in " + dir);
 
   const camera::ChessboardCalibration c = camera::calibrateChessboard(pairs, o, world_from_left);
+  if (c.board_size_found)
+    std::printf("no %dx%d board in the images; they hold one of %dx%d inner corners, calibrated with that "
+                "(--board to insist)\n",
+                o.inner_corners.width, o.inner_corners.height, c.inner_corners.width, c.inner_corners.height);
   for (const auto& s : c.skipped) std::printf("pair %s: board not found in both images, not used\n", s.c_str());
   for (const auto& s : c.reordered)
     std::printf("pair %s: the right image's corners came from the board's other end, turned to match\n", s.c_str());

@@ -121,6 +121,7 @@ ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pai
   o.check();
   if (world_from_left) checkRigid(*world_from_left, "the left camera's pose in the world");
   ChessboardCalibration out;
+  out.inner_corners = o.inner_corners;
   std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> left, right;
   cv::Size size;
@@ -150,7 +151,16 @@ ChessboardCalibration calibrateChessboard(const std::vector<ChessboardPair>& pai
   }
   if (object.size() < 3) {
     std::string hint;
-    if (const auto held = boardInImages(pairs, out.skipped, o.inner_corners))
+    const auto held = boardInImages(pairs, out.skipped, o.inner_corners);
+    if (held && o.find_board_size) {
+      ChessboardOptions other = o;
+      other.inner_corners = *held;
+      other.find_board_size = false;
+      ChessboardCalibration found = calibrateChessboard(pairs, other, world_from_left);
+      found.board_size_found = true;
+      return found;
+    }
+    if (held)
       hint = " (the images hold a board of " + std::to_string(held->width) + "x" + std::to_string(held->height) +
              " inner corners)";
     throw Error(ErrorCode::kBadArgument,

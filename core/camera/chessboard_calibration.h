@@ -25,6 +25,9 @@ struct ChessboardOptions {
   // outlier_min_px is left out, and the rig calibrated again without it (once, while 3 pairs
   // remain): a pair whose images show the board in two poses (cameras not triggered together)
   // or a wrong detection.
+  // With the board asked for found in fewer than 3 pairs, calibrate with the board the images
+  // hold instead (the board size not given; ChessboardCalibration::board_size_found).
+  bool find_board_size = false;
   bool drop_outlier_pairs = true;
   double outlier_factor = 3.0;
   double outlier_min_px = 1.0;
@@ -38,6 +41,8 @@ struct ChessboardPair {
 
 struct ChessboardCalibration {
   StereoCalibration calib;
+  cv::Size inner_corners;          // the board calibrated with
+  bool board_size_found = false;   // ... found in the images, not the one asked for
   double rms_left_px = 0, rms_right_px = 0;  // calibrateCamera's reprojection RMS
   double rms_stereo_px = 0;                  // stereoCalibrate's
   double mean_epipolar_px = 0;  // mean distance of a corner to its partner's epipolar line

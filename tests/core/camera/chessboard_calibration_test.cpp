@@ -122,6 +122,32 @@ TEST(ChessboardCalibration, APairWithTheBoardMovedBetweenItsImagesIsLeftOut) {
   EXPECT_THROW(calibrateChessboard(rig.pairs, o), Error);
 }
 
+// Asked for a board the images do not hold: with find_board_size the one they hold is used
+// (calibrate without --board), without it the error names it.
+TEST(ChessboardCalibration, TheBoardTheImagesHoldWhenTheSizeIsNotGiven) {
+  const SyntheticRig rig;
+  ChessboardOptions o;
+  o.square_m = kSquare;
+  o.inner_corners = {7, 5};
+  o.find_board_size = true;
+  const ChessboardCalibration c = calibrateChessboard(rig.pairs, o);
+  EXPECT_TRUE(c.board_size_found);
+  EXPECT_EQ(c.inner_corners, cv::Size(9, 6));
+  EXPECT_EQ(c.used.size(), rig.pairs.size());
+  EXPECT_NEAR(c.baseline_m, cv::norm(rig.t_rl), 0.002);
+  o.find_board_size = false;
+  try {
+    calibrateChessboard(rig.pairs, o);
+    ADD_FAILURE() << "a 7x5 board was found";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("9x6"), std::string::npos) << e.what();
+  }
+  o.inner_corners = {9, 6};
+  const ChessboardCalibration asked = calibrateChessboard(rig.pairs, o);
+  EXPECT_FALSE(asked.board_size_found);
+  EXPECT_EQ(asked.inner_corners, cv::Size(9, 6));
+}
+
 // The rational model: 8 coefficients per lens, the same rig, and a file that reads back.
 TEST(ChessboardCalibration, RationalModel) {
   const SyntheticRig rig;
