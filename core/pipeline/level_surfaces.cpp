@@ -37,7 +37,7 @@ double levelFraction(const std::vector<float>& h, size_t begin, size_t end, doub
 
 }  // namespace
 
-double surfaceBeyond(const stereo::HeightMap& map, const Quad& q, double tol_m) {
+double surfaceBeyond(const stereo::HeightMap& map, const Quad& q, double tol_m, double start_px) {
   const std::optional<double> top = interiorHeight(map, q);
   if (!top) return 0.0;
   // Each side's strip every 5 % of its length and every 2 px outwards.
@@ -47,9 +47,9 @@ double surfaceBeyond(const stereo::HeightMap& map, const Quad& q, double tol_m) 
     side_start[k] = pts.size();
     const cv::Point2d a = q[k], d = q[(k + 1) % 4] - a;
     const cv::Point2d n = outwardNormal(q, k);
-    const double reach = std::max(6.0, 0.25 * extentAcross(q, k));
+    const double reach = std::max(start_px + 2.0, 0.25 * extentAcross(q, k));
     for (int i = 0; i < 15; ++i)
-      for (double off = 4.0; off <= reach; off += 2.0) pts.push_back(a + d * (0.15 + 0.05 * i) + n * off);
+      for (double off = start_px; off <= reach; off += 2.0) pts.push_back(a + d * (0.15 + 0.05 * i) + n * off);
   }
   side_start[4] = pts.size();
   const std::vector<float> h = map.heightsAt(pts);

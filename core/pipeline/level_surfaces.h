@@ -17,7 +17,9 @@ namespace rovis::pipeline {
 // ends at its borders (the desk, a side face or a lower book lies beyond them); a cover part,
 // a printed frame or a title block is surrounded by more of the same cover. 0 when the map has
 // too few heights inside the outline or beyond every side to tell.
-double surfaceBeyond(const stereo::HeightMap& map, const Quad& left_px, double tol_m);
+// start_px: where the strips begin (4 px; further where the matching window reaches across
+// the border from further out).
+double surfaceBeyond(const stereo::HeightMap& map, const Quad& left_px, double tol_m, double start_px = 4.0);
 
 // The median height of an outline's interior (the middle 70 % of it, on a 15 x 15 grid);
 // nullopt when fewer than 20 of those pixels have a height.

@@ -156,6 +156,14 @@ struct ChainOptions {
   // a book (level_surfaces.h, surfaceBeyond; same_plane_m is the tolerance). 1 = off.
   stereo::HeightMapOptions height_map;
   double max_surface_beyond = 0.85;
+  // Without a desk plane, each chosen outline's surface beyond its sides is judged against its
+  // own top (the same rule; a print on a flat surface is dropped), matched from this far below
+  // its top to this far above it.
+  double no_desk_depth_below_m = 0.15;
+  double no_desk_depth_above_m = 0.05;
+  // ... and only where the surface has texture of its own (stereo::HeightMapOptions::min_texture):
+  // beyond a book on a plain desk the matcher would carry the book's border across the desk.
+  double no_desk_min_texture = 2.0;
   // Each chosen book's depth from its whole cover (stereo/cover_plane.h): the right corners are
   // the left ones carried over by the plane that correlates the covers best.
   stereo::CoverPlaneOptions cover_plane;

@@ -4,11 +4,14 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/imgproc.hpp>
+
 #include "common/error.h"
 
 namespace rovis::stereo {
 
 void HeightMapOptions::check() const {
+  if (!(min_texture >= 0)) throw Error(ErrorCode::kBadArgument, "height map: min_texture must be >= 0");
   if (working_width_px < 64)
     throw Error(ErrorCode::kBadArgument, "height map: working width must be at least 64 px");
   if (block_px < 3 || block_px % 2 == 0)
@@ -70,6 +73,13 @@ HeightMap::HeightMap(const cv::Mat& grey_L, const cv::Mat& grey_R,
   region_ = cv::Rect(tl, br) & cv::Rect(cv::Point(0, 0), pair_.size);
   disparity_ = camera::semiGlobalDisparities(pair_, std::max(0.0, d0 - 2.0), d1 + 2.0, o.block_px,
                                              region_.empty() ? cv::Rect(0, 0, 1, 1) : region_);
+  if (o.min_texture > 0 && !region_.empty()) {
+    cv::Mat dx, texture;
+    cv::Sobel(pair_.left(region_), dx, CV_32F, 1, 0, 1);  // I(x + 1) - I(x - 1)
+    cv::boxFilter(cv::abs(dx) * 0.5, texture, CV_32F, cv::Size(o.block_px, o.block_px));
+    cv::Mat d = disparity_(region_);
+    d.setTo(std::numeric_limits<float>::quiet_NaN(), texture < o.min_texture);
+  }
 }
 
 std::vector<float> HeightMap::heightsAt(const std::vector<cv::Point2d>& left_px) const {

@@ -22,6 +22,10 @@ struct HeightMapOptions {
   int block_px = 5;             // matching window (odd)
   double min_height_m = -0.03;  // surfaces searched: from a little below the desk ...
   double max_height_m = 0.25;   // ... to a stack of books
+  // Disparities where the matching window's mean horizontal grey-level step (rectified left
+  // image, per pixel) is below this are dropped: on a surface without texture the matcher only
+  // carries the nearest edge's disparity across it. 0 = keep every match.
+  double min_texture = 0.0;
   void check() const;           // throws rovis::Error(kBadArgument)
 };
 

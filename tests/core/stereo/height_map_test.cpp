@@ -12,6 +12,7 @@
 #include "sim/desk_scene.h"
 #include "stereo/height_map.h"
 #include "../../support/desk_scenes.h"
+#include "../../support/synthetic.h"
 
 namespace rovis::stereo {
 namespace {
@@ -106,6 +107,46 @@ TEST(HeightMap, MatchesOnlyTheRegionAskedFor) {
   const std::vector<float> far = map.heightsAt({cv::Point2d(box.x - 60, box.y - 60),
                                                 cv::Point2d(box.br().x + 60, box.br().y + 60)});
   EXPECT_TRUE(far[0] != far[0] && far[1] != far[1]);
+}
+
+// A dark top at 2.5 cm on a plain background: the matcher carries the top's border across the
+// background; with min_texture those matches are dropped, the border's own are kept where
+// it crosses the epipolar lines.
+TEST(HeightMap, MinTextureDropsMatchesOnSurfacesWithoutTexture) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const Corners3 top{cv::Vec3d(0.62, -0.09, 0.025), {0.62, 0.09, 0.025}, {0.82, 0.09, 0.025}, {0.82, -0.09, 0.025}};
+  auto view = [&](const cv::Matx34d& P) {
+    Quad q;
+    for (int k = 0; k < 4; ++k) q[k] = camera::StereoCalibration::project(P, top[k]);
+    return q;
+  };
+  const Quad ql = view(calib.P_L), qr = view(calib.P_R);
+  const cv::Mat L = test::renderQuads({1024, 768}, 150, {{ql, 50}}), R = test::renderQuads({1024, 768}, 150, {{qr, 50}});
+  const cv::Rect all(0, 0, L.cols, L.rows);
+  // A ring 12-30 px outside the top, and its border.
+  std::vector<cv::Point2d> ring, border;
+  const cv::Point2d c = (ql[0] + ql[1] + ql[2] + ql[3]) * 0.25;
+  for (int k = 0; k < 4; ++k)
+    for (int i = 1; i < 20; ++i) {
+      const cv::Point2d p = ql[k] + (ql[(k + 1) % 4] - ql[k]) * (i / 20.0);
+      const cv::Point2d out = (p - c) * (1.0 / cv::norm(p - c));
+      border.push_back(p);
+      for (double off : {12.0, 20.0, 30.0}) ring.push_back(p + out * off);
+    }
+  auto seen = [](const std::vector<float>& h) {
+    return static_cast<double>(std::count_if(h.begin(), h.end(), [](float x) { return x == x; })) / h.size();
+  };
+  HeightMapOptions o;
+  const HeightMap plain(L, R, calib, kDesk, all, o);
+  o.min_texture = 2.0;
+  const HeightMap textured(L, R, calib, kDesk, all, o);
+  EXPECT_GT(seen(plain.heightsAt(ring)), 0.5);
+  EXPECT_LT(seen(textured.heightsAt(ring)), 0.05);
+  // The two sides across the epipolar lines (the others have no step along them to match).
+  EXPECT_GE(seen(textured.heightsAt(border)), 0.4);
+  EXPECT_NEAR(median(textured.heightsAt(border)), 0.025, 0.01);
+  o.min_texture = -1;
+  EXPECT_THROW(HeightMap(L, R, calib, kDesk, all, o), Error);
 }
 
 TEST(HeightMap, RefusesWhatItCannotMatch) {
