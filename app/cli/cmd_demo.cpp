@@ -35,6 +35,7 @@ std::string helpText() {
          "  --head-x X     the head's distance ahead of the robot base in m (default 0; over\n"
          "                 the desk's middle at 0.7)\n"
          "  --baseline B   the distance of the two cameras in m (default 0.12)\n"
+         "  --plain-desk   a plain grey desk top without grain (the stereo stage cannot measure it)\n"
          "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
          "                 a book counts as found within 8 px per 1024 px of width)\n"
          "  --no-marker    desks without the marker (the chain measures the desk in stereo)\n"
@@ -52,7 +53,7 @@ int runDemo(const std::vector<std::string>& argv) {
   std::set<std::string> keys = chainKeys();
   keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "focal-px", "jpeg-quality", "extra-blur",
                "noise-seed", "tilt", "head-x", "baseline"});
-  const Args a(argv, keys, chainFlags({"diagnose", "no-marker", "left-only"}));
+  const Args a(argv, keys, chainFlags({"diagnose", "no-marker", "left-only", "plain-desk"}));
   std::map<std::string, int> losses, false_kinds;
   auto diagnose = [&](const std::vector<eval::BookDiagnosis>& books,
                       const std::vector<eval::FalseDiagnosis>& falses) {
@@ -109,6 +110,7 @@ int runDemo(const std::vector<std::string>& argv) {
   for (int s = first; s < first + n; ++s) {
     sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
     scene.desk.draw_marker = !a.has("no-marker");
+    scene.desk.plain_top = a.has("plain-desk");
     sim::StereoRender r = sim::renderStereo(
         scene, rig, light, {}, static_cast<uint64_t>(s) + static_cast<uint64_t>(noise_offset));
     degrade(&r.left);

@@ -25,6 +25,7 @@ const char* kHelp =
     "                  the desk's middle, for a view from above)\n"
     "  --k1 K          radial lens distortion of both cameras (default 0: none, no K/D written)\n"
     "  --image-size WxH  sensor size in pixels, same field of view (default 1024x768)\n"
+    "  --plain-desk    a plain grey desk top without grain\n"
     "  --no-marker     a desk without its marker (detect then measures the desk in stereo;\n"
     "                  truth.json still gives where the marker would be)\n";
 }
@@ -35,7 +36,7 @@ int runSimulate(const std::vector<std::string>& argv) {
     return 0;
   }
   const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "head-x", "k1", "image-size"},
-               {"no-marker"});
+               {"no-marker", "plain-desk"});
   const int seed = a.integer("seed", 1, 0, 2000000000);
   sim::Illumination light;
   light.lux = a.number("lux", 500, 1, 100000);
@@ -59,6 +60,7 @@ int runSimulate(const std::vector<std::string>& argv) {
 
   sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed), so);
   scene.desk.draw_marker = !a.has("no-marker");
+  scene.desk.plain_top = a.has("plain-desk");
   const sim::StereoRender r = sim::renderStereo(scene, rig, light, {}, static_cast<uint64_t>(seed));
   for (const auto& [name, img] : {std::pair<std::string, cv::Mat>{"left.png", r.left}, {"right.png", r.right}})
     if (!cv::imwrite(out + "/" + name, img))

@@ -45,6 +45,9 @@ struct DeskLayout {
   // false: the marker (and its paper) is not drawn, for desks without one; the scene's objects
   // are placed as with it (the same seed gives the same books).
   bool draw_marker = true;
+  // true: a plain laminate top (one light grey, no grain) instead of wood: a desk the stereo
+  // stage cannot measure, and nothing but the books' own borders for the matcher.
+  bool plain_top = false;
   void check() const;                     // throws rovis::Error(kBadArgument)
 };
 

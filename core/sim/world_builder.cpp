@@ -197,7 +197,8 @@ void addRoom(World& w, const Scene& scene) {
   // Desk: top and four sides.
   Face top =
       makeFace({d.x_far, d.y_left, d.top_z}, {0, -dy, 0}, {-dx, 0, 0}, {0, 0, 1}, kOwnerDesk);
-  top.albedo = deskTopTexture(seed, texels(dy, dx, kDeskTexel, kDeskTexel), kDeskTexel);
+  top.albedo = d.plain_top ? cv::Mat(texels(dy, dx, kDeskTexel, kDeskTexel), CV_32FC3, cv::Scalar(0.45, 0.45, 0.43))
+                           : deskTopTexture(seed, texels(dy, dx, kDeskTexel, kDeskTexel), kDeskTexel);
   top.ambient_occlusion = true;
   w.faces.push_back(top);
   const double H = kDeskHeight;

@@ -280,6 +280,9 @@ TEST_F(Cli, OtherImageSizeIsReportedInItsOwnPixels) {
   expectCleanFailure("demo --scenes 1 --image-size 640x-480", "WxH");
   expectCleanFailure("demo --scenes 1 --jpeg-quality 0", "jpeg-quality");
   expectCleanFailure("demo --scenes 1 --tilt 10", "tilt");
+  const CliRun plain = run("demo --scenes 1 --plain-desk");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_NE(plain.out.find("summary over 1 scene"), std::string::npos) << plain.out;
   expectCleanFailure("simulate --seed 1 --head-x 3 --out " + tmp("x"), "head-x");
   // The desk seen straight from above, the head over its middle: books are still found.
   const CliRun above = run("demo --scenes 2 --tilt -90 --head-x 0.7");

@@ -50,6 +50,26 @@ TEST(SimRender, OutputFormat) {
   EXPECT_EQ(r.right.size(), cv::Size(1024, 768));
 }
 
+// DeskLayout::plain_top: the same scene on a plain laminate top has far less structure on the
+// desk above the sensor noise's scale (the grain's; only the objects' borders remain).
+TEST(SimRender, APlainDeskTopHasNoGrain) {
+  Scene wood = generateScene(7);
+  wood.objects.clear();  // the desk alone (and its marker)
+  wood.desk.draw_marker = false;
+  Scene plain = wood;
+  plain.desk.plain_top = true;
+  const cv::Mat a = gray(renderStereo(wood, RigOptions{}, Illumination{}).left);
+  const cv::Mat b = gray(renderStereo(plain, RigOptions{}, Illumination{}).left);
+  const cv::Mat mask = deskMask(wood, RigOptions{});
+  auto step = [&](const cv::Mat& g) {
+    cv::Mat s, dy;
+    cv::GaussianBlur(g, s, {0, 0}, 2.0);
+    cv::Sobel(s, dy, CV_32F, 0, 1, 1);  // across the grain, which runs along the desk's width
+    return cv::mean(cv::abs(dy), mask)[0];
+  };
+  EXPECT_LT(step(b), 0.5 * step(a));
+}
+
 TEST(SimRender, DeskBrightnessGrowsWithLux) {
   const Scene s = generateScene(11);
   const RigOptions rig;
