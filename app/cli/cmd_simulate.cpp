@@ -26,6 +26,7 @@ const char* kHelp =
     "  --k1 K          radial lens distortion of both cameras (default 0: none, no K/D written)\n"
     "  --image-size WxH  sensor size in pixels, same field of view (default 1024x768)\n"
     "  --plain-desk    a plain grey desk top without grain\n"
+    "  --baseline B    the distance of the two cameras in m (default 0.12)\n"
     "  --no-marker     a desk without its marker (detect then measures the desk in stereo;\n"
     "                  truth.json still gives where the marker would be)\n";
 }
@@ -35,7 +36,7 @@ int runSimulate(const std::vector<std::string>& argv) {
     std::cout << kHelp;
     return 0;
   }
-  const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "head-x", "k1", "image-size"},
+  const Args a(argv, {"seed", "lux", "out", "daylight", "min-books", "max-books", "pan", "tilt", "head-x", "baseline", "k1", "image-size"},
                {"no-marker", "plain-desk"});
   const int seed = a.integer("seed", 1, 0, 2000000000);
   sim::Illumination light;
@@ -51,6 +52,7 @@ int runSimulate(const std::vector<std::string>& argv) {
   rig.pan_deg = a.number("pan", rig.pan_deg, -170, 170);
   rig.tilt_deg = a.number("tilt", rig.tilt_deg, -90, 30);
   rig.head_position[0] = a.number("head-x", rig.head_position[0], -2, 2);
+  rig.baseline_m = a.number("baseline", rig.baseline_m, 0.01, 2);
   rig.k1 = a.number("k1", 0, -1, 1);
   const std::string out = a.str("out");
   std::error_code ec;
