@@ -468,6 +468,50 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
   }
 }
 
+// Without a desk plane (an explicit ROI on a desk that could not be measured, e.g. one without
+// texture), each chosen outline's heights are taken against its own top, with surfaceBeyond's
+// rule: a print on a flat surface (a chessboard's squares, a sheet's frame) has the same surface
+// beyond its sides, a book's top ends at them. Matches count only where the surface has texture
+// of its own, and the strips begin beyond the matching window's reach from the border: on a
+// plain background the matcher carries the top's border across it. Nothing is dropped where
+// the map cannot tell. Real chessboard pairs as scenes: 66 -> 12 books reported; simulated desks
+// without a desk plane, scenes 1-40: 76 / 77 -> 75 / 66 found / false (docs/paper-notes.md).
+void dropFlatPrints(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
+                    const cv::Mat& grey_R, const camera::StereoCalibration& calib, const ChainOptions& o) {
+  const cv::Vec3d eye = camera::StereoCalibration::cameraCentre(calib.P_L);
+  stereo::HeightMapOptions around = o.height_map;
+  around.min_height_m = -o.no_desk_depth_below_m;
+  around.max_height_m = o.no_desk_depth_above_m;
+  around.min_texture = o.no_desk_min_texture;
+  // Where the strips begin, in delivered pixels.
+  const double scale = std::min(1.0, static_cast<double>(around.working_width_px) / calib.image_size.width);
+  const double start = std::max(4.0, (around.block_px / 2 + 2) / scale);
+  std::vector<StereoMatch> whole;
+  for (StereoMatch& m : *kept) {
+    const Quad& q = m.leftCorners(res->left);
+    const auto top = stereo::fitPlane({m.book.corners_world.begin(), m.book.corners_world.end()}, eye);
+    bool flat = false;
+    if (top) {
+      std::vector<cv::Point2f> corners(q.begin(), q.end());
+      const cv::Rect box = cv::boundingRect(corners);
+      const int grow = static_cast<int>(0.3 * std::max(box.width, box.height)) + 8;
+      try {
+        const stereo::HeightMap map(grey_L, grey_R, calib, *top,
+                                    cv::Rect(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow),
+                                    around);
+        flat = surfaceBeyond(map, q, o.same_plane_m, start) > o.max_surface_beyond;
+      } catch (const Error&) {
+        // no heights (a pair the rectification refuses, an outline at the image border)
+      }
+    }
+    if (flat)
+      res->dropped_parts_left.push_back(q);
+    else
+      whole.push_back(std::move(m));
+  }
+  *kept = std::move(whole);
+}
+
 // A chosen outline whose surface runs on beyond one of its sides is a part of something larger
 // (a cover's print or a part cut off by a band, when the whole cover had no outline of its own):
 // first widened to an outline out to the border where one exists (widenToLevelBands), else
@@ -483,42 +527,7 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
                     const ChainOptions& o, const std::vector<StereoMatch>& all) {
   if (!o.height_map.enabled || !(o.max_surface_beyond < 1) || kept->empty()) return;
   if (!res->desk_plane) {
-    // No desk plane (an explicit ROI on a desk that could not be measured, e.g. one without
-    // texture): each outline's heights are taken against its own top. A print on a flat
-    // surface (a chessboard's squares, a sheet's frame) has the same surface beyond its sides;
-    // a book's top ends at them. Nothing is dropped where the map cannot tell.
-    const cv::Vec3d eye = camera::StereoCalibration::cameraCentre(calib.P_L);
-    stereo::HeightMapOptions around = o.height_map;
-    around.min_height_m = -o.no_desk_depth_below_m;
-    around.max_height_m = o.no_desk_depth_above_m;
-    around.min_texture = o.no_desk_min_texture;
-    // The strips begin beyond the matching window's reach from the border (in delivered pixels).
-    const double scale = std::min(1.0, static_cast<double>(around.working_width_px) / calib.image_size.width);
-    const double start = std::max(4.0, (around.block_px / 2 + 2) / scale);
-    std::vector<StereoMatch> whole;
-    for (StereoMatch& m : *kept) {
-      const Quad& q = m.leftCorners(res->left);
-      const auto top = stereo::fitPlane({m.book.corners_world.begin(), m.book.corners_world.end()}, eye);
-      bool flat = false;
-      if (top) {
-        std::vector<cv::Point2f> corners(q.begin(), q.end());
-        const cv::Rect box = cv::boundingRect(corners);
-        const int grow = static_cast<int>(0.3 * std::max(box.width, box.height)) + 8;
-        try {
-          const stereo::HeightMap map(grey_L, grey_R, calib, *top,
-                                      cv::Rect(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow),
-                                      around);
-          flat = surfaceBeyond(map, q, o.same_plane_m, start) > o.max_surface_beyond;
-        } catch (const Error&) {
-          // no heights (a pair the rectification refuses, an outline at the image border)
-        }
-      }
-      if (flat)
-        res->dropped_parts_left.push_back(q);
-      else
-        whole.push_back(std::move(m));
-    }
-    *kept = std::move(whole);
+    dropFlatPrints(kept, res, grey_L, grey_R, calib, o);
     return;
   }
   // Matched only around the chosen outlines, as far out as surfaceBeyond looks (a quarter of an
