@@ -114,19 +114,27 @@ struct ChosenScale {
   }
 };
 
-int widthFor(const cv::Mat& image, const std::optional<roi::MarkerDetection>& marker,
-             const ChainOptions& o) {
-  if (!marker) return o.working_width_px;
-  const auto& c = marker->corners;
+// The working width at which a square of side `side_m` on the desk, seen with these four
+// corners (delivered pixels), has desk_px_per_m along its less foreshortened pair of sides.
+int widthForSquare(const cv::Mat& image, const std::array<cv::Point2d, 4>& c, double side_m,
+                   const ChainOptions& o) {
   const double pair_a = 0.5 * (cv::norm(c[1] - c[0]) + cv::norm(c[3] - c[2]));
   const double pair_b = 0.5 * (cv::norm(c[2] - c[1]) + cv::norm(c[0] - c[3]));
-  const double px_per_m = std::max(pair_a, pair_b) / o.desk.marker_size_m;
+  const double px_per_m = std::max(pair_a, pair_b) / side_m;
   if (!(px_per_m > 0)) return o.working_width_px;
   const double wanted = image.cols * o.desk_px_per_m / px_per_m;
   const double base = o.working_width_px > 0 ? o.working_width_px : image.cols;
   if (std::abs(wanted / base - 1) <= o.scale_dead_band) return o.working_width_px;
   return static_cast<int>(std::lround(std::clamp(wanted, static_cast<double>(o.min_working_width_px),
                                                  static_cast<double>(o.max_working_width_px))));
+}
+
+int widthFor(const cv::Mat& image, const std::optional<roi::MarkerDetection>& marker,
+             const ChainOptions& o) {
+  if (!marker) return o.working_width_px;
+  std::array<cv::Point2d, 4> c;
+  for (int k = 0; k < 4; ++k) c[k] = marker->corners[k];
+  return widthForSquare(image, c, o.desk.marker_size_m, o);
 }
 
 ChosenScale chooseScale(const cv::Mat& image, const ChainOptions& o) {
@@ -305,6 +313,27 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
                                       o, c.known());
   ws.toDelivered(&res);
   res.working_width_px = c.width;
+  // No marker to choose the scale by, but a desk measured in stereo: the same rule on a
+  // marker-sized square at the desk's centre (the desk's centre lies a little farther than the
+  // marker: 770-786 against 807 px/m on the simulated rig, inside the dead band), and the chain
+  // run again at that width when it differs.
+  if (c.looked && !c.marker && res.stereo_desk && !explicit_roi) {
+    const roi::StereoDesk& d = *res.stereo_desk;
+    const double h = 0.5 * o.desk.marker_size_m;
+    std::vector<cv::Point2d> ideal;
+    for (const cv::Point2d uv : {cv::Point2d(-h, -h), cv::Point2d(h, -h), cv::Point2d(h, h), cv::Point2d(-h, h)})
+      ideal.push_back(camera::StereoCalibration::project(calib.P_L, d.toWorld(uv)));
+    const std::vector<cv::Point2d> px = calib.distortLeft(ideal);
+    const int width = widthForSquare(left, {px[0], px[1], px[2], px[3]}, o.desk.marker_size_m, o);
+    if (width != c.width) {
+      const WorkingScale other(left.size(), width);
+      StereoResult again = recognizeWorking(other.image(left), other.image(right), other.toWorking(calib),
+                                            std::nullopt, o, nullptr);
+      other.toDelivered(&again);
+      again.working_width_px = width;
+      return again;
+    }
+  }
   return res;
 }
 

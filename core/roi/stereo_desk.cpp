@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -21,7 +22,9 @@ void StereoDeskOptions::check() const {
                   max_layer_tilt_deg > 0 && max_layer_tilt_deg < 90 && max_tilt_from_z_deg > 0 &&
                   max_tilt_from_z_deg <= 90 && min_layer_gap_m >= 0 &&
                   min_layer_gap_m < max_object_height_m && max_object_height_m > 0 &&
-                  max_object_height_m <= 1 && max_view_angle_deg > 0 && max_view_angle_deg < 90;
+                  max_object_height_m <= 1 && max_view_angle_deg > 0 && max_view_angle_deg < 90 &&
+                  min_region_area_m2 >= 0 && std::isfinite(min_region_area_m2) &&
+                  min_region_solid_angle_sr >= 0 && min_region_solid_angle_sr < 12.6;
   if (!ok) throw Error(ErrorCode::kBadArgument, "stereo desk options out of range");
 }
 
@@ -258,12 +261,15 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   cv::findNonZero(labels == largest, region);
   std::vector<cv::Point> hull;
   cv::convexHull(region, hull);
-  const double region_fraction = cv::contourArea(hull) / (static_cast<double>(size.area()));
-  if (region_fraction < o.min_region_fraction)
+  // The region's solid angle (its rectified pixel area over the squared focal length): how much
+  // of the view the desk fills, whatever the lens.
+  const double f_rect = 1.0 / std::abs(rp.rect_inv(0, 0));
+  const double solid_angle = cv::contourArea(hull) / (f_rect * f_rect);
+  if (!(solid_angle >= o.min_region_solid_angle_sr))
     throw Error(ErrorCode::kNotFound,
                 "the level plane in the stereo pair is too small for a desk (" +
-                    std::to_string(static_cast<int>(std::lround(100 * region_fraction))) +
-                    " % of the image; a book on a desk without texture?)");
+                    std::to_string(static_cast<int>(std::lround(100 * solid_angle / o.min_region_solid_angle_sr))) +
+                    " % of the view a desk needs; a book on a desk without texture?)");
 
   StereoDesk desk;
   desk.n = best.n;
@@ -304,6 +310,19 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   }
   if (desk.polygon.size() < 3)
     throw Error(ErrorCode::kNotFound, "the desk region found in stereo is empty");
+  double area_m2 = 0;  // shoelace, the polygon is convex
+  for (size_t i = 0; i < desk.polygon.size(); ++i) {
+    const cv::Point2d& a = desk.polygon[i];
+    const cv::Point2d& b = desk.polygon[(i + 1) % desk.polygon.size()];
+    area_m2 += 0.5 * (a.x * b.y - b.x * a.y);
+  }
+  area_m2 = std::abs(area_m2);
+  if (!(area_m2 >= o.min_region_area_m2)) {
+    char what[160];
+    std::snprintf(what, sizeof what, "the level plane in the stereo pair is too small for a desk (%.2f m^2; a book "
+                  "on a desk without texture?)", area_m2);
+    throw Error(ErrorCode::kNotFound, what);
+  }
   return desk;
 }
 

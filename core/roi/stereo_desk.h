@@ -45,11 +45,16 @@ struct StereoDeskOptions {
   // is no desk).
   double min_inlier_fraction = 0.12;
   double min_plane_fraction = 0.05;
-  // The desk region (step 4) must cover at least this fraction of the image: where the desk
-  // itself has no texture, the only level plane matched may be a book's top (a book rendered
-  // on a plain background, BookStereo.ChainOnRenderedPair: 22 %; the simulated desks: 33 % and
-  // more).
-  double min_region_fraction = 0.25;
+  // The desk region (step 4) must fill at least this solid angle of the view and cover at
+  // least this area on the plane. Where the desk itself has no texture, the only level plane
+  // matched may be a book's top, or the matcher's fill-in across a plain background (a book
+  // rendered on one, BookStereo.ChainOnRenderedPair: 0.23 sr, while the simulated desks fill
+  // 0.33 sr and more at f = 820 px). A solid angle, not a share of the image: a wider lens sees
+  // the same desk smaller (f = 650 px at 1024: 19-21 % of the image, which a share of 25 % had
+  // refused on every scene; 0.29 sr is that 25 % at 820 px). And an area: the largest books'
+  // tops are about 0.08 m^2, an atlas 0.13, the simulated desk's visible part 0.3-0.5.
+  double min_region_solid_angle_sr = 0.29;
+  double min_region_area_m2 = 0.15;
   // A plane with another one under it, parallel within max_layer_tilt_deg, between
   // min_layer_gap_m and max_object_height_m below its centre, is a book's top.
   double max_layer_tilt_deg = 10.0;

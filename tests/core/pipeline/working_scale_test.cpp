@@ -152,6 +152,45 @@ namespace {
 
 // A wider lens (f = 650 px instead of 820) shows the books smaller: the working width follows
 // the marker's apparent size, and the books are found as at the rig's own lens.
+// Without the marker, the desk measured in stereo gives the scale (a marker-sized square at its
+// centre): a wider lens is worked wider; the rig's own lens stays at 1024 px (inside the dead
+// band). Before the desk was judged by its
+// solid angle, no desk was found at all with this lens.
+TEST(WorkingScaleFromTheStereoDesk, AWiderLensWithoutTheMarker) {
+  sim::RigOptions wide;
+  wide.focal_px = 650;
+  const camera::StereoCalibration calib = sim::rigCalibration(wide);
+  ChainOptions fixed;
+  fixed.desk_px_per_m = 0;
+  int required = 0, found_scaled = 0, found_fixed = 0;
+  for (int seed = 1; seed <= 6; ++seed) {
+    sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed));
+    scene.desk.draw_marker = false;
+    const auto r = sim::renderStereo(scene, wide, {}, {}, static_cast<uint64_t>(seed));
+    const StereoResult a = recognizeStereo(r.left, r.right, calib, std::nullopt, {});
+    ASSERT_TRUE(a.stereo_desk.has_value()) << seed;
+    // The desk's centre lies farther than the marker would: 8-12 % wider than the lenses' ratio.
+    EXPECT_GT(a.working_width_px, 1024 * 820 / 650) << seed;
+    EXPECT_LT(a.working_width_px, 1.15 * 1024 * 820 / 650) << seed;
+    const StereoResult b = recognizeStereo(r.left, r.right, calib, std::nullopt, fixed);
+    EXPECT_EQ(b.working_width_px, 1024);
+    required += eval::scoreScene(r.truth, a.books).required;
+    found_scaled += eval::scoreScene(r.truth, a.books).found;
+    found_fixed += eval::scoreScene(r.truth, b.books).found;
+  }
+  // On 40 scenes 93 / 18 found / false against 89 / 29 at 1024 px (README); on these six the
+  // two are within a book of each other.
+  EXPECT_GE(found_scaled + 1, found_fixed);
+  EXPECT_GE(found_scaled, 0.7 * required) << found_scaled << " of " << required;
+  std::printf("f = 650 px, no marker, scenes 1-6: %d of %d found scaled, %d at 1024 px\n", found_scaled, required,
+              found_fixed);
+  sim::Scene own = sim::generateScene(1);
+  own.desk.draw_marker = false;
+  const auto r = sim::renderStereo(own, sim::RigOptions(), {}, {}, 1);
+  EXPECT_EQ(recognizeStereo(r.left, r.right, sim::rigCalibration(sim::RigOptions()), std::nullopt, {}).working_width_px,
+            1024);
+}
+
 TEST(WorkingScaleFromTheMarker, AWiderLensIsWorkedAtTheDesksOwnScale) {
   sim::RigOptions wide;
   wide.focal_px = 650;

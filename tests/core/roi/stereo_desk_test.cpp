@@ -63,6 +63,26 @@ TEST(StereoDesk, FindsTheDeskPlaneAndEveryBookInsideItsRoi) {
   }
 }
 
+// A wider lens (f = 650 px at 1024: the desk fills 19-21 % of the image) still finds the desk:
+// the region's size is judged as a solid angle and an area on the plane, not as a share of
+// the image (which refused every such desk). The plane is measured less well there (about 2.3
+// degrees; README).
+TEST(StereoDesk, AWiderLensSeesTheDeskSmallerAndStillFindsIt) {
+  sim::RigOptions wide;
+  wide.focal_px = 650;
+  const camera::StereoCalibration calib = sim::rigCalibration(wide);
+  for (int seed : {1, 2, 3}) {
+    sim::Scene scene = sim::generateScene(static_cast<uint64_t>(seed));
+    scene.desk.draw_marker = false;
+    const sim::StereoRender r = sim::renderStereo(scene, wide, {}, {}, static_cast<uint64_t>(seed));
+    const StereoDesk d = deskFromStereo(segmentation::toGrey(r.left), segmentation::toGrey(r.right), calib);
+    expectDeskPlane(d, 3.5, 10.0, "scene " + std::to_string(seed));
+  }
+  StereoDeskOptions o;
+  o.min_region_solid_angle_sr = -1;
+  EXPECT_THROW(o.check(), Error);
+}
+
 TEST(StereoDesk, TheHomographyMeasuresRightAnglesOnBookTops) {
   // A book's top is parallel to the desk: through the plane's homography its corners make
   // right angles, where the image shows them skewed by the perspective.
