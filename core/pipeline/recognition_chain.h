@@ -215,7 +215,9 @@ struct StereoResult {
   std::optional<stereo::Plane> desk_plane;
   DeskSource desk_source = DeskSource::kNone;
   std::optional<roi::StereoDesk> stereo_desk;  // with DeskSource::kStereo (working-scale free)
-  int working_width_px = 0;  // the width the chain ran at (chainWorkingWidth; 0 = delivered)
+  // The width the chain ran at (0 = delivered): chainWorkingWidth, or for a stereo pair without
+  // the marker the one the desk measured in stereo asks for (recognizeStereo).
+  int working_width_px = 0;
   std::vector<Book3D> books;
   // Chosen left outlines (delivered pixels) that were not reported because the surface runs on
   // beyond one of their sides (ChainOptions::max_surface_beyond): parts of a cover.
@@ -223,7 +225,8 @@ struct StereoResult {
 };
 
 // The width the chain works at for an image (delivered pixels, grey or BGR): working_width_px,
-// or the one that brings the desk marker to desk_px_per_m (see ChainOptions).
+// or the one that brings the desk marker to desk_px_per_m (see ChainOptions). Without the
+// marker, recognizeStereo may then choose another from the desk it measures in stereo.
 int chainWorkingWidth(const cv::Mat& image, const ChainOptions& options);
 
 // ROI from an explicit rectangle or, without one, from the desk marker (throws
