@@ -265,11 +265,12 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   // of the view the desk fills, whatever the lens.
   const double f_rect = 1.0 / std::abs(rp.rect_inv(0, 0));
   const double solid_angle = cv::contourArea(hull) / (f_rect * f_rect);
-  if (!(solid_angle >= o.min_region_solid_angle_sr))
-    throw Error(ErrorCode::kNotFound,
-                "the level plane in the stereo pair is too small for a desk (" +
-                    std::to_string(static_cast<int>(std::lround(100 * solid_angle / o.min_region_solid_angle_sr))) +
-                    " % of the view a desk needs; a book on a desk without texture?)");
+  if (!(solid_angle >= o.min_region_solid_angle_sr)) {
+    char what[160];
+    std::snprintf(what, sizeof what, "the level plane in the stereo pair is too small for a desk (%.3f sr of the "
+                  "view, %.3f needed; a book on a desk without texture?)", solid_angle, o.min_region_solid_angle_sr);
+    throw Error(ErrorCode::kNotFound, what);
+  }
 
   StereoDesk desk;
   desk.n = best.n;
