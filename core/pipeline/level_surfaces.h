@@ -2,7 +2,7 @@
 // What the dense heights of the desk's surfaces (stereo/height_map.h) say about a top outline:
 // its own level, whether that surface runs on beyond its sides (a cover part, not a book), and
 // whether a band beside it lies at that level (part of the same top). Used by the chain once
-// the books are chosen (recognition_chain.cpp, dropCoverParts and widenToLevelBands).
+// the books are chosen (cover_parts.cpp, dropCoverParts and widenToLevelBands).
 #include <optional>
 
 #include "common/quad.h"

@@ -207,7 +207,7 @@ TEST(BandAtLevel, ASpineBandIsPartOfTheTopWhatLiesBeyondItsBorderIsNot) {
 // scene 74's cover has a purple band along the purple spine, whose border the right view does
 // not see at all, so the outline out to the border had no right partner. Either way the heights
 // put the band at the chosen outline's level, and the outline out to the border is taken
-// (widenToLevelBands in recognition_chain.cpp: in scene 29 a matched outline, in scene 74 the
+// (widenToLevelBands in cover_parts.cpp: in scene 29 a matched outline, in scene 74 the
 // left one with its right corners from the chosen outline's plane). Without the heights the
 // inner outline is reported.
 TEST(BandAtLevel, TheChainTakesTheOutlineOutToTheBorder) {

@@ -1,5 +1,5 @@
 // Without a desk plane (an explicit ROI on a desk that cannot be measured), an outline whose
-// surface runs on beyond its sides at its own level is no book (recognition_chain.cpp,
+// surface runs on beyond its sides at its own level is no book (cover_parts.cpp,
 // dropCoverParts): a print on a flat surface. On simulated desks it keeps every book found and
 // drops sheets and cover parts; on OpenCV's real stereo chessboard pairs it drops the blocks of
 // squares that were reported as books.

@@ -1,0 +1,203 @@
+// The chosen books against the dense heights of the pair (recognition_chain.cpp, after the
+// selection and the search for books under books): cover parts widened to the border or
+// dropped, and without a desk plane flat prints dropped.
+#include "pipeline/cover_parts.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "pipeline/book_selection.h"
+#include "pipeline/level_surfaces.h"
+#include "stereo/height_map.h"
+
+namespace rovis::pipeline {
+
+namespace {
+
+// A chosen outline with one side on a band printed along the cover (a spine band of the spine's
+// colour, a border printed like the page edges), while the outline with that side moved out to
+// the top's true border lost the selection on edge evidence or found no right partner (the band
+// lost its contrast against the spine in the right view): the heights tell, since the band
+// between the two sides lies at the chosen outline's level (level_surfaces.h, bandAtLevel, over
+// more than max_surface_beyond of it). The widest such band wins, among the matched outlines
+// first, else among the left view's book outlines, whose right corners then come from the chosen
+// outline's plane, which the band shows they share (the cover's plane refines them later). An
+// outer outline that overlaps another chosen book by more than max_overlap is not taken.
+// Found / false: demo --scenes 100 262 / 24 -> 265 / 23 (matched outlines) -> 269 / 20 (and
+// left ones); seeds 101-200 252 / 36 -> 253 / 35 -> 255 / 33; --noise-seed 1000 257 / 33 ->
+// 262 / 29 -> 263 / 28; 40 scenes at 60 lx 69 / 25 -> 70 / 24 -> 73 / 22; without the marker
+// 255 / 35 -> 260 / 32 -> 261 / 32. The other way round (a chosen outline whose band inside it
+// lies below its level taken in by one side) lost books: 261 / 27.
+void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoMatch>& all,
+                       const ViewResult& left, const stereo::HeightMap& heights,
+                       const cv::Mat& grey_L, const cv::Mat& grey_R,
+                       const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                       const ChainOptions& o) {
+  // A band of a few pixels lies in the matcher's blur across the border (a 5 px window at half
+  // the chain's working width): no height of its own. Found / false over six sets (scenes
+  // 1-100, seeds 101-200, noise seeds 1000 and 2000, 60 lx, without the marker): 4 px against
+  // 6 px +4 / -4, the mean position error 0.00-0.07 mm larger; 3 px +5 / -5 and 0.07-0.11 mm;
+  // 10 px one book fewer and one false detection more on each of the first two.
+  const double min_band_px = 4.0;
+  const cv::Matx33d F = calib.fundamental();
+  const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
+  for (StereoMatch& m : *kept) {
+    const Quad q = m.leftCorners(left);
+    const std::optional<double> top = interiorHeight(heights, q);
+    if (!top || !m.height) continue;
+    // The band's width when `outer` is `q` with one side moved out over a band at its level,
+    // wider than `than` and clear of the other chosen books; else 0.
+    auto levelBand = [&](const Quad& outer, double than) {
+      const int side = oneSideMovedOut(q, outer);
+      if (side < 0) return 0.0;
+      const LevelBand band = bandAtLevel(heights, q, outer, side, *top, o.same_plane_m);
+      if (band.width_px < min_band_px || band.width_px <= than || !(band.level > o.max_surface_beyond))
+        return 0.0;
+      for (const StereoMatch& k : *kept)
+        if (&k != &m && smallerOverlap(k.leftCorners(left), outer) > o.max_overlap) return 0.0;
+      return band.width_px;
+    };
+    const StereoMatch* widest = nullptr;
+    double widest_px = 0;
+    for (const StereoMatch& n : all) {
+      if (!n.height || std::abs(*n.height - *m.height) > o.same_plane_m) continue;
+      if (const double w = levelBand(n.leftCorners(left), widest_px); w > 0) {
+        widest = &n;
+        widest_px = w;
+      }
+    }
+    if (widest) {
+      m = *widest;
+      continue;
+    }
+    const auto plane = stereo::fitPlane({m.book.corners_world.begin(), m.book.corners_world.end()}, C_L);
+    if (!plane) continue;
+    std::optional<StereoMatch> from_left;
+    for (size_t i = 0; i < left.positives.size(); ++i) {
+      // "Top + side face" outlines are books only as the lift makes them (book_selection.cpp).
+      if (left.positives[i].candidate.side_face_side >= 0) continue;
+      const Quad& outer = left.positives[i].corners;
+      const double w = levelBand(outer, widest_px);
+      if (!(w > 0)) continue;
+      const std::vector<cv::Point2d> il = calib.undistortLeft(toVec(outer));
+      std::vector<cv::Point2d> ir;
+      for (const cv::Point2d& x : il)
+        if (const auto X = stereo::backProject(calib.P_L, x, *plane))
+          ir.push_back(camera::StereoCalibration::project(calib.P_R, *X));
+      if (ir.size() != 4) continue;
+      const Quad dr = toQuad(calib.distortRight(ir));
+      const auto book = stereo::reconstructBook(calib, F, toQuad(il), toQuad(ir), grey_L, grey_R,
+                                                outer, dr, o.stereo);
+      if (!book) continue;
+      StereoMatch n = m;  // keeps m's right index: the right view has no outline of its own here
+      n.left = static_cast<int>(i);
+      n.outline_left.reset();
+      n.book = *book;
+      n.image_right = dr;
+      n.height = stereo::meanHeight(desk, book->corners_world);
+      from_left = std::move(n);
+      widest_px = w;
+    }
+    if (from_left) m = *std::move(from_left);
+  }
+}
+
+// Without a desk plane (an explicit ROI on a desk that could not be measured, e.g. one without
+// texture), each chosen outline's heights are taken against its own top, with surfaceBeyond's
+// rule: a print on a flat surface (a chessboard's squares, a sheet's frame) has the same surface
+// beyond its sides, a book's top ends at them. Matches count only where the surface has texture
+// of its own, and the strips begin beyond the matching window's reach from the border: on a
+// plain background the matcher carries the top's border across it. Nothing is dropped where
+// the map cannot tell. Real chessboard pairs as scenes: 66 -> 12 books reported; simulated desks
+// without a desk plane, scenes 1-40: 76 / 77 -> 75 / 66 found / false (docs/paper-notes.md).
+void dropFlatPrints(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
+                    const cv::Mat& grey_R, const camera::StereoCalibration& calib, const ChainOptions& o) {
+  const cv::Vec3d eye = camera::StereoCalibration::cameraCentre(calib.P_L);
+  stereo::HeightMapOptions around = o.height_map;
+  around.min_height_m = -o.no_desk_depth_below_m;
+  around.max_height_m = o.no_desk_depth_above_m;
+  around.min_texture = o.no_desk_min_texture;
+  // Where the strips begin, in delivered pixels.
+  const double scale = std::min(1.0, static_cast<double>(around.working_width_px) / calib.image_size.width);
+  const double start = std::max(4.0, (around.block_px / 2 + 2) / scale);
+  std::vector<StereoMatch> whole;
+  for (StereoMatch& m : *kept) {
+    const Quad& q = m.leftCorners(res->left);
+    const auto top = stereo::fitPlane({m.book.corners_world.begin(), m.book.corners_world.end()}, eye);
+    bool flat = false;
+    if (top) {
+      std::vector<cv::Point2f> corners(q.begin(), q.end());
+      const cv::Rect box = cv::boundingRect(corners);
+      const int grow = static_cast<int>(0.3 * std::max(box.width, box.height)) + 8;
+      try {
+        const stereo::HeightMap map(grey_L, grey_R, calib, *top,
+                                    cv::Rect(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow),
+                                    around);
+        flat = surfaceBeyond(map, q, o.same_plane_m, start) > o.max_surface_beyond;
+      } catch (const Error&) {
+        // no heights (a pair the rectification refuses, an outline at the image border)
+      }
+    }
+    if (flat)
+      res->dropped_parts_left.push_back(q);
+    else
+      whole.push_back(std::move(m));
+  }
+  *kept = std::move(whole);
+}
+
+}  // namespace
+
+// A chosen outline whose surface runs on beyond one of its sides is a part of something larger
+// (a cover's print or a part cut off by a band, when the whole cover had no outline of its own):
+// first widened to an outline out to the border where one exists (widenToLevelBands), else
+// dropped and listed in res->dropped_parts_left (level_surfaces.h, surfaceBeyond).
+// On demo --scenes 100: 260 / 41 -> 260 / 26 found / false; seeds 101-200 252 / 45 -> 252 / 34;
+// other sensor noise (--noise-seed 1000) 255 / 47 -> 255 / 35; 40 scenes at 60 lx 67 / 38 ->
+// 67 / 27. Taken before the selection instead, other parts and inner outlines of the same book
+// won in their place (262 / 33 on scenes 1-100). Two books of one thickness side by side look
+// like one surface to the matcher at its resolution: 0.85 (at 0.8 one book was lost on each of
+// the first two sets, scene 63's beside another of its thickness).
+void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
+                    const cv::Mat& grey_R, const camera::StereoCalibration& calib,
+                    const ChainOptions& o, const std::vector<StereoMatch>& all) {
+  if (!o.height_map.enabled || !(o.max_surface_beyond < 1) || kept->empty()) return;
+  if (!res->desk_plane) {
+    dropFlatPrints(kept, res, grey_L, grey_R, calib, o);
+    return;
+  }
+  // Matched only around the chosen outlines, as far out as surfaceBeyond looks (a quarter of an
+  // outline's extent) and a margin.
+  cv::Rect region;
+  for (const StereoMatch& m : *kept) {
+    std::vector<cv::Point2f> corners;
+    for (const cv::Point2d& c : m.leftCorners(res->left)) corners.emplace_back(c);
+    const cv::Rect box = cv::boundingRect(corners);
+    const int grow = static_cast<int>(0.3 * std::max(box.width, box.height)) + 8;
+    const cv::Rect r(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow);
+    region = region.empty() ? r : (region | r);
+  }
+  std::optional<stereo::HeightMap> heights;
+  try {
+    heights.emplace(grey_L, grey_R, calib, *res->desk_plane, region, o.height_map);
+  } catch (const Error&) {
+    // A pair the rectification refuses (cameras one above the other) or outlines outside the
+    // image: no heights, nothing is dropped.
+    return;
+  }
+  widenToLevelBands(kept, all, res->left, *heights, grey_L, grey_R, calib, *res->desk_plane, o);
+  std::vector<StereoMatch> whole;
+  for (StereoMatch& m : *kept) {
+    const Quad& q = m.leftCorners(res->left);
+    if (surfaceBeyond(*heights, q, o.same_plane_m) > o.max_surface_beyond)
+      res->dropped_parts_left.push_back(q);
+    else
+      whole.push_back(std::move(m));
+  }
+  *kept = std::move(whole);
+}
+
+}  // namespace rovis::pipeline

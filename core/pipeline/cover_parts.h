@@ -1,0 +1,25 @@
+#pragma once
+// What the dense heights of the pair (stereo/height_map.h, pipeline/level_surfaces.h) do to the
+// books the stereo selection chose. Lines and corners cannot tell a cover's print from its
+// border; the surface around an outline can.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_calibration.h"
+#include "pipeline/book_selection.h"
+#include "pipeline/recognition_chain.h"
+
+namespace rovis::pipeline {
+
+// Of the chosen matches `kept` (res: the pair's result so far, its desk plane if known), an
+// outline whose surface runs on beyond one of its sides is widened to the outline out to the
+// border among `all` matches or the left view's outlines where the band between lies at its
+// level, else dropped and listed in res->dropped_parts_left. Without a desk plane each outline
+// is judged against its own top instead (flat prints). Nothing happens with
+// ChainOptions::height_map off or max_surface_beyond = 1, or where the pair cannot be matched.
+void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
+                    const cv::Mat& grey_R, const camera::StereoCalibration& calib,
+                    const ChainOptions& o, const std::vector<StereoMatch>& all);
+
+}  // namespace rovis::pipeline
