@@ -170,11 +170,14 @@ ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_ro
 
 namespace {
 
-// findStereoRois; known_left: the left view's marker already looked for in grey_L, or null.
+// findStereoRois; known_left: the left view's marker already looked for in grey_L, or null;
+// known_desk: the desk already measured in this pair (at another working scale: the plane is in
+// world metres), or null.
 StereoRois stereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
                       const camera::StereoCalibration& calib,
                       const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o,
-                      const std::optional<roi::MarkerDetection>* known_left) {
+                      const std::optional<roi::MarkerDetection>* known_left,
+                      const roi::StereoDesk* known_desk = nullptr) {
   StereoRois r;
   r.marker_left = known_left ? *known_left : roi::detectMarker(grey_L, o.desk.marker_id);
   r.marker_right = roi::detectMarker(grey_R, o.desk.marker_id);
@@ -185,7 +188,7 @@ StereoRois stereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
     return r;
   }
   try {
-    r.stereo_desk = roi::deskFromStereo(grey_L, grey_R, calib, o.stereo_desk);
+    r.stereo_desk = known_desk ? *known_desk : roi::deskFromStereo(grey_L, grey_R, calib, o.stereo_desk);
   } catch (const Error& e) {
     if (e.code() != ErrorCode::kNotFound) throw;
     if (!explicit_roi)
@@ -227,7 +230,8 @@ cv::Rect workingRoi(const WorkingScale& ws, const cv::Rect& delivered) {
 StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o,
-                              const std::optional<roi::MarkerDetection>* known_left);
+                              const std::optional<roi::MarkerDetection>* known_left,
+                              const roi::StereoDesk* known_desk = nullptr);
 
 // The classified outlines of one view in an ROI already found (options checked).
 ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::MarkerDetection> marker,
@@ -316,7 +320,7 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
   // No marker to choose the scale by, but a desk measured in stereo: the same rule on a
   // marker-sized square at the desk's centre (the desk's centre lies a little farther than the
   // marker: 770-786 against 807 px/m on the simulated rig, inside the dead band), and the chain
-  // run again at that width when it differs.
+  // run again at that width when it differs, on the desk already measured.
   if (c.looked && !c.marker && res.stereo_desk && !explicit_roi) {
     const roi::StereoDesk& d = *res.stereo_desk;
     const double h = 0.5 * o.desk.marker_size_m;
@@ -328,7 +332,7 @@ StereoResult recognizeStereo(const cv::Mat& left, const cv::Mat& right,
     if (width != c.width) {
       const WorkingScale other(left.size(), width);
       StereoResult again = recognizeWorking(other.image(left), other.image(right), other.toWorking(calib),
-                                            std::nullopt, o, nullptr);
+                                            std::nullopt, o, nullptr, &d);
       other.toDelivered(&again);
       again.working_width_px = width;
       return again;
@@ -412,10 +416,11 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
 StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const camera::StereoCalibration& calib,
                               const std::optional<cv::Rect>& explicit_roi, const ChainOptions& o,
-                              const std::optional<roi::MarkerDetection>* known_left) {
+                              const std::optional<roi::MarkerDetection>* known_left,
+                              const roi::StereoDesk* known_desk) {
   StereoResult res;
   const cv::Mat grey_L = segmentation::toGrey(left), grey_R = segmentation::toGrey(right);
-  StereoRois rois = stereoRois(grey_L, grey_R, calib, explicit_roi, o, known_left);
+  StereoRois rois = stereoRois(grey_L, grey_R, calib, explicit_roi, o, known_left, known_desk);
   res.left = recognizeIn(left, std::move(rois.left), std::move(rois.marker_left), o);
   res.right = recognizeIn(right, std::move(rois.right), std::move(rois.marker_right), o);
   res.desk_source = rois.source;

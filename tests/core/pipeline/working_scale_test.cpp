@@ -178,7 +178,7 @@ TEST(WorkingScaleFromTheStereoDesk, AWiderLensWithoutTheMarker) {
     found_scaled += eval::scoreScene(r.truth, a.books).found;
     found_fixed += eval::scoreScene(r.truth, b.books).found;
   }
-  // On 40 scenes 93 / 18 found / false against 89 / 29 at 1024 px (README); on these six the
+  // On 40 scenes 93 / 19 found / false against 89 / 29 at 1024 px (README); on these six the
   // two are within a book of each other.
   EXPECT_GE(found_scaled + 1, found_fixed);
   EXPECT_GE(found_scaled, 0.7 * required) << found_scaled << " of " << required;
