@@ -115,6 +115,20 @@ std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const 
   return best;
 }
 
+bool liesOnDesk(const stereo::StereoBook& book, const stereo::Plane& desk, const ChainOptions& o) {
+  double lowest = 1e9, highest = -1e9;
+  for (const auto& X : book.corners_world) {
+    const double h = desk.signedDistance(X);
+    lowest = std::min(lowest, h);
+    highest = std::max(highest, h);
+  }
+  if (lowest < o.min_height_above_desk_m || highest > o.max_height_above_desk_m) return false;
+  // Books lie flat on the desk (paper Section III.D), and so do books lying on books.
+  const cv::Matx33d& R = book.frame.R;
+  const double cos_tilt = std::abs(R(0, 2) * desk.n[0] + R(1, 2) * desk.n[1] + R(2, 2) * desk.n[2]);
+  return cos_tilt >= std::cos(o.max_tilt_deg * CV_PI / 180.0);
+}
+
 std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& rv,
                                        const cv::Mat& grey_L, const cv::Mat& grey_R,
                                        const camera::StereoCalibration& calib,
@@ -138,17 +152,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   // is dropped.
   auto physical = [&](StereoMatch* m) {
     if (!desk) return true;
-    double lowest = 1e9, highest = -1e9;
-    for (const auto& X : m->book.corners_world) {
-      const double h = desk->signedDistance(X);
-      lowest = std::min(lowest, h);
-      highest = std::max(highest, h);
-    }
-    if (lowest < o.min_height_above_desk_m || highest > o.max_height_above_desk_m) return false;
-    // Books lie flat on the desk (paper Section III.D), and so do books lying on books.
-    const cv::Matx33d& R = m->book.frame.R;
-    const double cos_tilt = std::abs(R(0, 2) * desk->n[0] + R(1, 2) * desk->n[1] + R(2, 2) * desk->n[2]);
-    if (cos_tilt < std::cos(o.max_tilt_deg * CV_PI / 180.0)) return false;
+    if (!liesOnDesk(m->book, *desk, o)) return false;
     m->height = stereo::meanHeight(*desk, m->book.corners_world);
     return true;
   };

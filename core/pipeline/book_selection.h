@@ -28,6 +28,10 @@ struct StereoMatch {
   }
 };
 
+// Whether a book's top can lie as triangulated: every corner between min_height_above_desk_m
+// and max_height_above_desk_m above the desk, the top within max_tilt_deg of it.
+bool liesOnDesk(const stereo::StereoBook& book, const stereo::Plane& desk, const ChainOptions& o);
+
 // For every left outline the best right outline (appearance, epipolar distance, 3D shape); the
 // chosen match must then be physically plausible on the desk, or the outline is dropped (a
 // worse match is not tried instead: that is how a sheet of paper gets lifted into the air).

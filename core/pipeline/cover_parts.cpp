@@ -163,7 +163,8 @@ void dropFlatPrints(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
 // the first two sets, scene 63's beside another of its thickness).
 void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
-                    const ChainOptions& o, const std::vector<StereoMatch>& all) {
+                    const ChainOptions& o, const std::vector<StereoMatch>& all,
+                    std::optional<stereo::HeightMap>* heights_out) {
   if (!o.height_map.enabled || !(o.max_surface_beyond < 1) || kept->empty()) return;
   if (!res->desk_plane) {
     dropFlatPrints(kept, res, grey_L, grey_R, calib, o);
@@ -198,6 +199,7 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
       whole.push_back(std::move(m));
   }
   *kept = std::move(whole);
+  if (heights_out) *heights_out = std::move(heights);
 }
 
 }  // namespace rovis::pipeline

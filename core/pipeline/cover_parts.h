@@ -2,6 +2,7 @@
 // What the dense heights of the pair (stereo/height_map.h, pipeline/level_surfaces.h) do to the
 // books the stereo selection chose. Lines and corners cannot tell a cover's print from its
 // border; the surface around an outline can.
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -18,8 +19,10 @@ namespace rovis::pipeline {
 // level, else dropped and listed in res->dropped_parts_left. Without a desk plane each outline
 // is judged against its own top instead (flat prints). Nothing happens with
 // ChainOptions::height_map off or max_surface_beyond = 1, or where the pair cannot be matched.
+// With `heights`, the dense heights used (with the desk plane) are handed out there.
 void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
-                    const ChainOptions& o, const std::vector<StereoMatch>& all);
+                    const ChainOptions& o, const std::vector<StereoMatch>& all,
+                    std::optional<stereo::HeightMap>* heights = nullptr);
 
 }  // namespace rovis::pipeline

@@ -135,20 +135,94 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   *kept = std::move(out);
 }
 
+namespace {
+
+// A basis of the desk plane: footprints are compared in it.
+struct DeskBasis {
+  cv::Vec3d u, v;
+  explicit DeskBasis(const stereo::Plane& desk) {
+    const cv::Vec3d n = desk.n / cv::norm(desk.n);
+    u = cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
+    v = n.cross(u);
+  }
+  Quad footprint(const std::array<cv::Vec3d, 4>& corners) const {
+    Quad q;
+    for (int k = 0; k < 4; ++k) q[k] = cv::Point2d(u.dot(corners[k]), v.dot(corners[k]));
+    return q;
+  }
+};
+
+}  // namespace
+
+void dropImpossibleStacks(std::vector<StereoMatch>* kept, const stereo::Plane& desk,
+                          const stereo::HeightMap* heights, const camera::StereoCalibration& calib,
+                          double same_plane_m, double max_covered) {
+  const DeskBasis basis(desk);
+  for (;;) {
+    const size_t n = kept->size();
+    std::vector<Quad> fp(n);
+    for (size_t i = 0; i < n; ++i) fp[i] = basis.footprint((*kept)[i].book.corners_world);
+    auto higher = [&](size_t a, size_t b) {  // a lies above b
+      const auto &ha = (*kept)[a].height, &hb = (*kept)[b].height;
+      return a != b && ha && hb && *ha > *hb + same_plane_m;
+    };
+    std::optional<size_t> drop;
+    for (size_t low = 0; low < n && !drop; ++low) {
+      // Share of the top under the higher tops, on a 16 x 16 grid of its bilinear
+      // parametrisation (the same grid on the top's corners in 3D gives the points), and how
+      // much of it each of them covers.
+      std::vector<int> by(n, 0);
+      std::vector<cv::Vec3d> hidden_points;
+      const Quad& q = fp[low];
+      const auto& X = (*kept)[low].book.corners_world;
+      for (int a = 0; a < 16; ++a)
+        for (int b = 0; b < 16; ++b) {
+          const double fu = (a + 0.5) / 16, fw = (b + 0.5) / 16;
+          const cv::Point2d p =
+              (1 - fw) * ((1 - fu) * q[0] + fu * q[1]) + fw * ((1 - fu) * q[3] + fu * q[2]);
+          bool hidden = false;
+          for (size_t high = 0; high < n; ++high)
+            if (higher(high, low) && insideQuad(fp[high], p)) {
+              ++by[high];
+              hidden = true;
+            }
+          if (hidden)
+            hidden_points.push_back((1 - fw) * ((1 - fu) * X[0] + fu * X[1]) +
+                                    fw * ((1 - fu) * X[3] + fu * X[2]));
+        }
+      if (hidden_points.size() <= max_covered * 256) continue;
+      const size_t high = static_cast<size_t>(std::max_element(by.begin(), by.end()) - by.begin());
+      drop = low;
+      if (!heights) continue;
+      // What the left view sees where the higher top would be over the covered part: that top
+      // (the lower outline took a part of that book, or of the desk beside it, for a book
+      // below), or a surface nearer the lower top's height (the higher outline is no book
+      // lying on it: it joined the borders of two books).
+      const double h_low = *(*kept)[low].height, h_high = *(*kept)[high].height;
+      const cv::Vec3d up = desk.n / cv::norm(desk.n);
+      std::vector<cv::Point2d> px;
+      for (const cv::Vec3d& P : hidden_points)
+        px.push_back(camera::StereoCalibration::project(calib.P_L, P + (h_high - h_low) * up));
+      int near_low = 0, near_high = 0;
+      for (const float v : heights->heightsAt(calib.distortLeft(px))) {
+        if (!std::isfinite(v)) continue;
+        (std::abs(v - h_low) < std::abs(v - h_high) ? near_low : near_high)++;
+      }
+      if (near_low > near_high) drop = high;
+    }
+    if (!drop) return;
+    kept->erase(kept->begin() + static_cast<std::ptrdiff_t>(*drop));
+  }
+}
+
 void markBooksUnderOthers(std::vector<Book3D>* books, const stereo::Plane& desk,
                           double same_plane_m, double min_overlap) {
   // Footprints are compared in a basis of the desk plane, heights along its normal.
-  const cv::Vec3d n = desk.n / cv::norm(desk.n);
-  const cv::Vec3d u =
-      cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
-  const cv::Vec3d v = n.cross(u);
+  const DeskBasis basis(desk);
   std::vector<Quad> footprint(books->size());
   std::vector<double> height(books->size(), 0.0);
   for (size_t i = 0; i < books->size(); ++i) {
-    for (int k = 0; k < 4; ++k) {
-      const cv::Vec3d& X = (*books)[i].corners_world[k];
-      footprint[i][k] = cv::Point2d(u.dot(X), v.dot(X));
-    }
+    footprint[i] = basis.footprint((*books)[i].corners_world);
     height[i] = stereo::meanHeight(desk, (*books)[i].corners_world);
   }
   for (size_t low = 0; low < books->size(); ++low) {

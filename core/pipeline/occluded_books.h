@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "pipeline/book_selection.h"
+#include "stereo/height_map.h"
 
 namespace rovis::pipeline {
 
@@ -35,6 +36,18 @@ features::Occluders occluders(const std::vector<StereoMatch>& books, const ViewR
 void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const cv::Mat& grey_L,
                       const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                       const ChainOptions& o);
+
+// Books that cannot both lie where they were found: a chosen book whose top, dropped onto the
+// desk plane, lies under the tops of books higher above the desk (more than same_plane_m) over
+// more than max_covered of its area. Either the higher outline is no book lying on it (an
+// outline joining the borders of two books), or the lower one is none (a part of the higher
+// book, or of the desk beside it, taken for a book below). The dense heights at the covered
+// part of the lower top, as the left view sees it, tell: mostly nearer the lower top's height,
+// the higher book that covers most of it goes, else the lower one. Without heights the lower
+// one goes. Repeated until no such pair is left. Needs the final heights (StereoMatch::height).
+void dropImpossibleStacks(std::vector<StereoMatch>* kept, const stereo::Plane& desk,
+                          const stereo::HeightMap* heights, const camera::StereoCalibration& calib,
+                          double same_plane_m, double max_covered);
 
 // Sets Book3D::under_another: book b lies under book a when a is more than same_plane_m higher
 // above `desk` and their tops, dropped onto the desk plane, overlap by more than min_overlap of

@@ -27,8 +27,8 @@ void ChainOptions::check() const {
   if (!(max_surface_beyond > 0 && max_surface_beyond <= 1))
     throw Error(ErrorCode::kBadArgument, "the surface beyond a book's side must be a fraction in (0, 1]");
   if (!(roi_margin_px >= 0)) throw Error(ErrorCode::kBadArgument, "ROI margin must be >= 0");
-  if (!(max_overlap > 0 && max_overlap <= 1))
-    throw Error(ErrorCode::kBadArgument, "max overlap must be in (0, 1]");
+  if (!(max_overlap > 0 && max_overlap <= 1) || !(max_covered > 0 && max_covered <= 1))
+    throw Error(ErrorCode::kBadArgument, "max overlap and max covered must be in (0, 1]");
   view_side_face.check();
   if (!(same_plane_m > 0) || !(min_height_above_desk_m >= 0) ||
       !(max_height_above_desk_m > min_height_above_desk_m) || !(max_tilt_deg > 0 && max_tilt_deg <= 90) || !(side_face_match_px > 0) ||
@@ -377,12 +377,14 @@ namespace {
 // higher on this one hides part of its cover, with its side faces down to this one's top
 // (boxPoints): those samples are left out. The corners move only along their epipolar lines, so
 // the book stays where it was in the left view. What hides what is taken from the matches as
-// selected, before any of them is refined.
+// selected, before any of them is refined. A book whose refined top does not lie on the desk as a
+// book does (liesOnDesk) is dropped.
 void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
                   const cv::Mat& grey_L, const cv::Mat& grey_R,
                   const camera::StereoCalibration& calib, const ChainOptions& o) {
   const cv::Matx33d F = calib.fundamental();
   const std::vector<StereoMatch> selected = *matches;
+  std::vector<uint8_t> impossible(selected.size(), 0);
   for (size_t i = 0; i < selected.size(); ++i) {
     const StereoMatch& s = selected[i];
     std::vector<std::vector<cv::Point2d>> hidden;
@@ -408,9 +410,19 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
     book->ncc = stereo::quadNcc(grey_L, s.leftCorners(res.left), grey_R, m.image_right,
                                 stereo::kCoverGrid);
     book->frame = objectFrame(book->corners_world);
-    if (res.desk_plane) m.height = stereo::meanHeight(*res.desk_plane, book->corners_world);
+    if (res.desk_plane) {
+      m.height = stereo::meanHeight(*res.desk_plane, book->corners_world);
+      // The cover's own plane is no book's top: a print on the desk (a sheet of paper whose
+      // outline ran partly along a book's border, so that its corners triangulated higher), or
+      // a top tilted more than a book lies (an outline joining the borders of two books).
+      if (!liesOnDesk(*book, *res.desk_plane, o)) impossible[i] = 1;
+    }
     m.book = *book;
   }
+  size_t n = 0;
+  for (size_t i = 0; i < matches->size(); ++i)
+    if (!impossible[i]) (*matches)[n++] = (*matches)[i];
+  matches->resize(n);
 }
 
 StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
@@ -437,8 +449,12 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     kept_matches.push_back(matches[k]);
   kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
   addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
-  dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches);
+  std::optional<stereo::HeightMap> heights;
+  dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights);
   if (o.cover_plane.enabled) refineDepths(&kept_matches, res, grey_L, grey_R, calib, o);
+  if (res.desk_plane)
+    dropImpossibleStacks(&kept_matches, *res.desk_plane, heights ? &*heights : nullptr, calib,
+                         o.same_plane_m, o.max_covered);
   const auto& PL = res.left.positives;
   int id = 0;
   for (const StereoMatch& km : kept_matches) {

@@ -150,6 +150,10 @@ struct ChainOptions {
   // How far a chosen book's side faces are taken to hide what lies below it: down to the desk,
   // but at most this (a book lying on another shows them only down to that one).
   double occluder_max_drop_m = 0.03;
+  // A chosen book whose top lies under higher ones over more than this fraction of its area
+  // cannot be both where it was found and seen as it was (pipeline/occluded_books.h,
+  // dropImpossibleStacks); the search for hidden books allows max_hidden_area in the image.
+  double max_covered = 0.6;
   // Heights of the surfaces in the pair (stereo/height_map.h), with the desk plane known: an
   // outline whose surface runs on beyond one of its sides over more than max_surface_beyond of
   // that side's strip is a part of a larger surface (a cover's print, a part cut by a band), not

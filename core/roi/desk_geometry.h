@@ -17,8 +17,11 @@ struct DeskGeometry {
   std::array<cv::Point2d, 4> desk_corners_uv{
       {{-0.03, -0.41}, {0.87, -0.41}, {0.87, 0.19}, {-0.03, 0.19}}};
   // The marker and the paper it is printed on are cut out of the ROI: a square of this many
-  // marker sides around the marker's centre.
-  double marker_exclusion_scale = 1.8;
+  // marker sides around the marker's centre. Just the paper (the simulator's is 1.25 sides):
+  // a wider square cuts into books lying next to it, whose tops the view shifts over it (at
+  // 1.8, simulated scenes 1-100 lost one book so; the paper's own border is a flat sheet that
+  // the stereo tests reject like any other).
+  double marker_exclusion_scale = 1.3;
 
   // Throws rovis::Error(kBadArgument) on a non-positive size or a degenerate desk polygon.
   void check() const;

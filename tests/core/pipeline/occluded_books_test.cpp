@@ -14,11 +14,13 @@ struct ChainRun {
   StereoResult result;
 };
 
-ChainRun run(int seed, bool find_occluded, double max_surface_beyond = ChainOptions().max_surface_beyond) {
+ChainRun run(int seed, bool find_occluded, double max_surface_beyond = ChainOptions().max_surface_beyond,
+             double max_covered = ChainOptions().max_covered) {
   const sim::RigOptions rig;
   ChainOptions o;
   o.find_occluded = find_occluded;
   o.max_surface_beyond = max_surface_beyond;
+  o.max_covered = max_covered;
   ChainRun r{sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed), {}};
   r.result =
       recognizeStereo(r.render.left, r.render.right, sim::rigCalibration(rig), std::nullopt, o);
@@ -106,6 +108,69 @@ TEST(OccludedBooks, UnderAnotherFromFootprintsAndHeights) {
   markBooksUnderOthers(&books, desk, 0.006);
   EXPECT_FALSE(books[0].under_another);
   EXPECT_FALSE(books[1].under_another);
+}
+
+// Scene 45: an outline joining the borders of book 2 and a neighbour lies across book 2, 1.6 cm
+// above it, over three quarters of its top. The left view sees book 2's cover there.
+TEST(ImpossibleStacks, AnOutlineAcrossABookIsNoBookLyingOnIt) {
+  const ChainRun off = run(45, true, ChainOptions().max_surface_beyond, 1.0);
+  ASSERT_NE(detectionOf(off, 2), nullptr);
+  const auto false_off = eval::diagnoseFalseDetections(off.render.truth, off.result.books);
+  ASSERT_EQ(false_off.size(), 1u);
+  EXPECT_EQ(false_off[0].kind, eval::FalseKind::kPartlyBook);
+  const ChainRun on = run(45, true);
+  EXPECT_NE(detectionOf(on, 2), nullptr);
+  EXPECT_TRUE(eval::diagnoseFalseDetections(on.render.truth, on.result.books).empty());
+  EXPECT_EQ(on.result.books.size() + 1, off.result.books.size());
+}
+
+// Scene 169: under the outline of book 3's cover without its spine band, an outline over the band
+// and most of the cover 2.4 cm lower was taken for a book below. The left view sees the cover
+// there at its own height.
+TEST(ImpossibleStacks, APartOfABookTakenForOneBelowIsDropped) {
+  const ChainRun off = run(169, true, ChainOptions().max_surface_beyond, 1.0);
+  const ChainRun on = run(169, true);
+  const auto score_off = eval::scoreScene(off.render.truth, off.result.books);
+  const auto score_on = eval::scoreScene(on.render.truth, on.result.books);
+  EXPECT_EQ(score_on.found, score_off.found);
+  EXPECT_EQ(score_on.false_detections + 1, score_off.false_detections);
+  int under_off = 0, under_on = 0;
+  for (const auto& b : off.result.books) under_off += b.under_another;
+  for (const auto& b : on.result.books) under_on += b.under_another;
+  EXPECT_EQ(under_on + 1, under_off);
+}
+
+// Without dense heights to tell, the lower of two books that cannot both lie so goes; a book
+// covered less, or one beside the other, stays.
+TEST(ImpossibleStacks, FromFootprintsAndHeights) {
+  const stereo::Plane desk{{0, 0, 1}, 0.0};
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  auto match = [](double x, double y, double z) {
+    StereoMatch m;
+    m.book.corners_world = {cv::Vec3d(x, y, z), cv::Vec3d(x + 0.2, y, z),
+                            cv::Vec3d(x + 0.2, y + 0.15, z), cv::Vec3d(x, y + 0.15, z)};
+    m.height = z;
+    return m;
+  };
+  // 0.7 of the lower top covered.
+  std::vector<StereoMatch> kept = {match(0, 0, 0.03), match(0.06, 0, 0.06), match(0.5, 0, 0.09)};
+  dropImpossibleStacks(&kept, desk, nullptr, calib, 0.006, 0.6);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_DOUBLE_EQ(*kept[0].height, 0.06);
+  EXPECT_DOUBLE_EQ(*kept[1].height, 0.09);
+  // 0.5 covered: both stay.
+  kept = {match(0, 0, 0.03), match(0.1, 0, 0.06)};
+  dropImpossibleStacks(&kept, desk, nullptr, calib, 0.006, 0.6);
+  EXPECT_EQ(kept.size(), 2u);
+  // Nearly the same height: one lies beside the other, not on it.
+  kept = {match(0, 0, 0.03), match(0.02, 0, 0.034)};
+  dropImpossibleStacks(&kept, desk, nullptr, calib, 0.006, 0.6);
+  EXPECT_EQ(kept.size(), 2u);
+  // Two lower books under one: each judged on its own.
+  kept = {match(0, 0, 0.03), match(0.01, 0.01, 0.09), match(0.02, 0, 0.02)};
+  dropImpossibleStacks(&kept, desk, nullptr, calib, 0.006, 0.6);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_DOUBLE_EQ(*kept[0].height, 0.09);
 }
 
 TEST(OccludedBooks, OccludersMarkEachBoxAsItsBit) {

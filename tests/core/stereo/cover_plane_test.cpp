@@ -232,5 +232,24 @@ TEST(CoverPlane, MoreThanHalvesTheChainsPositionError) {
       << 1000 * sum_without / n << " mm without";
 }
 
+// Scene 11: a sheet of paper partly under book 0, its outline running along that book's border,
+// triangulates 16 mm above the desk from its corners; its printed cover lies on the desk. The
+// chain drops an outline whose cover plane is no book's top (and changes nothing else).
+TEST(CoverPlane, AChosenOutlineWhoseCoverLiesOnTheDeskIsNoBook) {
+  const sim::RigOptions rig;
+  const auto calib = sim::rigCalibration(rig);
+  pipeline::ChainOptions with, without;
+  without.cover_plane.enabled = false;
+  const auto r = sim::renderStereo(sim::generateScene(11), rig, {}, {}, 11);
+  const auto a = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, with);
+  const auto b = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, without);
+  const auto false_b = eval::diagnoseFalseDetections(r.truth, b.books);
+  ASSERT_EQ(false_b.size(), 1u);
+  EXPECT_EQ(false_b[0].kind, eval::FalseKind::kNoBook);
+  EXPECT_TRUE(eval::diagnoseFalseDetections(r.truth, a.books).empty());
+  EXPECT_EQ(eval::scoreScene(r.truth, a.books).found, eval::scoreScene(r.truth, b.books).found);
+  EXPECT_EQ(a.books.size() + 1, b.books.size());
+}
+
 }  // namespace
 }  // namespace rovis::stereo
