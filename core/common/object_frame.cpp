@@ -23,14 +23,28 @@ ObjectFrame objectFrame(const Corners3& P) {
   ObjectFrame f;
   f.origin = closestMidpoint(P[0], P[2], P[1], P[3]);
   // Average the two parallel sides for each axis: less sensitive to one noisy corner.
-  cv::Vec3d x = (P[2] - P[1]) + (P[3] - P[0]);
-  cv::Vec3d y = (P[1] - P[0]) + (P[2] - P[3]);
+  const cv::Vec3d xs = (P[2] - P[1]) + (P[3] - P[0]);
+  const cv::Vec3d ys = (P[1] - P[0]) + (P[2] - P[3]);
   f.height_m = 0.5 * (cv::norm(P[2] - P[1]) + cv::norm(P[3] - P[0]));
   f.width_m = 0.5 * (cv::norm(P[1] - P[0]) + cv::norm(P[2] - P[3]));
-  x = cv::normalize(x);
-  y = y - x * y.dot(x);
-  y = cv::normalize(y);
-  const cv::Vec3d z = x.cross(y);
+  // The top's normal from both pairs; x parallel to P2P3 as the paper defines it, but its
+  // direction in the top taken from all four sides: y's pair turned by -90 degrees about the
+  // normal points along x too, and the sum of the two weighs each pair by its length, as a
+  // side's direction is the better known the longer it is (one corner a pixel off turns a short
+  // side several times more than a long one). For a rectangle the frame is the same.
+  const cv::Vec3d zs = xs.cross(ys);
+  cv::Vec3d x, y, z;
+  if (cv::norm(zs) > 1e-12 * std::max(1e-300, cv::norm(xs) * cv::norm(ys))) {
+    z = cv::normalize(zs);
+    cv::Vec3d xc = xs + ys.cross(z);
+    xc -= z * z.dot(xc);
+    x = cv::normalize(xc);
+    y = z.cross(x);
+  } else {  // degenerate (collinear corners): the sides as they are
+    x = cv::normalize(xs);
+    y = cv::normalize(ys - x * ys.dot(x));
+    z = x.cross(y);
+  }
   f.R = cv::Matx33d(x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]);
   const double r20 = std::clamp(f.R(2, 0), -1.0, 1.0);
   f.theta_deg = -std::asin(r20) * 180.0 / CV_PI;

@@ -3,7 +3,10 @@
 // P1..P4 (P1 = top-left in the left image, then clockwise):
 //   origin  intersection of the diagonals P1P3 and P2P4 (midpoint of their closest points, since
 //           triangulated diagonals are in general skew),
-//   x axis  parallel to P2P3, y axis parallel to P1P2 (made orthogonal to x), z = x cross y,
+//   x axis  parallel to P2P3, y axis parallel to P1P2, z = x cross y; for measured corners
+//           (no exact rectangle) z is the normal of both side pairs and x, in that plane, the
+//           length-weighted mean of the P2P3 pair's direction and the P1P2 pair's turned by -90
+//           degrees (docs/paper-notes.md: one corner off turns a short side most),
 //   angles  Z-Y-X Euler angles of R = Rz(Psi) Ry(Theta) Rx(Phi), R's columns being x, y, z in
 //           world coordinates; Phi, Theta, Psi are the rotations about x, y and z.
 #include <array>

@@ -73,6 +73,20 @@ TEST(ObjectFrame, BookOnDeskRotatedAboutZ) {
   EXPECT_NEAR(f.R(2, 2), 1.0, 1e-12);  // z = x cross y points up
 }
 
+// One corner 2 mm off across a short side: taken from that side pair alone, x would turn by
+// atan(2 / 300) = 0.38 degrees; the long pair, which that corner moves only along itself, holds it.
+TEST(ObjectFrame, TheYawComesFromAllFourSides) {
+  const double a = 20 * CV_PI / 180, c = std::cos(a), s = std::sin(a);
+  auto at = [&](double u, double v) { return cv::Vec3d(0.6 + c * u - s * v, s * u + c * v, 0.04); };
+  // x (P2P3) along the 0.15 m sides, y (P1P2) along the 0.25 m ones.
+  Corners3 P = {at(-0.075, -0.125), at(-0.075, 0.125), at(0.075, 0.125), at(0.075, -0.125)};
+  P[2] += 0.002 * cv::Vec3d(-s, c, 0);  // P3 moved along y, across the side P2P3
+  const ObjectFrame f = objectFrame(P);
+  EXPECT_LT(angleDifferenceDeg(f.psi_deg, 20.0), 0.2);
+  EXPECT_GT(angleDifferenceDeg(f.psi_deg, 20.0), 0.05);  // it does move, by the share of the pair
+  EXPECT_NEAR(f.R(2, 2), 1.0, 1e-9);
+}
+
 TEST(ObjectFrame, TiltedBookGivesPitch) {
   const double t = 10 * CV_PI / 180;
   // Rotate about world y by +10 deg: Theta = 10 with R = Rz Ry Rx.
