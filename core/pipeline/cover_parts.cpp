@@ -120,9 +120,6 @@ void dropFlatPrints(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
   around.min_height_m = -o.no_desk_depth_below_m;
   around.max_height_m = o.no_desk_depth_above_m;
   around.min_texture = o.no_desk_min_texture;
-  // Where the strips begin, in delivered pixels.
-  const double scale = std::min(1.0, static_cast<double>(around.working_width_px) / calib.image_size.width);
-  const double start = std::max(4.0, (around.block_px / 2 + 2) / scale);
   std::vector<StereoMatch> whole;
   for (StereoMatch& m : *kept) {
     const Quad& q = m.leftCorners(res->left);
@@ -136,7 +133,9 @@ void dropFlatPrints(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
         const stereo::HeightMap map(grey_L, grey_R, calib, *top,
                                     cv::Rect(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow),
                                     around);
-        flat = surfaceBeyond(map, q, o.same_plane_m, start) > o.max_surface_beyond;
+        // The strips begin beyond the matching window's reach (delivered pixels).
+        flat = surfaceBeyond(map, q, o.same_plane_m, std::max(4.0, map.windowReachPx())) >
+               o.max_surface_beyond;
       } catch (const Error&) {
         // no heights (a pair the rectification refuses, an outline at the image border)
       }

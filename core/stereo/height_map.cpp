@@ -32,7 +32,7 @@ cv::Point2d apply(const cv::Matx33d& H, const cv::Point2d& p) {
 HeightMap::HeightMap(const cv::Mat& grey_L, const cv::Mat& grey_R,
                      const camera::StereoCalibration& calib, const Plane& desk,
                      const cv::Rect& left_region, const HeightMapOptions& o)
-    : calib_(calib), desk_(desk) {
+    : calib_(calib), desk_(desk), block_px_(o.block_px) {
   o.check();
   pair_ = camera::rectifyPair(grey_L, grey_R, calib, o.working_width_px);
   // The region's border in rectified pixels (sampled: rectification bends straight lines when

@@ -45,12 +45,18 @@ class HeightMap {
   // Fraction of the matched region's pixels with a disparity (for diagnostics and tests).
   double matchedFraction() const;
 
+  // How far from a border (delivered left pixels) the matching window reaches across it, with a
+  // pixel of rectification to spare: a height closer to a border than this may be the other
+  // side's.
+  double windowReachPx() const { return (block_px_ / 2 + 2) / pair_.scale; }
+
  private:
   camera::StereoCalibration calib_;
   camera::RectifiedPair pair_;
   cv::Mat disparity_;  // CV_32F magnitudes, NaN: none
   cv::Rect region_;  // rectified left pixels matched
   Plane desk_;
+  int block_px_ = 5;
 };
 
 }  // namespace rovis::stereo

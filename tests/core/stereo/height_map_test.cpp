@@ -107,6 +107,11 @@ TEST(HeightMap, MatchesOnlyTheRegionAskedFor) {
   const std::vector<float> far = map.heightsAt({cv::Point2d(box.x - 60, box.y - 60),
                                                 cv::Point2d(box.br().x + 60, box.br().y + 60)});
   EXPECT_TRUE(far[0] != far[0] && far[1] != far[1]);
+  // The 5 px window plus 2 at 512 of 1024 px: 8 delivered pixels; at full width 4.
+  EXPECT_DOUBLE_EQ(map.windowReachPx(), 8.0);
+  HeightMapOptions full;
+  full.working_width_px = 1024;
+  EXPECT_DOUBLE_EQ(HeightMap(gl, gr, calib, kDesk, box, full).windowReachPx(), 4.0);
 }
 
 // A dark top at 2.5 cm on a plain background: the matcher carries the top's border across the
