@@ -12,6 +12,7 @@
 #include "pipeline/occluded_books.h"
 #include "pipeline/view_books.h"
 #include "pipeline/working_scale.h"
+#include "segmentation/line_refinement.h"
 
 namespace rovis::pipeline {
 
@@ -373,6 +374,66 @@ void appendPositives(ViewResult* v, const std::vector<features::Candidate>& cand
 
 namespace {
 
+// A quad's sides fitted to the edge pixels along each of them (segmentation/line_refinement.h,
+// fitSide), the corners where the fitted sides meet; a side without enough edges keeps its
+// line. nullopt when no side moved or a corner would move more than max_move_px.
+std::optional<Quad> fitSides(const Quad& q, const segmentation::Segmentation& s,
+                             double alignment_tol_deg, double max_move_px) {
+  std::array<segmentation::Line, 4> side;
+  bool moved = false;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d a = q[k], b = q[(k + 1) % 4];
+    const cv::Point2d d = b - a;
+    const double len = cv::norm(d);
+    if (!(len > 1)) return std::nullopt;
+    cv::Point2d n(-d.y / len, d.x / len);
+    segmentation::Line l;
+    l.theta = std::atan2(n.y, n.x);
+    if (l.theta < 0) l.theta += CV_PI, n = -n;
+    if (l.theta >= CV_PI) l.theta -= CV_PI, n = -n;
+    l.rho = n.dot(a);
+    const auto fitted = segmentation::fitSide(s, alignment_tol_deg, l, a, b, 0.15, {});
+    side[k] = fitted ? *fitted : l;
+    moved = moved || fitted.has_value();
+  }
+  if (!moved) return std::nullopt;
+  Quad out;
+  for (int k = 0; k < 4; ++k) {
+    if (!segmentation::intersect(side[(k + 3) % 4], side[k], &out[k])) return std::nullopt;
+    if (cv::norm(out[k] - q[k]) > max_move_px) return std::nullopt;
+  }
+  return out;
+}
+
+// Each chosen book's outlines in both views with their sides fitted to their own edges: the
+// Hough line of a side is fitted to everything on it across the ROI (another book's border in
+// line with it, a side face's edge next to it), the side is the border between its corners.
+// Corners move by at most 2 px; the book is triangulated again and kept as it was where the new
+// corners fail the shape checks.
+void fitBookSides(std::vector<StereoMatch>* matches, const StereoResult& res,
+                  const camera::StereoCalibration& calib, const ChainOptions& o) {
+  const cv::Matx33d F = calib.fundamental();
+  for (StereoMatch& m : *matches) {
+    const Quad left = m.leftCorners(res.left);
+    const auto l = fitSides(left, res.left.segmentation, o.boundary.alignment_tol_deg, 2.0);
+    const auto r = fitSides(m.image_right, res.right.segmentation, o.boundary.alignment_tol_deg, 2.0);
+    if (!l && !r) continue;
+    const Quad dl = l ? *l : left, dr = r ? *r : m.image_right;
+    auto book = stereo::triangulateBook(calib, F, toQuad(calib.undistortLeft(toVec(dl))),
+                                        toQuad(calib.undistortRight(toVec(dr))), o.stereo);
+    if (!book) continue;
+    book->ncc = m.book.ncc;
+    book->frame = objectFrame(book->corners_world);
+    if (res.desk_plane) {
+      if (!liesOnDesk(*book, *res.desk_plane, o)) continue;
+      m.height = stereo::meanHeight(*res.desk_plane, book->corners_world);
+    }
+    m.book = *book;
+    m.outline_left = dl;
+    m.image_right = dr;
+  }
+}
+
 // Each chosen book's depth from its cover's plane (stereo/cover_plane.h). A chosen book lying
 // higher on this one hides part of its cover, with its side faces down to this one's top
 // (boxPoints): those samples are left out. The corners move only along their epipolar lines, so
@@ -451,6 +512,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
   addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
   std::optional<stereo::HeightMap> heights;
   dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights);
+  if (o.fit_sides) fitBookSides(&kept_matches, res, calib, o);
   if (o.cover_plane.enabled) refineDepths(&kept_matches, res, grey_L, grey_R, calib, o);
   if (res.desk_plane)
     dropImpossibleStacks(&kept_matches, *res.desk_plane, heights ? &*heights : nullptr, calib,

@@ -168,6 +168,11 @@ struct ChainOptions {
   // ... and only where the surface has texture of its own (stereo::HeightMapOptions::min_texture):
   // beyond a book on a plain desk the matcher would carry the book's border across the desk.
   double no_desk_min_texture = 2.0;
+  // Each chosen book's sides fitted again to the edges between its corners, in both views,
+  // before its depth is refined (recognition_chain.cpp, fitBookSides): a Hough line is fitted to
+  // all its edges across the ROI. Scenes 1-100 mean Psi error 0.15 -> 0.10 degrees, position
+  // 1.11 -> 1.05 mm; seeds 101-200 0.16 -> 0.11 degrees, 1.02 -> 0.92 mm.
+  bool fit_sides = true;
   // Each chosen book's depth from its whole cover (stereo/cover_plane.h): the right corners are
   // the left ones carried over by the plane that correlates the covers best.
   stereo::CoverPlaneOptions cover_plane;

@@ -4,6 +4,7 @@
 // re-fitted to its own edge pixels: those within the band of the line whose gradient is across
 // it, each moved to the sub-pixel maximum of the gradient magnitude along the line's normal, and
 // a Huber line fitted through them. Corners are then intersections of refined lines.
+#include <optional>
 #include <vector>
 
 #include "segmentation/boundary_segmentation.h"
@@ -22,5 +23,13 @@ struct LineRefineOptions {
 // s.roi.rect). Lines without enough support keep their Hough parameters.
 void refineLines(const Segmentation& s, double alignment_tol_deg, const LineRefineOptions& o,
                  std::vector<Line>* lines);
+
+// `line` fitted the same way to the edge pixels along one outline side only, from a to b
+// (full-image pixels) without end_fraction of its length at either end (where the neighbouring
+// sides' edges are): the side of a book rather than everything on its Hough line. nullopt when
+// fewer than o.min_points back it or the fit moves more than o.max_shift_px.
+std::optional<Line> fitSide(const Segmentation& s, double alignment_tol_deg, const Line& line,
+                            const cv::Point2d& a, const cv::Point2d& b, double end_fraction,
+                            const LineRefineOptions& o);
 
 }  // namespace rovis::segmentation

@@ -35,13 +35,18 @@ TEST(WorldFrame, ChainDoesNotDependOnTheWorldFrameOrTheScaleOfP) {
     const StereoResult b = recognizeStereo(r.left, r.right, moved, std::nullopt, ChainOptions{});
     ASSERT_GE(a.books.size(), 2u) << seed;
     ASSERT_EQ(a.books.size(), b.books.size()) << seed;
+    // The cover plane's compass search resolves the right corners to its final step (0.03 px),
+    // and its path depends on the arithmetic: that much in disparity is 0.3 mm of depth at 1 m
+    // on this rig (820 px x 0.12 m).
+    const double step = ChainOptions{}.cover_plane.final_step_px;
     for (size_t k = 0; k < a.books.size(); ++k) {
       for (int i = 0; i < 4; ++i) {
         EXPECT_LT(cv::norm(a.books[k].corners_left[i] - b.books[k].corners_left[i]), 0.01) << seed;
-        EXPECT_LT(cv::norm(R * a.books[k].corners_world[i] + t - b.books[k].corners_world[i]), 1e-4) << seed;
+        EXPECT_LT(cv::norm(a.books[k].corners_right[i] - b.books[k].corners_right[i]), step) << seed;
+        EXPECT_LT(cv::norm(R * a.books[k].corners_world[i] + t - b.books[k].corners_world[i]), 4e-4) << seed;
       }
       ASSERT_TRUE(a.books[k].height_above_desk_m && b.books[k].height_above_desk_m);
-      EXPECT_NEAR(*a.books[k].height_above_desk_m, *b.books[k].height_above_desk_m, 1e-4);
+      EXPECT_NEAR(*a.books[k].height_above_desk_m, *b.books[k].height_above_desk_m, 4e-4);
     }
   }
 }

@@ -3,6 +3,7 @@
 #include "../../support/synthetic.h"
 #include "common/error.h"
 #include "segmentation/boundary_segmentation.h"
+#include "segmentation/line_refinement.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -122,6 +123,32 @@ TEST(BoundarySegmentation, BadInput) {
   o = {};
   o.hough_threshold = -1;
   EXPECT_THROW(o.check(), Error);
+}
+
+// A book's border and, further along its line, another border 2.5 px lower: fitted to all its
+// edges the line lies between them; fitted to the side between its corners it is the border.
+TEST(LineRefinement, ASideFittedBetweenItsCornersIgnoresWhatElseLiesOnItsLine) {
+  const Quad a = {cv::Point2d(100, 200), {300, 200}, {300, 300}, {100, 300}};
+  const Quad b = {cv::Point2d(400, 202.5), {600, 202.5}, {600, 300}, {400, 300}};
+  const cv::Mat both = test::renderQuads({700, 400}, 60, {{a, 180}, {b, 180}});
+  const cv::Mat alone = test::renderQuads({700, 400}, 60, {{a, 180}});
+  const BoundaryOptions o;
+  const Segmentation s_both = segment(both, whole(both), o), s_alone = segment(alone, whole(alone), o);
+  Line l;
+  l.theta = CV_PI / 2;
+  l.rho = 201;  // y = 201, 1 px below A's border and 1.5 px above B's
+  auto y_at = [](const Line& line, double x) { return (line.rho - x * std::cos(line.theta)) / std::sin(line.theta); };
+  std::vector<Line> reference = {l};
+  refineLines(s_alone, o.alignment_tol_deg, {}, &reference);
+  std::vector<Line> whole_line = {l};
+  refineLines(s_both, o.alignment_tol_deg, {}, &whole_line);
+  const auto side = fitSide(s_both, o.alignment_tol_deg, l, {100, 201}, {300, 201}, 0.15, {});
+  ASSERT_TRUE(side.has_value());
+  EXPECT_LT(std::abs(y_at(*side, 200) - y_at(reference[0], 200)), 0.05);
+  EXPECT_LT(std::abs(y_at(*side, 110) - y_at(reference[0], 110)), 0.05);
+  EXPECT_GT(std::abs(y_at(whole_line[0], 200) - y_at(reference[0], 200)), 0.3);
+  // Nothing between the corners: no fit.
+  EXPECT_FALSE(fitSide(s_both, o.alignment_tol_deg, l, {310, 201}, {390, 201}, 0.15, {}).has_value());
 }
 
 TEST(Line, IntersectionOfPerpendicularLines) {

@@ -232,6 +232,39 @@ TEST(CoverPlane, MoreThanHalvesTheChainsPositionError) {
       << 1000 * sum_without / n << " mm without";
 }
 
+// The chosen books' sides fitted to their own edges (ChainOptions::fit_sides) against their
+// Hough lines, fitted to everything on them: the same books, lower yaw and position errors.
+TEST(FitSides, LowerTheChainsYawError) {
+  const sim::RigOptions rig;
+  const auto calib = sim::rigCalibration(rig);
+  pipeline::ChainOptions with, without;
+  without.fit_sides = false;
+  double psi_with = 0, psi_without = 0, pos_with = 0, pos_without = 0;
+  int n = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const auto r = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
+    const auto a = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, with);
+    const auto b = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, without);
+    for (const auto& t : r.truth.books)
+      for (const auto& x : a.books) {
+        if (maxCornerDistance(x.corners_left, t.corners_left) > 8) continue;
+        for (const auto& y : b.books) {
+          if (maxCornerDistance(y.corners_left, t.corners_left) > 8) continue;
+          psi_with += angleDifferenceDeg(x.frame.psi_deg, t.yaw_deg, 180.0);
+          psi_without += angleDifferenceDeg(y.frame.psi_deg, t.yaw_deg, 180.0);
+          pos_with += cv::norm(x.frame.origin - t.centre);
+          pos_without += cv::norm(y.frame.origin - t.centre);
+          ++n;
+        }
+      }
+  }
+  ASSERT_GE(n, 15);
+  EXPECT_LT(psi_with, 0.85 * psi_without) << "mean Psi error " << psi_with / n << " degrees fitted, "
+                                           << psi_without / n << " on the Hough lines";
+  EXPECT_LT(pos_with, pos_without) << "mean position error " << 1000 * pos_with / n << " mm fitted, "
+                                   << 1000 * pos_without / n << " on the Hough lines";
+}
+
 // Scene 11: a sheet of paper partly under book 0, its outline running along that book's border,
 // triangulates 16 mm above the desk from its corners; its printed cover lies on the desk. The
 // chain drops an outline whose cover plane is no book's top (and changes nothing else).
