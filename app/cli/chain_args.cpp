@@ -12,6 +12,7 @@ const std::set<std::string>& chainKeys() {
 std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-occlusion-search");
   own.insert("no-cover-plane");
+  own.insert("no-side-fit");
   own.insert("no-stereo-desk");
   own.insert("no-desk-scale");
   own.insert("no-height-map");
@@ -32,6 +33,9 @@ std::string chainUsage() {
          "                         found (ChainOptions::find_occluded)\n"
          "  --no-cover-plane       depth from the corners alone, not refined over the cover\n"
          "                         (ChainOptions::cover_plane)\n"
+         "  --no-side-fit          keep each chosen book's sides on their Hough lines instead of\n"
+         "                         fitting them to the edges between its corners\n"
+         "                         (ChainOptions::fit_sides)\n"
          "  --no-height-map        keep chosen outlines whose surface runs on beyond a side (parts\n"
          "                         of a cover), and do not widen outlines over a band at their\n"
          "                         level (dense stereo, ChainOptions::height_map)\n"
@@ -57,6 +61,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.working_width_px = a.integer("working-width", o.working_width_px, 0, 8192);
   o.find_occluded = !a.has("no-occlusion-search");
   o.cover_plane.enabled = !a.has("no-cover-plane");
+  o.fit_sides = !a.has("no-side-fit");
   o.stereo_desk.enabled = !a.has("no-stereo-desk");
   o.height_map.enabled = !a.has("no-height-map");
   o.view_side_face.enabled = !a.has("no-side-face-test");

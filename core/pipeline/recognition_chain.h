@@ -171,7 +171,10 @@ struct ChainOptions {
   // Each chosen book's sides fitted again to the edges between its corners, in both views,
   // before its depth is refined (recognition_chain.cpp, fitBookSides): a Hough line is fitted to
   // all its edges across the ROI. Scenes 1-100 mean Psi error 0.15 -> 0.10 degrees, position
-  // 1.11 -> 1.05 mm; seeds 101-200 0.16 -> 0.11 degrees, 1.02 -> 0.92 mm.
+  // 1.11 -> 1.05 mm; seeds 101-200 0.16 -> 0.11 degrees, 1.02 -> 0.92 mm, the same books found.
+  // The closed-loop sweep (docs/evaluation): 1.22 -> 1.07 mm, 0.19 -> 0.15 degrees, but 438 ->
+  // 434 books found: outlines with a side 6-8 px off, on another edge, follow that edge and
+  // pass the 8 px of "found" (corners moved by at most 1 px instead: 435).
   bool fit_sides = true;
   // Each chosen book's depth from its whole cover (stereo/cover_plane.h): the right corners are
   // the left ones carried over by the plane that correlates the covers best.

@@ -151,6 +151,20 @@ TEST_F(Cli, DemoWithoutTheCoverPlane) {
   EXPECT_LT(e_with, 0.6 * e_without) << with.out << without.out;
 }
 
+TEST_F(Cli, DemoWithoutTheSideFit) {
+  // Scenes 1-8: the sides on their Hough lines, which are fitted to everything on them across
+  // the ROI: the same books, a larger yaw error.
+  const CliRun with = run("demo --seed 1 --scenes 8");
+  const CliRun without = run("demo --seed 1 --scenes 8 --no-side-fit");
+  ASSERT_EQ(with.code, 0) << with.err;
+  ASSERT_EQ(without.code, 0) << without.err;
+  EXPECT_EQ(demoFigure(with.out, "found "), demoFigure(without.out, "found "));
+  const double e_with = demoFigure(with.out, "mean psi error ");
+  const double e_without = demoFigure(without.out, "mean psi error ");
+  ASSERT_GT(e_with, 0) << with.out;
+  EXPECT_LT(e_with, e_without) << with.out << without.out;
+}
+
 TEST_F(Cli, DemoWithoutTheHeightMap) {
   // Scene 100: a part of a cover is reported as a book unless the dense heights show the cover
   // running on beyond it.
