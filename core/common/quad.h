@@ -63,6 +63,13 @@ cv::Point2d outwardNormal(const Quad& q, int k);
 // outwardNormal(q, k).
 double extentAcross(const Quad& q, int k);
 
+// The point at (fu, fw) in [0, 1]^2 of a four-cornered shape's bilinear parametrisation
+// (fu along corner 0 -> 1, fw along 0 -> 3): for a Quad, or a book's corners in 3D.
+template <class P>
+P bilinearPoint(const std::array<P, 4>& c, double fu, double fw) {
+  return (1 - fw) * ((1 - fu) * c[0] + fu * c[1]) + fw * ((1 - fu) * c[3] + fu * c[2]);
+}
+
 // Homogeneous image line through a and b, and where two such lines meet (false: parallel).
 cv::Vec3d lineThrough(const cv::Point2d& a, const cv::Point2d& b);
 bool meetLines(const cv::Vec3d& l1, const cv::Vec3d& l2, cv::Point2d* p);

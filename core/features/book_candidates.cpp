@@ -334,9 +334,7 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
         int under = 0;
         for (int u = 0; u < 16; ++u)
           for (int w = 0; w < 16; ++w) {
-            const double fu = (u + 0.5) / 16, fw = (w + 0.5) / 16;
-            const cv::Point2d p =
-                (1 - fw) * ((1 - fu) * q[0] + fu * q[1]) + fw * ((1 - fu) * q[3] + fu * q[2]);
+            const cv::Point2d p = bilinearPoint(q, (u + 0.5) / 16, (w + 0.5) / 16);
             for (size_t j = 0; j < occluders->outlines.size(); ++j)
               if ((bits >> j & 1u) && insideQuad(occluders->outlines[j], p)) {
                 ++under;

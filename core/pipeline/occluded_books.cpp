@@ -178,17 +178,14 @@ void dropImpossibleStacks(std::vector<StereoMatch>* kept, const stereo::Plane& d
       for (int a = 0; a < 16; ++a)
         for (int b = 0; b < 16; ++b) {
           const double fu = (a + 0.5) / 16, fw = (b + 0.5) / 16;
-          const cv::Point2d p =
-              (1 - fw) * ((1 - fu) * q[0] + fu * q[1]) + fw * ((1 - fu) * q[3] + fu * q[2]);
+          const cv::Point2d p = bilinearPoint(q, fu, fw);
           bool hidden = false;
           for (size_t high = 0; high < n; ++high)
             if (higher(high, low) && insideQuad(fp[high], p)) {
               ++by[high];
               hidden = true;
             }
-          if (hidden)
-            hidden_points.push_back((1 - fw) * ((1 - fu) * X[0] + fu * X[1]) +
-                                    fw * ((1 - fu) * X[3] + fu * X[2]));
+          if (hidden) hidden_points.push_back(bilinearPoint(X, fu, fw));
         }
       if (hidden_points.size() <= max_covered * 256) continue;
       const size_t high = static_cast<size_t>(std::max_element(by.begin(), by.end()) - by.begin());

@@ -375,31 +375,23 @@ void appendPositives(ViewResult* v, const std::vector<features::Candidate>& cand
 namespace {
 
 // A quad's sides fitted to the edge pixels along each of them (segmentation/line_refinement.h,
-// fitSide), the corners where the fitted sides meet; a side without enough edges keeps its
-// line. nullopt when no side moved or a corner would move more than max_move_px.
+// fitSide), the corners where the fitted sides meet; a side without enough edges stays where it
+// is. nullopt when no side moved or a corner would move more than max_move_px.
 std::optional<Quad> fitSides(const Quad& q, const segmentation::Segmentation& s,
                              double alignment_tol_deg, double max_move_px) {
-  std::array<segmentation::Line, 4> side;
+  std::array<cv::Vec3d, 4> side;  // homogeneous lines
   bool moved = false;
   for (int k = 0; k < 4; ++k) {
     const cv::Point2d a = q[k], b = q[(k + 1) % 4];
-    const cv::Point2d d = b - a;
-    const double len = cv::norm(d);
-    if (!(len > 1)) return std::nullopt;
-    cv::Point2d n(-d.y / len, d.x / len);
-    segmentation::Line l;
-    l.theta = std::atan2(n.y, n.x);
-    if (l.theta < 0) l.theta += CV_PI, n = -n;
-    if (l.theta >= CV_PI) l.theta -= CV_PI, n = -n;
-    l.rho = n.dot(a);
-    const auto fitted = segmentation::fitSide(s, alignment_tol_deg, l, a, b, 0.15, {});
-    side[k] = fitted ? *fitted : l;
+    if (!(cv::norm(b - a) > 1)) return std::nullopt;
+    const auto fitted = segmentation::fitSide(s, alignment_tol_deg, a, b, 0.15, {});
+    side[k] = fitted ? cv::Vec3d(fitted->normal().x, fitted->normal().y, -fitted->rho) : lineThrough(a, b);
     moved = moved || fitted.has_value();
   }
   if (!moved) return std::nullopt;
   Quad out;
   for (int k = 0; k < 4; ++k) {
-    if (!segmentation::intersect(side[(k + 3) % 4], side[k], &out[k])) return std::nullopt;
+    if (!meetLines(side[(k + 3) % 4], side[k], &out[k])) return std::nullopt;
     if (cv::norm(out[k] - q[k]) > max_move_px) return std::nullopt;
   }
   return out;

@@ -149,9 +149,10 @@ void refineLines(const Segmentation& s, double alignment_tol_deg, const LineRefi
   }
 }
 
-std::optional<Line> fitSide(const Segmentation& s, double alignment_tol_deg, const Line& line,
-                            const cv::Point2d& a, const cv::Point2d& b, double end_fraction,
-                            const LineRefineOptions& o) {
+std::optional<Line> fitSide(const Segmentation& s, double alignment_tol_deg, const cv::Point2d& a,
+                            const cv::Point2d& b, double end_fraction, const LineRefineOptions& o) {
+  if (!(cv::norm(b - a) > 1e-9)) return std::nullopt;
+  const Line line = fromPointDirection(a, (b - a) / cv::norm(b - a), 0);
   const double c = std::cos(line.theta), sn = std::sin(line.theta);
   const bool steep = std::abs(sn) < std::abs(c);
   const cv::Point2d p = a + end_fraction * (b - a), q = b + end_fraction * (a - b);

@@ -24,12 +24,12 @@ struct LineRefineOptions {
 void refineLines(const Segmentation& s, double alignment_tol_deg, const LineRefineOptions& o,
                  std::vector<Line>* lines);
 
-// `line` fitted the same way to the edge pixels along one outline side only, from a to b
-// (full-image pixels) without end_fraction of its length at either end (where the neighbouring
-// sides' edges are): the side of a book rather than everything on its Hough line. nullopt when
-// fewer than o.min_points back it or the fit moves more than o.max_shift_px.
-std::optional<Line> fitSide(const Segmentation& s, double alignment_tol_deg, const Line& line,
-                            const cv::Point2d& a, const cv::Point2d& b, double end_fraction,
-                            const LineRefineOptions& o);
+// The line through one outline side's corners a and b (full-image pixels), fitted the same way
+// to the edge pixels along that side only, without end_fraction of its length at either end
+// (where the neighbouring sides' edges are): the side of a book rather than everything on its
+// Hough line. nullopt when a and b coincide, fewer than o.min_points back it or the fit moves
+// more than o.max_shift_px.
+std::optional<Line> fitSide(const Segmentation& s, double alignment_tol_deg, const cv::Point2d& a,
+                            const cv::Point2d& b, double end_fraction, const LineRefineOptions& o);
 
 }  // namespace rovis::segmentation

@@ -142,13 +142,13 @@ TEST(LineRefinement, ASideFittedBetweenItsCornersIgnoresWhatElseLiesOnItsLine) {
   refineLines(s_alone, o.alignment_tol_deg, {}, &reference);
   std::vector<Line> whole_line = {l};
   refineLines(s_both, o.alignment_tol_deg, {}, &whole_line);
-  const auto side = fitSide(s_both, o.alignment_tol_deg, l, {100, 201}, {300, 201}, 0.15, {});
+  const auto side = fitSide(s_both, o.alignment_tol_deg, {100, 201}, {300, 201}, 0.15, {});
   ASSERT_TRUE(side.has_value());
   EXPECT_LT(std::abs(y_at(*side, 200) - y_at(reference[0], 200)), 0.05);
   EXPECT_LT(std::abs(y_at(*side, 110) - y_at(reference[0], 110)), 0.05);
   EXPECT_GT(std::abs(y_at(whole_line[0], 200) - y_at(reference[0], 200)), 0.3);
   // Nothing between the corners: no fit.
-  EXPECT_FALSE(fitSide(s_both, o.alignment_tol_deg, l, {310, 201}, {390, 201}, 0.15, {}).has_value());
+  EXPECT_FALSE(fitSide(s_both, o.alignment_tol_deg, {310, 201}, {390, 201}, 0.15, {}).has_value());
 }
 
 TEST(Line, IntersectionOfPerpendicularLines) {
