@@ -67,6 +67,30 @@ Corners3 sideFaceTop(const StereoMatch& m, const camera::StereoCalibration& cali
   return on;
 }
 
+// Side k of `q` (ideal pixels of the view with projection P) lies where the bottom edge of the
+// side face below the top edge A-B (world, at height h above the desk) would be: the top's
+// border there has no contrast against its side face in this view (a spine of the cover's
+// colour lit as brightly as the cover), while the side face's bottom against the desk has.
+// Both ends within the side-face search (SideFaceOptions: search_px, or search_fraction of the
+// face's image height, at least min_band_px high) of the predicted bottom line.
+bool isFaceBottom(const Quad& q, int k, const cv::Vec3d& A, const cv::Vec3d& B,
+                  const cv::Matx34d& P, const stereo::Plane& desk, double h,
+                  const SideFaceOptions& so) {
+  const cv::Point2d a = camera::StereoCalibration::project(P, A);
+  const cv::Point2d b = camera::StereoCalibration::project(P, B);
+  const cv::Point2d fa = camera::StereoCalibration::project(P, A - desk.n * h);
+  const cv::Point2d fb = camera::StereoCalibration::project(P, B - desk.n * h);
+  const double band = std::min(cv::norm(fa - a), cv::norm(fb - b));
+  if (band < so.min_band_px) return false;
+  const cv::Vec3d bottom = lineThrough(fa, fb);
+  const double norm = std::hypot(bottom[0], bottom[1]);
+  if (!(norm > 0)) return false;
+  const double tol = std::max(so.search_px, so.search_fraction * band);
+  for (const cv::Point2d& c : {q[k], q[(k + 1) % 4]})
+    if (std::abs(bottom[0] * c.x + bottom[1] * c.y + bottom[2]) / norm > tol) return false;
+  return true;
+}
+
 }  // namespace
 
 std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const ViewResult& lv,
@@ -99,10 +123,12 @@ std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const 
       if (!replaceSide(q[v], k, side, &moved)) continue;
       const double shift = std::max(cv::norm(moved[k] - q[v][k]), cv::norm(moved[(k + 1) % 4] - q[v][(k + 1) % 4]));
       if (shift < 1.0 || shift > o.repair_max_shift_px) continue;
+      const Quad old = q[v];
       q[v] = moved;
       const auto delivered = v == 0 ? calib.distortLeft(toVec(q[v])) : calib.distortRight(toVec(q[v]));
       if (edgeSupport(v == 0 ? lv : rv, o.features, delivered[k], delivered[(k + 1) % 4]) <
-          o.features.min_mean_support)
+              o.features.min_mean_support &&
+          !isFaceBottom(old, k, *A, *B, *Ps[v], desk, h, o.side_faces))
         continue;
       const auto book = stereo::triangulateBook(calib, F, q[0], q[1], o.stereo);
       if (!book) continue;

@@ -46,8 +46,11 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& left, const ViewResult&
 // no Hough line of its own). The top is parallel to the desk through the opposite side's
 // corners; the side is taken from the other view through that plane and accepted when it moves
 // by 1 px to repair_max_shift_px, the view's edges back it over min_mean_support of its length
-// (they are there, the Hough line is not) and the 3D quad then passes the shape checks. The
-// best-shaped of the eight hypotheses (view, side), in ideal pixels.
+// (they are there, the Hough line is not) or the replaced side lies where the bottom edge of the
+// side face below it would be (within the SideFaceOptions search: the top's border has no
+// contrast against a side face of its colour, lit as brightly, in that view), and the 3D quad
+// then passes the shape checks. The best-shaped of the eight hypotheses (view, side), in ideal
+// pixels.
 struct RepairedPair {
   Quad ideal_left, ideal_right;
   int view = 0;  // 0: a left side was replaced, 1: a right one

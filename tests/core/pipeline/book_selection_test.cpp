@@ -80,8 +80,20 @@ TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
   ASSERT_TRUE(book.has_value());
   for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(book->corners_world[k] - top[k]), 0.002) << k;
 
-  // No edge where the side would go: no repair (the image must back it).
-  EXPECT_FALSE(repairOneSide(bad, R, rv, rv, calib, F, desk, o).has_value());
+  // No edge where the side would go, but the wrong side lies where the front face's bottom
+  // would be below it: the top's border has no contrast against its face in this view (a spine
+  // of the cover's colour in daylight), and the box model is the evidence. Repaired all the same.
+  const auto unbacked = repairOneSide(bad, R, rv, rv, calib, F, desk, o);
+  ASSERT_TRUE(unbacked.has_value());
+  for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(unbacked->ideal_left[k] - L[k]), 0.3) << k;
+  // A wrong side anywhere else (half as far again below the top's edge) needs the edges.
+  const cv::Vec3d lower = lineThrough(camera::StereoCalibration::project(calib.P_L, top[2] - 1.5 * down),
+                                      camera::StereoCalibration::project(calib.P_L, top[3] - 1.5 * down));
+  Quad worse = L;
+  worse[2] = meet(lower, lineThrough(L[1], L[2]));
+  worse[3] = meet(lower, lineThrough(L[3], L[0]));
+  EXPECT_FALSE(repairOneSide(worse, R, rv, rv, calib, F, desk, o).has_value());
+  EXPECT_TRUE(repairOneSide(worse, R, lv, rv, calib, F, desk, o).has_value());
   // Switched off.
   o.repair_max_shift_px = 0;
   EXPECT_FALSE(repairOneSide(bad, R, lv, rv, calib, F, desk, o).has_value());
@@ -229,6 +241,32 @@ TEST(BandAtLevel, TheChainTakesTheOutlineOutToTheBorder) {
     EXPECT_LT(maxCornerDistance(res.books[0].corners_right, r.truth.books[0].corners_right), 3.0) << seed;
     EXPECT_LT(cv::norm(res.books[0].frame.origin - r.truth.books[0].centre), 0.005) << seed;
   }
+}
+
+// Scene 72 in full window daylight: book 0's spine has the cover's colour and is lit as brightly,
+// so in the left view the top's border along it has no edge and the outline runs down the spine
+// to the desk; the right camera sees the spine edge-on and the top's border. The pair fails the
+// 3D shape and is repaired from the right view because the left side lies where the spine's
+// bottom would be (RepairOneSide above).
+TEST(RepairOneSide, ASpineOfTheCoversColourInDaylight) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  sim::Scene scene = sim::generateScene(72);
+  sim::Illumination light;
+  light.lux = 500;
+  light.daylight_fraction = 1.0;
+  const sim::StereoRender r = sim::renderStereo(scene, sim::RigOptions(), light, {}, 72);
+  const StereoResult res = recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions());
+  const sim::BookTruth& spine = r.truth.books[0];
+  double nearest = 1e9;
+  const Book3D* found = nullptr;
+  for (const Book3D& b : res.books) {
+    const double d = maxCornerDistance(b.corners_left, spine.corners_left);
+    if (d < nearest) nearest = d, found = &b;
+  }
+  ASSERT_NE(found, nullptr);
+  EXPECT_LT(nearest, 2.0);
+  EXPECT_LT(cv::norm(found->frame.origin - spine.centre), 0.003);
+  EXPECT_EQ(eval::scoreScene(r.truth, res.books).false_detections, 0);
 }
 }  // namespace
 }  // namespace rovis::pipeline
