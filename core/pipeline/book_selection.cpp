@@ -381,6 +381,19 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // An outline that the box of another outline's top face explains as "top + side face(s)" is
   // replaced by that top face when that box's side faces are clearly better seen than those
   // the outline's own box predicts (see side_faces.h).
+  // ... or when a side of the outline lies on the desk in 3D (sideLineHeight): a face's bottom.
+  std::vector<int> desk_side(n, -1);  // -1 not computed, 0 no, 1 yes
+  auto onDeskSide = [&](size_t i) {
+    if (desk_side[i] < 0) {
+      desk_side[i] = 0;
+      const double h = stereo::meanHeight(*desk, m[i].book.corners_world);
+      for (int k = 0; k < 4 && desk_side[i] == 0; ++k) {
+        const auto hk = sideLineHeight(m[i].book.left, m[i].book.right, k, calib, *desk, o.side_line_min_sin);
+        if (hk && *hk < (1 - o.side_line_drop) * h) desk_side[i] = 1;
+      }
+    }
+    return desk_side[i] == 1;
+  };
   // Corner means first, a cheap test before maxCornerDistance (quad.h).
   std::vector<cv::Point2d> centre(n);
   for (size_t b = 0; b < n; ++b) centre[b] = cornerMean(PL[m[b].left].corners);
@@ -394,7 +407,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         for (size_t k = 0; k < outlines.size(); ++k)
           if (cv::norm(centre[b] - oc[k]) < o.side_face_match_px &&
               maxCornerDistance(PL[m[b].left].corners, outlines[k]) < o.side_face_match_px &&
-              sideEvidence(a) >= sideEvidence(b) + o.side_face_margin)
+              (sideEvidence(a) >= sideEvidence(b) + o.side_face_margin || onDeskSide(b)))
             dropped[b] = true;
       }
     }
@@ -420,7 +433,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
     const int a = order[k], b = order[k + 1];
     if (rank(a) - rank(b) <= o.rank_tie_fraction * std::abs(rank(a)) &&
         smallerOverlap(m[a].leftCorners(lv), m[b].leftCorners(lv)) > o.max_overlap &&
-        sideEvidence(static_cast<size_t>(b)) > sideEvidence(static_cast<size_t>(a)) + o.rank_tie_side_margin)
+        (sideEvidence(static_cast<size_t>(b)) > sideEvidence(static_cast<size_t>(a)) + o.rank_tie_side_margin ||
+         (desk && onDeskSide(static_cast<size_t>(a)) && !onDeskSide(static_cast<size_t>(b)))))
       std::swap(order[k], order[k + 1]);
   }
   // Nested near-ties: an outline and the one that has one of its sides moved outwards, parallel

@@ -37,6 +37,9 @@ void ChainOptions::check() const {
       !(nested_tie_fraction >= 0 && nested_tie_fraction < 1) ||
       !(repair_max_shift_px >= 0) || !(level_cover_spread_m > 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
+  if (!(side_line_drop > 0 && side_line_drop <= 1) || !(side_line_min_sin >= 0))
+    throw Error(ErrorCode::kBadArgument,
+                "side_line_drop must be in (0, 1] and side_line_min_sin non-negative");
   if (!(working_width_px == 0 || (working_width_px >= 64 && working_width_px <= 8192)))
     throw Error(ErrorCode::kBadArgument, "working width must be 0 or in [64, 8192] pixels");
   if (!(desk_px_per_m >= 0) || !std::isfinite(desk_px_per_m) || !(scale_dead_band >= 0) ||

@@ -119,6 +119,12 @@ struct ChainOptions {
   // larger outline's own box (by this much of sideFaceEvidence): a cover frame inset by about a
   // side face's height would otherwise replace its cover.
   double side_face_margin = 0.2;
+  // ... or when one of the larger outline's sides lies lower than (1 - side_line_drop) times the
+  // top's height above the desk in 3D (side_faces.h, sideLineHeight), measured on sides at least
+  // asin(side_line_min_sin) off the epipolar lines (above 1: never measured). In near-ties of
+  // the rank, an outline with such a side goes after one without.
+  double side_line_drop = 0.5;
+  double side_line_min_sin = 0.15;
   // The side-face steps (book_selection.cpp: a band moved out to its face bottom, a face bottom
   // lifted to the top's edge) predict edges from the top's height. A flat top whose corners lie
   // further apart in height than this has a corner off in one view (a right outline down a side

@@ -84,6 +84,29 @@ std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
   return {backed, t};
 }
 
+std::optional<double> sideLineHeight(const Quad& il, const Quad& ir, int k,
+                                     const camera::StereoCalibration& calib,
+                                     const stereo::Plane& desk, double min_sin) {
+  const cv::Point2d a = il[k], b = il[(k + 1) % 4], c = ir[k], d = ir[(k + 1) % 4];
+  if (!(cv::norm(b - a) > 1 && cv::norm(d - c) > 1)) return std::nullopt;
+  const cv::Point2d m = (a + b) * 0.5;
+  // The epipolar line of the midpoint in the right view, against the right side's direction.
+  const cv::Vec3d e = calib.fundamental() * cv::Vec3d(m.x, m.y, 1);
+  const cv::Point2d ed(-e[1], e[0]), sd = d - c;
+  const double en = cv::norm(ed);
+  if (!(en > 0)) return std::nullopt;
+  if (std::abs(ed.x * sd.y - ed.y * sd.x) / (en * cv::norm(sd)) < min_sin) return std::nullopt;
+  const cv::Vec3d l = lineThrough(c, d);
+  const cv::Matx41d plane = calib.P_R.t() * cv::Matx31d(l[0], l[1], l[2]);
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(calib.P_L);
+  const cv::Matx33d M = calib.P_L.get_minor<3, 3>(0, 0);
+  const cv::Vec3d D = M.inv() * cv::Vec3d(m.x, m.y, 1);
+  const double f1 = plane(0) * D[0] + plane(1) * D[1] + plane(2) * D[2];
+  const double f0 = plane(0) * C[0] + plane(1) * C[1] + plane(2) * C[2] + plane(3);
+  if (!(std::abs(f1) > 1e-12 * (std::abs(f0) + 1))) return std::nullopt;
+  return desk.signedDistance(C - D * (f0 / f1));
+}
+
 double sideFaceEvidence(const Corners3& P, const ViewResult& lv,
                         const camera::StereoCalibration& calib, const stereo::Plane& desk,
                         const SideFaceOptions& so) {

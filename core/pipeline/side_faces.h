@@ -47,6 +47,17 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& top, const Quad& ideal_le
                                        const camera::StereoCalibration& calib,
                                        const stereo::Plane& desk, const SideFaceOptions& so = {});
 
+// Height above `desk` of the edge that side k of a pair of corresponding outlines (ideal pixels,
+// left and right) is in 3D: where the left ray through the side's midpoint meets the plane that
+// the right outline's side k spans with the right camera. A top's side lies at the top's height;
+// the bottom edge of a side face that an outline runs down to ("top + side face") lies on the
+// desk, while the outline's corners, on the top's lateral edges, triangulate at the top's height.
+// nullopt where the side runs within asin(min_sin) of the epipolar line (a side along it has no
+// disparity of its own) or the ray runs parallel to the plane.
+std::optional<double> sideLineHeight(const Quad& ideal_left, const Quad& ideal_right, int k,
+                                     const camera::StereoCalibration& calib,
+                                     const stereo::Plane& desk, double min_sin);
+
 // A cover part taken for the top: a spine band printed along the cover has the colour of the
 // spine below it, so the top's border there has no contrast and the outline stops at the band.
 // The box model still sees the book: the side face's bottom on the desk (against the desk it

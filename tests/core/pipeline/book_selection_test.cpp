@@ -268,5 +268,29 @@ TEST(RepairOneSide, ASpineOfTheCoversColourInDaylight) {
   EXPECT_LT(cv::norm(found->frame.origin - spine.centre), 0.003);
   EXPECT_EQ(eval::scoreScene(r.truth, res.books).false_detections, 0);
 }
+
+// Window daylight casts a book's shadow in front of it: the desk below "top + front face" then has
+// an edge too, and the box model's side-face evidence no longer tells that outline from the top.
+// Stereo does: its near side is the face's bottom, on the desk in 3D (sideLineHeight). Scenes 23,
+// 25 and 28 in full daylight, the book whose outline ran down its pages to the desk.
+TEST(SelectBooks, AnOutlineDownASideFaceToTheDeskIsNoTopInDaylight) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  ChainOptions off;
+  off.side_line_min_sin = 2;  // no side is ever measured
+  for (const auto [seed, id] : {std::pair{23, 3}, {25, 0}, {28, 1}}) {
+    sim::Illumination light;
+    light.lux = 500;
+    light.daylight_fraction = 1.0;
+    const sim::StereoRender r = sim::renderStereo(sim::generateScene(seed), sim::RigOptions(), light, {}, seed);
+    auto nearest = [&](const ChainOptions& o) {
+      double best = 1e9;
+      for (const Book3D& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
+        best = std::min(best, maxCornerDistance(b.corners_left, r.truth.books.at(id).corners_left));
+      return best;
+    };
+    EXPECT_LT(nearest(ChainOptions()), 2.0) << seed;
+    EXPECT_GT(nearest(off), 8.0) << seed;
+  }
+}
 }  // namespace
 }  // namespace rovis::pipeline

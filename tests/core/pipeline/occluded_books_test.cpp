@@ -15,9 +15,11 @@ struct ChainRun {
 };
 
 ChainRun run(int seed, bool find_occluded, double max_surface_beyond = ChainOptions().max_surface_beyond,
-             double max_covered = ChainOptions().max_covered) {
+             double max_covered = ChainOptions().max_covered,
+             double side_line_min_sin = ChainOptions().side_line_min_sin) {
   const sim::RigOptions rig;
   ChainOptions o;
+  o.side_line_min_sin = side_line_min_sin;
   o.find_occluded = find_occluded;
   o.max_surface_beyond = max_surface_beyond;
   o.max_covered = max_covered;
@@ -126,10 +128,12 @@ TEST(ImpossibleStacks, AnOutlineAcrossABookIsNoBookLyingOnIt) {
 
 // Scene 169: under the outline of book 3's cover without its spine band, an outline over the band
 // and most of the cover 2.4 cm lower was taken for a book below. The left view sees the cover
-// there at its own height.
+// there at its own height. Since the selection measures the outlines' sides in 3D
+// (ChainOptions::side_line_drop) that outline no longer reaches the stack rule (2 false detections
+// either way): this is the stack rule alone, with the side lines not measured in either run.
 TEST(ImpossibleStacks, APartOfABookTakenForOneBelowIsDropped) {
-  const ChainRun off = run(169, true, ChainOptions().max_surface_beyond, 1.0);
-  const ChainRun on = run(169, true);
+  const ChainRun off = run(169, true, ChainOptions().max_surface_beyond, 1.0, 2.0);
+  const ChainRun on = run(169, true, ChainOptions().max_surface_beyond, ChainOptions().max_covered, 2.0);
   const auto score_off = eval::scoreScene(off.render.truth, off.result.books);
   const auto score_on = eval::scoreScene(on.render.truth, on.result.books);
   EXPECT_EQ(score_on.found, score_off.found);

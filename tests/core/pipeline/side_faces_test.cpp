@@ -58,6 +58,56 @@ TEST(SideFaces, ExtendsACoverPartToTheSeenFaceBottom) {
   EXPECT_LT(sideFaceEvidence(part, lv, calib, desk), 0.6);
 }
 
+// A box 3 cm high, turned by 20 degrees on the desk: each side of its top is measured at the top's
+// height from the two views' lines, each bottom edge of a side face on the desk; a side running
+// along the epipolar lines (a horizontal rig's horizontal line) has no measurable height.
+TEST(SideLineHeight, TopSidesAtTheTopsHeightFaceBottomsOnTheDesk) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const stereo::Plane desk{{0, 0, 1}, 0.0};
+  const double h = 0.03, c = std::cos(20 * CV_PI / 180), s = std::sin(20 * CV_PI / 180);
+  Corners3 top, bottom;
+  const cv::Vec2d half[4] = {{0.10, 0.07}, {0.10, -0.07}, {-0.10, -0.07}, {-0.10, 0.07}};
+  for (int i = 0; i < 4; ++i) {
+    const cv::Vec3d X(0.7 + c * half[i][0] - s * half[i][1], s * half[i][0] + c * half[i][1], h);
+    top[i] = X;
+    bottom[i] = X - cv::Vec3d(0, 0, h);
+  }
+  const Quad tl = project(calib.P_L, top), tr = project(calib.P_R, top);
+  const Quad bl = project(calib.P_L, bottom), br = project(calib.P_R, bottom);
+  for (int k = 0; k < 4; ++k) {
+    const auto at_top = sideLineHeight(tl, tr, k, calib, desk, 0.15);
+    const auto at_desk = sideLineHeight(bl, br, k, calib, desk, 0.15);
+    ASSERT_TRUE(at_top.has_value()) << k;
+    ASSERT_TRUE(at_desk.has_value()) << k;
+    EXPECT_NEAR(*at_top, h, 1e-6) << k;
+    EXPECT_NEAR(*at_desk, 0.0, 1e-6) << k;
+  }
+  // "Top + front face": the lateral sides on the top, the near side on the face's bottom. The
+  // near side is on the desk although the outline's corners are not.
+  const cv::Vec3d lat1 = lineThrough(tl[1], tl[2]), lat3 = lineThrough(tl[3], tl[0]);
+  const cv::Vec3d near_l = lineThrough(bl[2], bl[3]);
+  const cv::Vec3d lat1r = lineThrough(tr[1], tr[2]), lat3r = lineThrough(tr[3], tr[0]);
+  const cv::Vec3d near_r = lineThrough(br[2], br[3]);
+  Quad ol = tl, orr = tr;
+  ASSERT_TRUE(meetLines(lat1, near_l, &ol[2]) && meetLines(near_l, lat3, &ol[3]));
+  ASSERT_TRUE(meetLines(lat1r, near_r, &orr[2]) && meetLines(near_r, lat3r, &orr[3]));
+  const auto near_side = sideLineHeight(ol, orr, 2, calib, desk, 0.15);
+  ASSERT_TRUE(near_side.has_value());
+  EXPECT_LT(*near_side, 0.1 * h);
+  // A side along the epipolar lines: no height.
+  const Quad flat_l = {cv::Point2d(300, 400), {500, 400}, {520, 500}, {280, 500}};
+  Quad flat_r = flat_l;
+  for (auto& p : flat_r) p.x -= 90;
+  EXPECT_FALSE(sideLineHeight(flat_l, flat_r, 0, calib, desk, 0.15).has_value());
+  EXPECT_TRUE(sideLineHeight(flat_l, flat_r, 1, calib, desk, 0.15).has_value());
+  // The chain's options for it.
+  ChainOptions o;
+  o.side_line_drop = 0;
+  EXPECT_THROW(o.check(), Error);
+  o.side_line_drop = 0.5;
+  o.side_line_min_sin = -0.1;
+  EXPECT_THROW(o.check(), Error);
+}
 }  // namespace
 }  // namespace rovis::pipeline
 
