@@ -299,7 +299,15 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     const Corners3 top = sideFaceTop(m, calib, grey_L, grey_R, *desk, o.level_cover_spread_m);
     if (!side_face_only(m))
       lifted = extendToSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces);
-    if (!lifted) lifted = liftSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces);
+    if (!lifted) {
+      std::array<bool, 4> on_desk{};
+      const double h = stereo::meanHeight(*desk, m.book.corners_world);
+      for (int k = 0; k < 4; ++k) {
+        const auto hk = sideLineHeight(m.book.left, m.book.right, k, calib, *desk, o.side_line_min_sin);
+        on_desk[static_cast<size_t>(k)] = hk && *hk < (1 - o.side_line_drop) * h;
+      }
+      lifted = liftSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces, on_desk);
+    }
     if (!lifted) continue;
     const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
     const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));

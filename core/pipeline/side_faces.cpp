@@ -170,7 +170,8 @@ std::vector<Quad> sideFaceOutlines(const Corners3& P, const Quad& q,
 std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left,
                                        const Quad& ideal_right, const ViewResult& lv,
                                        const camera::StereoCalibration& calib,
-                                       const stereo::Plane& desk, const SideFaceOptions& so) {
+                                       const stereo::Plane& desk, const SideFaceOptions& so,
+                                       const std::array<bool, 4>& on_desk) {
   const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
   std::array<Quad, 2> q = {ideal_left, ideal_right};
   const std::array<const cv::Matx34d*, 2> Ps = {&calib.P_L, &calib.P_R};
@@ -211,7 +212,7 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left
     const auto [bb, bt] = sideBottom(P, k, lv, calib, desk, so);
     const double vertical = vt > 0 ? static_cast<double>(vb) / vt : 0.0;
     const double below = bt > 0 ? static_cast<double>(bb) / bt : 0.0;
-    if (vt == 0 || vertical < so.min_lift_evidence || below > so.max_below_evidence) continue;
+    if (vt == 0 || vertical < so.min_lift_evidence || (below > so.max_below_evidence && !on_desk[static_cast<size_t>(k)])) continue;
     q = moved;
     changed = true;
   }

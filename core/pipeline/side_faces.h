@@ -8,6 +8,7 @@
 // above the desk implies where the bottom edges of its visible side faces are in the image (the
 // top's near edges dropped onto the desk plane). For the true top face an edge is there (side
 // face against desk); for "top + side" the predicted bottom lies on the empty desk beyond.
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -42,10 +43,13 @@ std::vector<Quad> sideFaceOutlines(const Corners3& top, const Quad& top_left,
 struct LiftedTop {
   Quad ideal_left, ideal_right;
 };
+// Sides flagged in `on_desk` were measured on the desk in 3D (sideLineHeight): for them the desk
+// below is not looked at (a cast shadow there has an edge as a face bottom does).
 std::optional<LiftedTop> liftSideFaces(const Corners3& top, const Quad& ideal_left,
                                        const Quad& ideal_right, const ViewResult& left,
                                        const camera::StereoCalibration& calib,
-                                       const stereo::Plane& desk, const SideFaceOptions& so = {});
+                                       const stereo::Plane& desk, const SideFaceOptions& so = {},
+                                       const std::array<bool, 4>& on_desk = {});
 
 // Height above `desk` of the edge that side k of a pair of corresponding outlines (ideal pixels,
 // left and right) is in 3D: where the left ray through the side's midpoint meets the plane that

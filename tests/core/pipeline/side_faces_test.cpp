@@ -3,6 +3,9 @@
 // there has no contrast, the band's inner edge has).
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
+#include "camera/triangulation.h"
 #include "common/error.h"
 #include "pipeline/recognition_chain.h"
 #include "pipeline/side_faces.h"
@@ -107,6 +110,74 @@ TEST(SideLineHeight, TopSidesAtTheTopsHeightFaceBottomsOnTheDesk) {
   o.side_line_drop = 0.5;
   o.side_line_min_sin = -0.1;
   EXPECT_THROW(o.check(), Error);
+}
+
+// "Top + front face" of a box whose face has the top's grey, with the box's shadow on the desk in
+// front of it ending where the box model looks for the face bottom below that outline: the
+// shadow's edge backs "something below", and the lift is refused, unless the near side was
+// measured on the desk in 3D (on_desk), which the shadow cannot fake.
+TEST(SideFaces, ASideMeasuredOnTheDeskIsLiftedOverACastShadow) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const stereo::Plane desk{{0, 0, 1}, 0.0};
+  const double h = 0.03;
+  Corners3 top, bottom;
+  const cv::Vec2d at[4] = {{0.80, 0.07}, {0.80, -0.07}, {0.60, -0.07}, {0.60, 0.07}};
+  for (int i = 0; i < 4; ++i) {
+    top[i] = cv::Vec3d(at[i][0], at[i][1], h);
+    bottom[i] = cv::Vec3d(at[i][0], at[i][1], 0);
+  }
+  const Quad tl = project(calib.P_L, top), tr = project(calib.P_R, top);
+  const Quad bl = project(calib.P_L, bottom), br = project(calib.P_R, bottom);
+  // The outline down the near face (side 2, corners 2-3) in both views.
+  auto down = [](const Quad& t, const Quad& b) {
+    Quad o = t;
+    const cv::Vec3d near = lineThrough(b[2], b[3]);
+    EXPECT_TRUE(meetLines(lineThrough(t[1], t[2]), near, &o[2]));
+    EXPECT_TRUE(meetLines(near, lineThrough(t[3], t[0]), &o[3]));
+    return o;
+  };
+  const Quad ol = down(tl, bl), orr = down(tr, br);
+  Corners3 P;
+  for (int i = 0; i < 4; ++i) P[i] = camera::triangulate(calib.P_L, calib.P_R, ol[i], orr[i]).X;
+  // Where the box of that outline puts its face bottom: its near corners dropped onto the desk.
+  const stereo::Plane level{desk.n, desk.d + stereo::meanHeight(desk, P)};
+  std::array<cv::Point2d, 2> below;
+  for (int e = 0; e < 2; ++e) {
+    const auto X = stereo::backProject(calib.P_L, ol[2 + e], level);
+    ASSERT_TRUE(X.has_value());
+    below[static_cast<size_t>(e)] = camera::StereoCalibration::project(calib.P_L, *X - desk.n * level.d);
+  }
+  // Desk 120, top and front face 200, the shadow 60 from the face's bottom to that line.
+  auto render = [&](bool shadow) {
+    cv::Mat img(calib.image_size, CV_8U, cv::Scalar(120));
+    auto fill = [&](std::vector<cv::Point2d> poly, int grey) {
+      std::vector<cv::Point> p;
+      for (const auto& x : poly) p.emplace_back(cvRound(x.x), cvRound(x.y));
+      cv::fillConvexPoly(img, p, cv::Scalar(grey), cv::LINE_AA);
+    };
+    if (shadow) fill({bl[2], bl[3], below[1], below[0]}, 60);
+    fill({tl[0], tl[1], tl[2], tl[3]}, 200);
+    fill({tl[2], tl[3], bl[3], bl[2]}, 200);
+    cv::GaussianBlur(img, img, cv::Size(), 1.0);
+    ViewResult v;
+    v.roi.rect = cv::Rect(0, 0, img.cols, img.rows);
+    v.segmentation.roi = v.roi;
+    v.segmentation.smoothed = img;
+    return v;
+  };
+  const ViewResult lv = render(true);
+  const SideFaceOptions so;
+  EXPECT_FALSE(liftSideFaces(P, ol, orr, lv, calib, desk, so).has_value());
+  std::array<bool, 4> on_desk{};
+  on_desk[2] = true;
+  const auto lifted = liftSideFaces(P, ol, orr, lv, calib, desk, so, on_desk);
+  ASSERT_TRUE(lifted.has_value());
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(cv::norm(lifted->ideal_left[i] - tl[i]), 1.0) << i;
+    EXPECT_LT(cv::norm(lifted->ideal_right[i] - tr[i]), 1.0) << i;
+  }
+  // Without the shadow the desk below is empty and the lift needs no measurement.
+  EXPECT_TRUE(liftSideFaces(P, ol, orr, render(false), calib, desk, so).has_value());
 }
 }  // namespace
 }  // namespace rovis::pipeline
