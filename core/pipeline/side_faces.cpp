@@ -212,7 +212,7 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left
     const auto [bb, bt] = sideBottom(P, k, lv, calib, desk, so);
     const double vertical = vt > 0 ? static_cast<double>(vb) / vt : 0.0;
     const double below = bt > 0 ? static_cast<double>(bb) / bt : 0.0;
-    if (vt == 0 || vertical < so.min_lift_evidence || (below > so.max_below_evidence && !on_desk[static_cast<size_t>(k)])) continue;
+    if (!on_desk[static_cast<size_t>(k)] && (vt == 0 || vertical < so.min_lift_evidence || below > so.max_below_evidence)) continue;
     q = moved;
     changed = true;
   }

@@ -43,8 +43,10 @@ std::vector<Quad> sideFaceOutlines(const Corners3& top, const Quad& top_left,
 struct LiftedTop {
   Quad ideal_left, ideal_right;
 };
-// Sides flagged in `on_desk` were measured on the desk in 3D (sideLineHeight): for them the desk
-// below is not looked at (a cast shadow there has an edge as a face bottom does).
+// Sides flagged in `on_desk` were measured on the desk in 3D (sideLineHeight): they are lifted on
+// that evidence alone, without the box's edges (a cast shadow on the desk below has an edge as a
+// face bottom does; a face of the top's colour between lateral faces of its colour has no
+// vertical edges).
 std::optional<LiftedTop> liftSideFaces(const Corners3& top, const Quad& ideal_left,
                                        const Quad& ideal_right, const ViewResult& left,
                                        const camera::StereoCalibration& calib,
