@@ -197,6 +197,16 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
     else
       whole.push_back(std::move(m));
   }
+  // A top hides what lies below it inside its outline: an outline with the desk or a lower book
+  // seen over more than max_interior_below of its interior is no book (two books' borders
+  // joined across the desk between them, an outline from one book's side to another's).
+  if (o.max_interior_below < 1)
+    whole.erase(std::remove_if(whole.begin(), whole.end(),
+                               [&](const StereoMatch& m) {
+                                 return m.height && interiorBelow(*heights, m.leftCorners(res->left), *m.height) >
+                                                        o.max_interior_below;
+                               }),
+                whole.end());
   *kept = std::move(whole);
   if (heights_out) *heights_out = std::move(heights);
 }

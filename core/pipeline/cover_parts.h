@@ -17,7 +17,9 @@ namespace rovis::pipeline {
 // outline whose surface runs on beyond one of its sides is widened to the outline out to the
 // border among `all` matches or the left view's outlines where the band between lies at its
 // level, else dropped and listed in res->dropped_parts_left. Without a desk plane each outline
-// is judged against its own top instead (flat prints). Nothing happens with
+// is judged against its own top instead (flat prints). With the desk plane, an outline whose
+// interior lies below its top over more than ChainOptions::max_interior_below (interiorBelow:
+// the desk or a lower book seen through it) is dropped too. Nothing happens with
 // ChainOptions::height_map off or max_surface_beyond = 1, or where the pair cannot be matched.
 // With `heights`, the dense heights used (with the desk plane) are handed out there.
 void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,

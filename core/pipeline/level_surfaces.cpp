@@ -21,6 +21,24 @@ std::optional<double> interiorHeight(const stereo::HeightMap& map, const Quad& q
   return h[h.size() / 2];
 }
 
+double interiorBelow(const stereo::HeightMap& map, const Quad& q, double top,
+                     double drop_fraction, double min_drop_m) {
+  std::vector<cv::Point2d> pts;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j) {
+      const double u = 0.15 + 0.05 * i, v = 0.15 + 0.05 * j;
+      pts.push_back((q[0] * (1 - u) + q[1] * u) * (1 - v) + (q[3] * (1 - u) + q[2] * u) * v);
+    }
+  const double below = top - std::max(drop_fraction * top, min_drop_m);
+  int seen = 0, lower = 0;
+  for (const float x : map.heightsAt(pts)) {
+    if (x != x) continue;
+    ++seen;
+    if (x < below) ++lower;
+  }
+  return seen >= 20 ? static_cast<double>(lower) / seen : NAN;
+}
+
 namespace {
 
 // Fraction of `h[begin, end)` within tol of `top` (NaN: no height, not counted); NaN when fewer

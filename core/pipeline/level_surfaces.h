@@ -25,6 +25,15 @@ double surfaceBeyond(const stereo::HeightMap& map, const Quad& left_px, double t
 // nullopt when fewer than 20 of those pixels have a height.
 std::optional<double> interiorHeight(const stereo::HeightMap& map, const Quad& left_px);
 
+// Fraction of an outline's interior (the grid of interiorHeight) lower than `top` by more than
+// max(drop_fraction * top, min_drop_m): the desk or a lower book seen through where a top would
+// be. A book's top hides everything below it inside its outline; an outline strung across two
+// books has the desk between them inside. The 9 mm keep a thin book's top clear of the dense
+// heights' noise (a 6 mm floor dropped two 12-13 mm books of seeds 101-200). NaN when fewer than
+// 20 of the pixels have a height.
+double interiorBelow(const stereo::HeightMap& map, const Quad& left_px, double top,
+                     double drop_fraction = 0.5, double min_drop_m = 0.009);
+
 // The band between side `side` of `inner` and the parallel side of `outer` (oneSideMovedOut, book_selection.h):
 // its mean width in pixels, and the fraction of it (15 x 3 samples over its middle, along 70 %
 // of its length and at 30, 50 and 70 % across) within tol_m of the height `top`; NaN when fewer

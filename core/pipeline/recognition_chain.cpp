@@ -37,6 +37,8 @@ void ChainOptions::check() const {
       !(nested_tie_fraction >= 0 && nested_tie_fraction < 1) ||
       !(repair_max_shift_px >= 0) || !(level_cover_spread_m > 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
+  if (!(max_interior_below > 0 && max_interior_below <= 1))
+    throw Error(ErrorCode::kBadArgument, "max_interior_below must be in (0, 1]");
   if (!(side_line_drop > 0 && side_line_drop <= 1) || !(side_line_min_sin >= 0))
     throw Error(ErrorCode::kBadArgument,
                 "side_line_drop must be in (0, 1] and side_line_min_sin non-negative");

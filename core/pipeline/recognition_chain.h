@@ -166,6 +166,10 @@ struct ChainOptions {
   // a book (level_surfaces.h, surfaceBeyond; same_plane_m is the tolerance). 1 = off.
   stereo::HeightMapOptions height_map;
   double max_surface_beyond = 0.85;
+  // ... and an outline whose interior lies lower than its top (by half the top's height, at least
+  // 9 mm) over more than this fraction is no book (level_surfaces.h, interiorBelow; cover_parts.h,
+  // dropCoverParts: the selection then runs again without it). 1 = off.
+  double max_interior_below = 0.2;
   // Without a desk plane, each chosen outline's surface beyond its sides is judged against its
   // own top (the same rule; a print on a flat surface is dropped), matched from this far below
   // its top to this far above it.

@@ -243,6 +243,25 @@ TEST(BandAtLevel, TheChainTakesTheOutlineOutToTheBorder) {
   }
 }
 
+// Scene 13: the far borders of books 2 and 3 lie in line, and an outline joining the two books
+// across the desk between them (and one from book 2's side to book 0) won the selection. The
+// dense heights see the desk inside them: 53 and 27 % of their interiors lie far below their tops,
+// against none of a book's. Dropped; book 2 itself stays lost (the selection had chosen against it).
+TEST(SurfaceBeyond, AnOutlineWithTheDeskInsideIsNoBook) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(13);
+  ChainOptions off;
+  off.max_interior_below = 1;
+  const eval::SceneScore with = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+  const eval::SceneScore without = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, off).books);
+  EXPECT_EQ(with.found, without.found);
+  EXPECT_EQ(with.false_detections, 0);
+  EXPECT_EQ(without.false_detections, 2);
+  ChainOptions bad;
+  bad.max_interior_below = 0;
+  EXPECT_THROW(bad.check(), Error);
+}
+
 // Scene 72 in full window daylight: book 0's spine has the cover's colour and is lit as brightly,
 // so in the left view the top's border along it has no edge and the outline runs down the spine
 // to the desk; the right camera sees the spine edge-on and the top's border. The pair fails the

@@ -16,10 +16,12 @@ struct ChainRun {
 
 ChainRun run(int seed, bool find_occluded, double max_surface_beyond = ChainOptions().max_surface_beyond,
              double max_covered = ChainOptions().max_covered,
-             double side_line_min_sin = ChainOptions().side_line_min_sin) {
+             double side_line_min_sin = ChainOptions().side_line_min_sin,
+             double max_interior_below = ChainOptions().max_interior_below) {
   const sim::RigOptions rig;
   ChainOptions o;
   o.side_line_min_sin = side_line_min_sin;
+  o.max_interior_below = max_interior_below;
   o.find_occluded = find_occluded;
   o.max_surface_beyond = max_surface_beyond;
   o.max_covered = max_covered;
@@ -113,14 +115,17 @@ TEST(OccludedBooks, UnderAnotherFromFootprintsAndHeights) {
 }
 
 // Scene 45: an outline joining the borders of book 2 and a neighbour lies across book 2, 1.6 cm
-// above it, over three quarters of its top. The left view sees book 2's cover there.
+// above it, over three quarters of its top. The left view sees book 2's cover there. The dense
+// heights also see book 2's top far below that outline inside it (ChainOptions::
+// max_interior_below), off in both runs here: this is the stack rule alone.
 TEST(ImpossibleStacks, AnOutlineAcrossABookIsNoBookLyingOnIt) {
-  const ChainRun off = run(45, true, ChainOptions().max_surface_beyond, 1.0);
+  const ChainOptions d;
+  const ChainRun off = run(45, true, d.max_surface_beyond, 1.0, d.side_line_min_sin, 1.0);
   ASSERT_NE(detectionOf(off, 2), nullptr);
   const auto false_off = eval::diagnoseFalseDetections(off.render.truth, off.result.books);
   ASSERT_EQ(false_off.size(), 1u);
   EXPECT_EQ(false_off[0].kind, eval::FalseKind::kPartlyBook);
-  const ChainRun on = run(45, true);
+  const ChainRun on = run(45, true, d.max_surface_beyond, d.max_covered, d.side_line_min_sin, 1.0);
   EXPECT_NE(detectionOf(on, 2), nullptr);
   EXPECT_TRUE(eval::diagnoseFalseDetections(on.render.truth, on.result.books).empty());
   EXPECT_EQ(on.result.books.size() + 1, off.result.books.size());

@@ -267,11 +267,14 @@ TEST(FitSides, LowerTheChainsYawError) {
 
 // Scene 11: a sheet of paper partly under book 0, its outline running along that book's border,
 // triangulates 16 mm above the desk from its corners; its printed cover lies on the desk. The
-// chain drops an outline whose cover plane is no book's top (and changes nothing else).
+// chain drops an outline whose cover plane is no book's top (and changes nothing else). The
+// dense heights see the desk inside that outline as well (ChainOptions::max_interior_below),
+// which is off in both runs here: this is the cover plane's test alone.
 TEST(CoverPlane, AChosenOutlineWhoseCoverLiesOnTheDeskIsNoBook) {
   const sim::RigOptions rig;
   const auto calib = sim::rigCalibration(rig);
   pipeline::ChainOptions with, without;
+  with.max_interior_below = without.max_interior_below = 1;
   without.cover_plane.enabled = false;
   const auto r = sim::renderStereo(sim::generateScene(11), rig, {}, {}, 11);
   const auto a = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, with);
