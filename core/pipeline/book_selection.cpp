@@ -43,6 +43,20 @@ double edgeSupport(const ViewResult& v, const features::FeatureOptions& f, cv::P
 // The top the side-face steps reason about: the match's corners, or, when their heights above
 // the desk lie more than `max_spread_m` apart (a flat top with a corner off in one view), the
 // left corners on the level plane that carries the cover best onto the right view.
+// The sides of a match's outline that lie on the desk in 3D rather than at its top's height:
+// lower than (1 - side_line_drop) times the height of its corners (sideLineHeight, measured
+// where a side crosses the epipolar lines by asin(side_line_min_sin) at least).
+std::array<bool, 4> sidesOnDesk(const stereo::StereoBook& book, const camera::StereoCalibration& calib,
+                                const stereo::Plane& desk, const ChainOptions& o) {
+  std::array<bool, 4> on{};
+  const double h = stereo::meanHeight(desk, book.corners_world);
+  for (int k = 0; k < 4; ++k) {
+    const auto hk = sideLineHeight(book.left, book.right, k, calib, desk, o.side_line_min_sin);
+    on[static_cast<size_t>(k)] = hk && *hk < (1 - o.side_line_drop) * h;
+  }
+  return on;
+}
+
 Corners3 sideFaceTop(const StereoMatch& m, const camera::StereoCalibration& calib,
                      const cv::Mat& grey_L, const cv::Mat& grey_R, const stereo::Plane& desk,
                      double max_spread_m) {
@@ -300,13 +314,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     if (!side_face_only(m))
       lifted = extendToSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces);
     if (!lifted) {
-      std::array<bool, 4> on_desk{};
-      const double h = stereo::meanHeight(*desk, m.book.corners_world);
-      for (int k = 0; k < 4; ++k) {
-        const auto hk = sideLineHeight(m.book.left, m.book.right, k, calib, *desk, o.side_line_min_sin);
-        on_desk[static_cast<size_t>(k)] = hk && *hk < (1 - o.side_line_drop) * h;
-      }
-      lifted = liftSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces, on_desk);
+      lifted = liftSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces,
+                             sidesOnDesk(m.book, calib, *desk, o));
     }
     if (!lifted) continue;
     const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
@@ -393,12 +402,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   std::vector<int> desk_side(n, -1);  // -1 not computed, 0 no, 1 yes
   auto onDeskSide = [&](size_t i) {
     if (desk_side[i] < 0) {
-      desk_side[i] = 0;
-      const double h = stereo::meanHeight(*desk, m[i].book.corners_world);
-      for (int k = 0; k < 4 && desk_side[i] == 0; ++k) {
-        const auto hk = sideLineHeight(m[i].book.left, m[i].book.right, k, calib, *desk, o.side_line_min_sin);
-        if (hk && *hk < (1 - o.side_line_drop) * h) desk_side[i] = 1;
-      }
+      const auto sides = sidesOnDesk(m[i].book, calib, *desk, o);
+      desk_side[i] = std::find(sides.begin(), sides.end(), true) != sides.end() ? 1 : 0;
     }
     return desk_side[i] == 1;
   };
