@@ -16,7 +16,8 @@ struct StereoMatch {
   double score = 0;
   std::optional<double> height;  // mean corner height above the desk
   // Set when the reported corners differ from the left outline's: liftSideFaces() moved it from
-  // "top + side face" to the top face, or mergeCoverParts() joined it with its neighbour.
+  // "top + side face" to the top face, or mergeCoverParts() (cover_parts.h) joined it with its
+  // neighbour.
   std::optional<Quad> outline_left;
   const Quad& leftCorners(const ViewResult& left) const {
     return outline_left ? *outline_left : left.positives[this->left].corners;
@@ -81,23 +82,5 @@ void promoteNestedTies(std::vector<int>* order, const std::function<double(int)>
 // two on a side parallel (within 3 degrees) to inner's, and inner inside outer. Returns that
 // side of inner (from corner i to i + 1), or -1.
 int oneSideMovedOut(const Quad& inner, const Quad& outer);
-
-// Two outlines of one view whose opposite sides lie on the same two lines (within 2.5 px and 3
-// degrees) and that touch along them (the union at most 10 px longer than both together): the
-// outline that joins them. Every way the sides pair up gives one (usually the same outline).
-struct PartsUnion {
-  using Corner = std::pair<int, int>;  // (0: the first outline, 1: the second; its corner)
-  Quad corners;                        // top-left first, clockwise
-  std::array<Corner, 4> from{};        // where corner k comes from
-};
-std::vector<PartsUnion> adjoiningUnions(const Quad& a, const Quad& b);
-
-// Parts of one cover (cut by a printed band or the spine) come out as separate coplanar
-// rectangles sharing two collinear opposite sides and touching. Joins them into one book while
-// the union passes the stereo checks; returns the merged list of kept matches.
-std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const ViewResult& left,
-                                         const cv::Mat& grey_L, const cv::Mat& grey_R,
-                                         const camera::StereoCalibration& calib,
-                                         const ChainOptions& o);
 
 }  // namespace rovis::pipeline

@@ -211,4 +211,97 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
   if (heights_out) *heights_out = std::move(heights);
 }
 
+namespace {
+
+// Side i of a (from a[i] to a[i+1]) and side j of b lie on one line.
+bool collinear(const Quad& a, int i, const Quad& b, int j, double tol_px) {
+  const cv::Point2d p = a[i], q = a[(i + 1) % 4];
+  const cv::Point2d d = (q - p) / std::max(1e-9, cv::norm(q - p)), n(-d.y, d.x);
+  const cv::Point2d r = b[j], t = b[(j + 1) % 4];
+  if (std::abs((r - p).dot(n)) > tol_px || std::abs((t - p).dot(n)) > tol_px) return false;
+  const cv::Point2d e = (t - r) / std::max(1e-9, cv::norm(t - r));
+  return std::abs(d.x * e.y - d.y * e.x) < std::sin(3.0 * CV_PI / 180.0);
+}
+
+}  // namespace
+
+std::vector<PartsUnion> adjoiningUnions(const Quad& qa, const Quad& qb) {
+  std::vector<PartsUnion> out;
+  for (int i = 0; i < 2; ++i)
+    for (int jj = 0; jj < 4; ++jj) {
+      // Sides i and i+2 of A on the lines of sides jj and jj+2 of B (either direction).
+      if (!collinear(qa, i, qb, jj, 2.5) || !collinear(qa, i + 2, qb, (jj + 2) % 4, 2.5)) continue;
+      // Extremes along the shared direction, corner by corner.
+      const cv::Point2d d = qa[(i + 1) % 4] - qa[i];
+      const auto at = [&](PartsUnion::Corner c) { return (c.first == 0 ? qa : qb)[c.second]; };
+      // Line 1 holds A[i], A[i+1], B[jj], B[jj+1]; line 2 A[i+2], A[i+3], B[jj+2], B[jj+3].
+      auto extreme = [&](const std::array<PartsUnion::Corner, 4>& cand, bool lowest) {
+        PartsUnion::Corner best = cand[0];
+        double bv = 0;
+        for (size_t k = 0; k < cand.size(); ++k) {
+          const double v = at(cand[k]).dot(d);
+          if (k == 0 || (lowest ? v < bv : v > bv)) bv = v, best = cand[k];
+        }
+        return best;
+      };
+      const std::array<PartsUnion::Corner, 4> l1 = {{{0, i}, {0, (i + 1) % 4}, {1, jj}, {1, (jj + 1) % 4}}};
+      const std::array<PartsUnion::Corner, 4> l2 = {{{0, (i + 2) % 4}, {0, (i + 3) % 4}, {1, (jj + 2) % 4}, {1, (jj + 3) % 4}}};
+      PartsUnion u;
+      u.from = {extreme(l1, true), extreme(l1, false), extreme(l2, false), extreme(l2, true)};
+      // The parts must touch: the union is barely longer than the two together.
+      const double len_a = std::abs((qa[(i + 1) % 4] - qa[i]).dot(d)) / cv::norm(d);
+      const double len_b = std::abs((qb[(jj + 1) % 4] - qb[jj]).dot(d)) / cv::norm(d);
+      const double len_u = std::abs((at(u.from[1]) - at(u.from[0])).dot(d)) / cv::norm(d);
+      if (len_u > len_a + len_b + 10.0) continue;
+      for (int k = 0; k < 4; ++k) u.corners[k] = at(u.from[k]);
+      if (!isConvex(u.corners)) continue;
+      if (signedArea(u.corners) < 0) {
+        std::reverse(u.corners.begin(), u.corners.end());
+        std::reverse(u.from.begin(), u.from.end());
+      }
+      const int shift = topLeftShift(u.corners);
+      const PartsUnion v = u;
+      for (int k = 0; k < 4; ++k) u.corners[k] = v.corners[(k + shift) % 4], u.from[k] = v.from[(k + shift) % 4];
+      out.push_back(u);
+    }
+  return out;
+}
+
+std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const ViewResult& lv,
+                                         const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                         const camera::StereoCalibration& calib,
+                                         const ChainOptions& o) {
+  const cv::Matx33d F = calib.fundamental();
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (size_t a = 0; a < kept.size() && !merged; ++a)
+      for (size_t b = a + 1; b < kept.size() && !merged; ++b) {
+        const StereoMatch& A = kept[a];
+        const StereoMatch& B = kept[b];
+        const cv::Matx33d& R = A.book.frame.R;
+        const cv::Vec3d nA(R(0, 2), R(1, 2), R(2, 2));
+        if (std::abs(nA.dot(B.book.frame.origin - A.book.frame.origin)) > o.same_plane_m) continue;
+        for (const PartsUnion& u : adjoiningUnions(A.leftCorners(lv), B.leftCorners(lv))) {
+          // The right view's corners that correspond to the union's left ones.
+          Quad ur;
+          for (int k = 0; k < 4; ++k) ur[k] = (u.from[k].first == 0 ? A : B).image_right[u.from[k].second];
+          const Quad il = toQuad(calib.undistortLeft(toVec(u.corners)));
+          const Quad ir = toQuad(calib.undistortRight(toVec(ur)));
+          auto book = stereo::reconstructBook(calib, F, il, ir, grey_L, grey_R, u.corners, ur, o.stereo);
+          if (!book) continue;
+          StereoMatch m = A;
+          m.book = *book;
+          m.image_right = ur;
+          m.outline_left = u.corners;
+          kept[a] = m;
+          kept.erase(kept.begin() + static_cast<long>(b));
+          merged = true;
+          break;
+        }
+      }
+  }
+  return kept;
+}
+
 }  // namespace rovis::pipeline

@@ -2,6 +2,7 @@
 // What the dense heights of the pair (stereo/height_map.h, pipeline/level_surfaces.h) do to the
 // books the stereo selection chose. Lines and corners cannot tell a cover's print from its
 // border; the surface around an outline can.
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -26,5 +27,23 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                     const ChainOptions& o, const std::vector<StereoMatch>& all,
                     std::optional<stereo::HeightMap>* heights = nullptr);
+
+// Two outlines of one view whose opposite sides lie on the same two lines (within 2.5 px and 3
+// degrees) and that touch along them (the union at most 10 px longer than both together): the
+// outline that joins them. Every way the sides pair up gives one (usually the same outline).
+struct PartsUnion {
+  using Corner = std::pair<int, int>;  // (0: the first outline, 1: the second; its corner)
+  Quad corners;                        // top-left first, clockwise
+  std::array<Corner, 4> from{};        // where corner k comes from
+};
+std::vector<PartsUnion> adjoiningUnions(const Quad& a, const Quad& b);
+
+// Parts of one cover (cut by a printed band or the spine) come out as separate coplanar
+// rectangles sharing two collinear opposite sides and touching. Joins them into one book while
+// the union passes the stereo checks; returns the merged list of kept matches.
+std::vector<StereoMatch> mergeCoverParts(std::vector<StereoMatch> kept, const ViewResult& left,
+                                         const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                         const camera::StereoCalibration& calib,
+                                         const ChainOptions& o);
 
 }  // namespace rovis::pipeline

@@ -7,14 +7,20 @@
 
 namespace rovis::pipeline {
 
-std::optional<double> interiorHeight(const stereo::HeightMap& map, const Quad& q) {
+namespace {
+
+// The middle 70 % of an outline's interior on a 15 x 15 grid.
+std::vector<cv::Point2d> interiorGrid(const Quad& q) {
   std::vector<cv::Point2d> pts;
   for (int i = 0; i < 15; ++i)
-    for (int j = 0; j < 15; ++j) {
-      const double u = 0.15 + 0.05 * i, v = 0.15 + 0.05 * j;
-      pts.push_back((q[0] * (1 - u) + q[1] * u) * (1 - v) + (q[3] * (1 - u) + q[2] * u) * v);
-    }
-  std::vector<float> h = map.heightsAt(pts);
+    for (int j = 0; j < 15; ++j) pts.push_back(bilinearPoint(q, 0.15 + 0.05 * i, 0.15 + 0.05 * j));
+  return pts;
+}
+
+}  // namespace
+
+std::optional<double> interiorHeight(const stereo::HeightMap& map, const Quad& q) {
+  std::vector<float> h = map.heightsAt(interiorGrid(q));
   h.erase(std::remove_if(h.begin(), h.end(), [](float x) { return x != x; }), h.end());
   if (h.size() < 20) return std::nullopt;
   std::nth_element(h.begin(), h.begin() + static_cast<long>(h.size() / 2), h.end());
@@ -23,15 +29,9 @@ std::optional<double> interiorHeight(const stereo::HeightMap& map, const Quad& q
 
 double interiorBelow(const stereo::HeightMap& map, const Quad& q, double top,
                      double drop_fraction, double min_drop_m) {
-  std::vector<cv::Point2d> pts;
-  for (int i = 0; i < 15; ++i)
-    for (int j = 0; j < 15; ++j) {
-      const double u = 0.15 + 0.05 * i, v = 0.15 + 0.05 * j;
-      pts.push_back((q[0] * (1 - u) + q[1] * u) * (1 - v) + (q[3] * (1 - u) + q[2] * u) * v);
-    }
   const double below = top - std::max(drop_fraction * top, min_drop_m);
   int seen = 0, lower = 0;
-  for (const float x : map.heightsAt(pts)) {
+  for (const float x : map.heightsAt(interiorGrid(q))) {
     if (x != x) continue;
     ++seen;
     if (x < below) ++lower;

@@ -296,7 +296,7 @@ TEST(SelectBooks, AnOutlineDownASideFaceToTheDeskIsNoTopInDaylight) {
   const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
   ChainOptions off;
   off.side_line_min_sin = 2;  // no side is ever measured
-  for (const auto [seed, id] : {std::pair{23, 3}, {25, 0}, {28, 1}}) {
+  for (const auto& [seed, id] : {std::pair{23, 3}, {25, 0}, {28, 1}}) {
     sim::Illumination light;
     light.lux = 500;
     light.daylight_fraction = 1.0;
