@@ -168,8 +168,10 @@ struct ChainOptions {
   double max_surface_beyond = 0.85;
   // ... and an outline whose interior lies lower than its top (by half the top's height, at least
   // 9 mm) over more than this fraction is no book (level_surfaces.h, interiorBelow; cover_parts.h,
-  // dropCoverParts: the selection then runs again without it). 1 = off.
-  double max_interior_below = 0.2;
+  // dropCoverParts). 1 = off. Not 0.2: in low light the dense heights of a dark cover run down
+  // to the desk in streaks over 26-29 % of some books' interiors (docs/paper-notes.md, eighth
+  // session).
+  double max_interior_below = 0.3;
   // Without a desk plane, each chosen outline's surface beyond its sides is judged against its
   // own top (the same rule; a print on a flat surface is dropped), matched from this far below
   // its top to this far above it.
