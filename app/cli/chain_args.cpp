@@ -17,6 +17,7 @@ std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-desk-scale");
   own.insert("no-height-map");
   own.insert("no-side-face-test");
+  own.insert("any-side-face");
   return own;
 }
 
@@ -43,6 +44,11 @@ std::string chainUsage() {
          "                         without a side face beyond them (flat objects; a desk seen\n"
          "                         straight from above with the marker in view, whose ROI\n"
          "                         leaves the desk's border out; ChainOptions::view_side_face)\n"
+         "  --any-side-face        the 2D recognition looks for a side face beyond any side, not\n"
+         "                         only beyond the sides turned towards the camera (\"down\" in\n"
+         "                         the image from the marker's homography, else the bottom of\n"
+         "                         the image): a view from above without the marker\n"
+         "                         (ViewSideFaceOptions::min_facing = -1)\n"
          "  --no-desk-scale        keep the working width whatever size the marker is seen at\n"
          "                         (ChainOptions::desk_px_per_m = 0)\n"
          "  --no-stereo-desk       without the marker in both views, fail (or, with --roi, run\n"
@@ -65,6 +71,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.stereo_desk.enabled = !a.has("no-stereo-desk");
   o.height_map.enabled = !a.has("no-height-map");
   o.view_side_face.enabled = !a.has("no-side-face-test");
+  if (a.has("any-side-face")) o.view_side_face.min_facing = -1;
   if (a.has("no-desk-scale")) o.desk_px_per_m = 0;
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");

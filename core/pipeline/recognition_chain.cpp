@@ -288,7 +288,7 @@ ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& ex
                          const ChainOptions& o) {
   const WorkingView w = workingView(image, explicit_roi, o);
   ViewResult v = recognizeIn(w.image, w.roi, w.marker, o);
-  v.books = viewBooks(v, o);
+  v.books = viewBooks(v, o, w.image.size());
   w.scale.toDelivered(&v);
   return v;
 }

@@ -56,6 +56,11 @@ struct ViewSideFaceOptions {
   double max_fraction = 0.5;
   double contrast = 0.35;  // its gradient at least this fraction of the side's own (median)
   double support = 0.7;    // over this fraction of the side's middle 70 %
+  // Only below a side whose outward normal points "down" in the image (roi/image_down.h: from
+  // the marker's homography, else towards the bottom of the image) by at least this cosine: the
+  // camera sees the faces turned towards it. -1 = below any side (a view from above without the
+  // marker, whose "down" points to the image centre).
+  double min_facing = 0.2;
   void check() const;      // throws rovis::Error(kBadArgument)
 };
 

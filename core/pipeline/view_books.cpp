@@ -11,13 +11,14 @@ namespace rovis::pipeline {
 
 void ViewSideFaceOptions::check() const {
   if (!(min_px >= 0 && max_px > min_px && max_px <= 1000) || !(contrast > 0) ||
-      !(support > 0 && support <= 1) || !(max_fraction > 0))
+      !(support > 0 && support <= 1) || !(max_fraction > 0) || !(min_facing >= -1 && min_facing <= 1))
     throw Error(ErrorCode::kBadArgument, "side face test: 0 <= min < max pixels, a positive "
-                                         "contrast and fraction, a support in (0, 1] needed");
+                                         "contrast and fraction, a support in (0, 1] and a "
+                                         "facing cosine in [-1, 1] needed");
 }
 
 bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
-                 const ViewSideFaceOptions& o) {
+                 const ViewSideFaceOptions& o, const roi::ImageDown& down) {
   const cv::Rect& roi = seg.roi.rect;
   // Gradient across unit direction n at full-image point q (nearest pixel); -1 outside the ROI.
   auto across = [&](const cv::Point2d& q, const cv::Point2d& n) {
@@ -36,6 +37,9 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
     if (until < first) continue;
     const cv::Point2d d = (b - a) / len;
     const cv::Point2d n = outwardNormal(top, k);
+    // A face turned away from the camera is not seen: what lies beyond such a side is the desk
+    // (its grain, a shadow, a neighbour's border).
+    if (o.min_facing > -1 && n.dot(down.at(0.5 * (a + b))) < o.min_facing) continue;
     // Each sample's profile across the side, one value per pixel outwards from 2 px inside it:
     // profile[i] at offset i - 2, as far as the ridge test reads.
     std::vector<std::vector<double>> profiles;
@@ -79,8 +83,15 @@ void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::v
   promoteNestedTies(order, rank, fraction, nests);
 }
 
-std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o) {
+std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o, const cv::Size& image) {
   const auto& P = v.positives;
+  roi::ImageDown down;
+  if (v.roi.image_from_desk) {
+    const cv::Rect& r = v.roi.rect;
+    if (auto d = roi::ImageDown::fromDeskHomography(*v.roi.image_from_desk, image,
+                                                    {r.x + 0.5 * r.width, r.y + 0.5 * r.height}))
+      down = *d;
+  }
   std::vector<int> order(P.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
@@ -94,7 +105,8 @@ std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o) {
     bool overlaps = false;
     for (const Book2D& b : books) overlaps = overlaps || smallerOverlap(b.corners, P[i].corners) > o.max_overlap;
     if (overlaps) continue;
-    if (o.view_side_face.enabled && !hasSideFace(P[i].corners, v.segmentation, o.view_side_face)) continue;
+    if (o.view_side_face.enabled && !hasSideFace(P[i].corners, v.segmentation, o.view_side_face, down))
+      continue;
     books.push_back(P[i]);
   }
   return books;

@@ -6,6 +6,7 @@
 
 #include "common/quad.h"
 #include "pipeline/recognition_chain.h"
+#include "roi/image_down.h"
 #include "segmentation/boundary_segmentation.h"
 
 namespace rovis::pipeline {
@@ -18,8 +19,9 @@ namespace rovis::pipeline {
 // 2 px along the side's middle 70 %, within 1 px of the offset).
 // A book has a thickness, and a camera that looks at a desk obliquely sees the bottom edge of a
 // face below its top; a sheet of paper, a shadow or the desk's own border shows none.
+// Only sides facing `down` (ViewSideFaceOptions::min_facing) are looked beyond.
 bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
-                 const ViewSideFaceOptions& options);
+                 const ViewSideFaceOptions& options, const roi::ImageDown& down = {});
 
 // Reorders `order` (indices into P, most edge evidence first) so that an outline and the one
 // with a side moved outwards, parallel, within `fraction` of its edge evidence (a band printed
@@ -34,6 +36,8 @@ void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::v
 // outlines are not books alone; an outline overlapping an accepted one by more than
 // max_overlap of the smaller is the same object; with view_side_face.enabled only outlines with
 // a side face (hasSideFace) are accepted, and one without does not suppress others.
-std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o);
+// `image` is the size of the view's image ("down" from the ROI's desk homography, when it has
+// one).
+std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o, const cv::Size& image);
 
 }  // namespace rovis::pipeline

@@ -263,6 +263,10 @@ TEST_F(Cli, DetectLeftOnlyIs2D) {
   const auto k = nlohmann::json::parse(slurp(tmp("nm.json")));
   EXPECT_EQ(k["roi"], nlohmann::json({0, 0, 724, 500}));
   EXPECT_GE(k["books"].size(), 1u);
+  // Side faces looked for beyond every side (a view from above without the marker).
+  const CliRun q = run("detect --left " + tmp("no_marker.png") + " --any-side-face --json " + tmp("any.json"));
+  ASSERT_EQ(q.code, 0) << q.err;
+  EXPECT_GE(nlohmann::json::parse(slurp(tmp("any.json")))["books"].size(), 1u);
 }
 
 TEST_F(Cli, ExplicitRoi) {

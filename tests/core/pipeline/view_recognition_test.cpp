@@ -67,8 +67,8 @@ TEST(ViewRecognition, FindsBooksInTheImageWithoutTheMarker) {
 TEST(ViewRecognition, OutlinesWithoutASideFaceAreNoBooks) {
   // A book has a thickness, and the camera sees a face of it beyond one of its sides: sheets of
   // paper, printed frames and the desk's border have none. Scenes 1-10 with the marker: 18 of 23
-  // books found / 8 false detections with the test, 15 / 18 without it; at 60 lx 12 / 12 and
-  // 11 / 20.
+  // books found / 6 false detections with the test (8 beyond any side), 15 / 18 without it; at
+  // 60 lx 14 / 6 and 11 / 20.
   ChainOptions flat;
   flat.view_side_face.enabled = false;
   for (const double lux : {500.0, 60.0}) {
@@ -119,11 +119,28 @@ TEST(ViewRecognition, ASideFaceIsAnEdgeParallelToASideBeyondIt) {
   ViewSideFaceOptions any_height = o;
   any_height.max_fraction = 1.0;
   EXPECT_TRUE(hasSideFace(top, segmented(deskWithTop(60, 150)), any_height));
-  // Any side: the same face to the left of a top turned by 90 degrees.
+  // The same face to the left of a top turned by 90 degrees: a face turned away from "down"
+  // (by default the bottom of the image) is not seen, unless any side is allowed or "down"
+  // points that way (a view from above, left of the image centre).
   cv::Mat turned;
   cv::rotate(deskWithTop(15, 150), turned, cv::ROTATE_90_CLOCKWISE);
   const Quad top90 = {cv::Point2d(120.5, 100), {220, 100}, {220, 299.5}, {120.5, 299.5}};
-  EXPECT_TRUE(hasSideFace(top90, segmented(turned), o));
+  EXPECT_FALSE(hasSideFace(top90, segmented(turned), o));
+  ViewSideFaceOptions any_side = o;
+  any_side.min_facing = -1;
+  EXPECT_TRUE(hasSideFace(top90, segmented(turned), any_side));
+  // From straight above (an affine desk homography) "down" points to the image centre: with the
+  // centre at x = 39.5, left of the turned top, its left face is turned towards the camera ...
+  const cv::Matx33d from_above(1000, 0, 100, 0, 1000, 200, 0, 0, 1);  // desk metres -> pixels
+  const auto right_of_centre = roi::ImageDown::fromDeskHomography(from_above, {80, 400}, {150, 200});
+  ASSERT_TRUE(right_of_centre);
+  EXPECT_TRUE(hasSideFace(top90, segmented(turned), o, *right_of_centre));
+  // ... and with the centre above the first top (y = 49.5), the face below its near side is
+  // turned away: what the image shows there would be the desk.
+  EXPECT_TRUE(hasSideFace(top, segmented(deskWithTop(15, 150)), o));
+  const auto below_centre = roi::ImageDown::fromDeskHomography(from_above, {400, 100}, {150, 200});
+  ASSERT_TRUE(below_centre);
+  EXPECT_FALSE(hasSideFace(top, segmented(deskWithTop(15, 150)), o, *below_centre));
 }
 
 // A 2D outline with edge evidence `evidence` (Candidate::evidence: every side backed alike).
@@ -161,13 +178,14 @@ TEST(ViewRecognition, ABandInsideACoverGivesWayToTheBorderBeyondIt) {
 }
 
 TEST(ViewRecognition, RejectsSideFaceOptionsThatMeanNothing) {
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 6; ++k) {
     ChainOptions o;
     if (k == 0) o.view_side_face.max_px = o.view_side_face.min_px;
     if (k == 1) o.view_side_face.min_px = -1;
     if (k == 2) o.view_side_face.contrast = 0;
     if (k == 3) o.view_side_face.support = 1.5;
     if (k == 4) o.view_side_face.max_fraction = 0;
+    if (k == 5) o.view_side_face.min_facing = 1.5;
     EXPECT_THROW(o.check(), Error) << k;
   }
 }
