@@ -73,6 +73,16 @@ class Cli : public ::testing::Test {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr: " << r.err;
   }
+  // The same demo run without and with one of the chain's switches (`flag`); both must succeed.
+  struct DemoPair {
+    CliRun with, without;
+  };
+  static DemoPair demoWithAndWithout(const std::string& args, const std::string& flag) {
+    DemoPair p{run("demo " + args), run("demo " + args + " " + flag)};
+    EXPECT_EQ(p.with.code, 0) << p.with.err;
+    EXPECT_EQ(p.without.code, 0) << p.without.err;
+    return p;
+  }
   static std::unique_ptr<rovis::test::TempDir> temp_;
   static fs::path dir_;
 };
@@ -140,10 +150,7 @@ TEST_F(Cli, DemoWithoutTheMarkerAndOfTheLeftImageAlone) {
 
 TEST_F(Cli, DemoWithoutTheCoverPlane) {
   // The same books, their depth from the corners alone: larger position errors.
-  const CliRun with = run("demo --seed 1 --scenes 6");
-  const CliRun without = run("demo --seed 1 --scenes 6 --no-cover-plane");
-  ASSERT_EQ(with.code, 0) << with.err;
-  ASSERT_EQ(without.code, 0) << without.err;
+  const auto [with, without] = demoWithAndWithout("--seed 1 --scenes 6", "--no-cover-plane");
   EXPECT_EQ(demoFigure(with.out, "found "), demoFigure(without.out, "found "));
   const double e_with = demoFigure(with.out, "mean position error ");
   const double e_without = demoFigure(without.out, "mean position error ");
@@ -154,10 +161,7 @@ TEST_F(Cli, DemoWithoutTheCoverPlane) {
 TEST_F(Cli, DemoWithoutTheSideFit) {
   // Scenes 1-8: the sides on their Hough lines, which are fitted to everything on them across
   // the ROI: the same books, a larger yaw error.
-  const CliRun with = run("demo --seed 1 --scenes 8");
-  const CliRun without = run("demo --seed 1 --scenes 8 --no-side-fit");
-  ASSERT_EQ(with.code, 0) << with.err;
-  ASSERT_EQ(without.code, 0) << without.err;
+  const auto [with, without] = demoWithAndWithout("--seed 1 --scenes 8", "--no-side-fit");
   EXPECT_EQ(demoFigure(with.out, "found "), demoFigure(without.out, "found "));
   const double e_with = demoFigure(with.out, "mean psi error ");
   const double e_without = demoFigure(without.out, "mean psi error ");
@@ -168,10 +172,7 @@ TEST_F(Cli, DemoWithoutTheSideFit) {
 TEST_F(Cli, DemoWithoutTheHeightMap) {
   // Scene 100: a part of a cover is reported as a book unless the dense heights show the cover
   // running on beyond it.
-  const CliRun with = run("demo --seed 100 --scenes 1");
-  const CliRun without = run("demo --seed 100 --scenes 1 --no-height-map");
-  ASSERT_EQ(with.code, 0) << with.err;
-  ASSERT_EQ(without.code, 0) << without.err;
+  const auto [with, without] = demoWithAndWithout("--seed 100 --scenes 1", "--no-height-map");
   EXPECT_EQ(demoFigure(with.out, "%), "), 0) << with.out;  // "F of D detections false"
   EXPECT_EQ(demoFigure(without.out, "%), "), 1) << without.out;
   // detect says so, and the JSON has the outline it did not report.
@@ -191,10 +192,7 @@ TEST_F(Cli, DemoWithoutTheHeightMap) {
 
 TEST_F(Cli, DemoWithOtherNoiseAndWithoutTheOcclusionSearch) {
   // Scene 58: a book under another one is found only by the search for books under books.
-  const CliRun with = run("demo --seed 58 --scenes 1");
-  const CliRun without = run("demo --seed 58 --scenes 1 --no-occlusion-search");
-  ASSERT_EQ(with.code, 0) << with.err;
-  ASSERT_EQ(without.code, 0) << without.err;
+  const auto [with, without] = demoWithAndWithout("--seed 58 --scenes 1", "--no-occlusion-search");
   EXPECT_EQ(demoFigure(with.out, "found "), demoFigure(without.out, "found ") + 1)
       << with.out << without.out;
   // The same scene with other sensor noise is another render: other poses (times removed).
