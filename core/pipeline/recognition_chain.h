@@ -61,6 +61,10 @@ struct ViewSideFaceOptions {
   // camera sees the faces turned towards it. -1 = below any side (a view from above without the
   // marker, whose "down" points to the image centre).
   double min_facing = 0.2;
+  // The face's bottom edge ends with the side: where the same edge runs on past either end of
+  // the side (5-30 % of its length further) over more than this fraction, it is longer than the
+  // book (the desk's grain or border, another object). 1 = no such test.
+  double max_run_on = 0.4;
   void check() const;      // throws rovis::Error(kBadArgument)
 };
 

@@ -11,10 +11,11 @@ namespace rovis::pipeline {
 
 void ViewSideFaceOptions::check() const {
   if (!(min_px >= 0 && max_px > min_px && max_px <= 1000) || !(contrast > 0) ||
-      !(support > 0 && support <= 1) || !(max_fraction > 0) || !(min_facing >= -1 && min_facing <= 1))
+      !(support > 0 && support <= 1) || !(max_fraction > 0) || !(min_facing >= -1 && min_facing <= 1) ||
+      !(max_run_on >= 0 && max_run_on <= 1))
     throw Error(ErrorCode::kBadArgument, "side face test: 0 <= min < max pixels, a positive "
-                                         "contrast and fraction, a support in (0, 1] and a "
-                                         "facing cosine in [-1, 1] needed");
+                                         "contrast and fraction, a support in (0, 1], a "
+                                         "facing cosine in [-1, 1] and a run-on in [0, 1] needed");
 }
 
 bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
@@ -41,13 +42,18 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
     // (its grain, a shadow, a neighbour's border).
     if (o.min_facing > -1 && n.dot(down.at(0.5 * (a + b))) < o.min_facing) continue;
     // Each sample's profile across the side, one value per pixel outwards from 2 px inside it:
-    // profile[i] at offset i - 2, as far as the ridge test reads.
-    std::vector<std::vector<double>> profiles;
-    for (double t = 0.15 * len; t <= 0.85 * len; t += 2.0) {
-      std::vector<double> g(static_cast<size_t>(until + 5));
-      for (size_t i = 0; i < g.size(); ++i) g[i] = across(a + d * t + n * (static_cast<double>(i) - 2), n);
-      profiles.push_back(std::move(g));
-    }
+    // profile[i] at offset i - 2, as far as the ridge test reads; every 2 px from t0 to t1 of
+    // the side's length (beyond its ends for t0 < 0 or t1 > 1).
+    auto profilesAlong = [&](double t0, double t1) {
+      std::vector<std::vector<double>> out;
+      for (double t = t0 * len; t <= t1 * len; t += 2.0) {
+        std::vector<double> g(static_cast<size_t>(until + 5));
+        for (size_t i = 0; i < g.size(); ++i) g[i] = across(a + d * t + n * (static_cast<double>(i) - 2), n);
+        out.push_back(std::move(g));
+      }
+      return out;
+    };
+    const std::vector<std::vector<double>> profiles = profilesAlong(0.15, 0.85);
     std::vector<double> own;  // the side's contrast: the largest within 1 px of it
     for (const auto& g : profiles)
       if (const double m = std::max({g[1], g[2], g[3]}); m >= 0) own.push_back(m);
@@ -55,15 +61,31 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
     std::nth_element(own.begin(), own.begin() + static_cast<long>(own.size() / 2), own.end());
     const double floor_g = o.contrast * own[own.size() / 2];
     if (!(floor_g > 0)) continue;
-    for (int off = first; off <= until; ++off) {
-      int backed = 0;
-      for (const auto& g : profiles) {
-        bool ridge = false;  // a local maximum along the normal within 1 px of the offset
+    // The fraction of the profiles (inside the ROI) with a ridge of their own, at least
+    // floor_g, within 1 px of the offset: a local maximum along the normal; 0 for fewer than 3.
+    auto backedFraction = [&](const std::vector<std::vector<double>>& ps, int off) {
+      int backed = 0, seen = 0;
+      for (const auto& g : ps) {
+        if (g[static_cast<size_t>(off + 2)] < 0) continue;
+        ++seen;
+        bool ridge = false;
         for (int i = off + 1; i <= off + 3 && !ridge; ++i)
           ridge = g[i] >= floor_g && g[i] >= g[i - 1] && g[i] >= g[i + 1] && g[i] > g[i - 2];
         backed += ridge;
       }
-      if (backed >= o.support * static_cast<double>(profiles.size())) return true;
+      return seen >= 3 ? static_cast<double>(backed) / seen : 0.0;
+    };
+    // A face's bottom edge ends with the side (beyond a corner the face below the next side
+    // turns away): the same edge running on past either end, 5-30 % of the side's length further
+    // (the profiles there), is longer than the book, the desk's grain or border or another
+    // object's edge.
+    const std::vector<std::vector<double>> before = profilesAlong(-0.3, -0.05), after = profilesAlong(1.05, 1.3);
+    for (int off = first; off <= until; ++off) {
+      if (backedFraction(profiles, off) < o.support) continue;
+      if (o.max_run_on < 1 &&
+          (backedFraction(before, off) > o.max_run_on || backedFraction(after, off) > o.max_run_on))
+        continue;
+      return true;
     }
   }
   return false;

@@ -67,8 +67,8 @@ TEST(ViewRecognition, FindsBooksInTheImageWithoutTheMarker) {
 TEST(ViewRecognition, OutlinesWithoutASideFaceAreNoBooks) {
   // A book has a thickness, and the camera sees a face of it beyond one of its sides: sheets of
   // paper, printed frames and the desk's border have none. Scenes 1-10 with the marker: 18 of 23
-  // books found / 6 false detections with the test (8 beyond any side), 15 / 18 without it; at
-  // 60 lx 14 / 6 and 11 / 20.
+  // books found / 5 false detections with the test (8 beyond any side, without the run-on test),
+  // 15 / 18 without it; at 60 lx 14 / 5 and 11 / 20.
   ChainOptions flat;
   flat.view_side_face.enabled = false;
   for (const double lux : {500.0, 60.0}) {
@@ -119,6 +119,15 @@ TEST(ViewRecognition, ASideFaceIsAnEdgeParallelToASideBeyondIt) {
   ViewSideFaceOptions any_height = o;
   any_height.max_fraction = 1.0;
   EXPECT_TRUE(hasSideFace(top, segmented(deskWithTop(60, 150)), any_height));
+  // An edge that runs on past the side's ends at the same offset (a band from x = 40 to 360
+  // under a top from 100 to 300: the desk's grain, a longer object) is no face of this top.
+  cv::Mat long_band(320, 400, CV_8U, cv::Scalar(100));
+  long_band(cv::Rect(40, 200, 320, 15)).setTo(150);
+  long_band(cv::Rect(100, 100, 200, 100)).setTo(200);
+  EXPECT_FALSE(hasSideFace(top, segmented(long_band), o));
+  ViewSideFaceOptions no_run_on_test = o;
+  no_run_on_test.max_run_on = 1;
+  EXPECT_TRUE(hasSideFace(top, segmented(long_band), no_run_on_test));
   // The same face to the left of a top turned by 90 degrees: a face turned away from "down"
   // (by default the bottom of the image) is not seen, unless any side is allowed or "down"
   // points that way (a view from above, left of the image centre).
@@ -178,7 +187,7 @@ TEST(ViewRecognition, ABandInsideACoverGivesWayToTheBorderBeyondIt) {
 }
 
 TEST(ViewRecognition, RejectsSideFaceOptionsThatMeanNothing) {
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < 7; ++k) {
     ChainOptions o;
     if (k == 0) o.view_side_face.max_px = o.view_side_face.min_px;
     if (k == 1) o.view_side_face.min_px = -1;
@@ -186,6 +195,7 @@ TEST(ViewRecognition, RejectsSideFaceOptionsThatMeanNothing) {
     if (k == 3) o.view_side_face.support = 1.5;
     if (k == 4) o.view_side_face.max_fraction = 0;
     if (k == 5) o.view_side_face.min_facing = 1.5;
+    if (k == 6) o.view_side_face.max_run_on = -0.1;
     EXPECT_THROW(o.check(), Error) << k;
   }
 }
