@@ -91,16 +91,19 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
   return false;
 }
 
-void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::vector<int>* order) {
+void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::vector<int>* order,
+                           const roi::ImageDown& down) {
   if (!(fraction > 0)) return;
   auto rank = [&](int i) { return P[static_cast<size_t>(i)].candidate.evidence(); };
-  // b is a with a side moved out, that side not one facing the bottom of the image.
+  // b is a with a side moved out, that side not one facing "down" (towards the camera).
   auto nests = [&](int a, int b) {
     const Quad& qa = P[static_cast<size_t>(a)].corners;
     const Quad& qb = P[static_cast<size_t>(b)].corners;
     if (!(area(qa) > 0.8 * area(qb))) return false;
     const int side = oneSideMovedOut(qa, qb);
-    return side >= 0 && outwardNormal(qa, side).y <= 0.3;
+    if (side < 0) return false;
+    const cv::Point2d mid = 0.5 * (qa[side] + qa[(side + 1) % 4]);
+    return outwardNormal(qa, side).dot(down.at(mid)) <= 0.3;
   };
   promoteNestedTies(order, rank, fraction, nests);
 }
@@ -119,7 +122,7 @@ std::vector<Book2D> viewBooks(const ViewResult& v, const ChainOptions& o, const 
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return P[a].candidate.evidence() > P[b].candidate.evidence();
   });
-  nestedTiesLargerFirst(P, o.nested_tie_fraction, &order);
+  nestedTiesLargerFirst(P, o.nested_tie_fraction, &order, down);
   std::vector<Book2D> books;
   for (int i : order) {
     // "Top + side face" outlines are books only where stereo lifts them to the top.

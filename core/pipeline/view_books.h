@@ -26,10 +26,12 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
 // Reorders `order` (indices into P, most edge evidence first) so that an outline and the one
 // with a side moved outwards, parallel, within `fraction` of its edge evidence (a band printed
 // inside a cover and the cover's border beyond it) come larger first, as the stereo selection
-// does with ChainOptions::nested_tie_fraction. Not for a side facing the bottom of the image:
-// beyond the near side of a book seen from above and in front, the outer line can be its side
-// face's bottom edge (the stereo selection asks the box model there; one image cannot).
-void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::vector<int>* order);
+// does with ChainOptions::nested_tie_fraction. Not for a side facing `down` (by default the
+// bottom of the image; from the marker's homography in viewBooks): beyond a side turned
+// towards the camera the outer line can be its side face's bottom edge (the stereo selection
+// asks the box model there; one image cannot).
+void nestedTiesLargerFirst(const std::vector<Book2D>& P, double fraction, std::vector<int>* order,
+                           const roi::ImageDown& down = {});
 
 // The books of one view from its positives: most edge evidence first, nested near-ties larger
 // first (nestedTiesLargerFirst, ChainOptions::nested_tie_fraction); "top + side face"

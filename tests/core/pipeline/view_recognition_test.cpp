@@ -184,6 +184,20 @@ TEST(ViewRecognition, ABandInsideACoverGivesWayToTheBorderBeyondIt) {
             (std::vector<int>{0, 1}));
   EXPECT_EQ(reordered({outlineWithEvidence(inner, 600), outlineWithEvidence(up, 590)}, 0.0),
             (std::vector<int>{0, 1}));
+  // Seen from straight above with the image centre above the outlines (y = 49.5), "down" points
+  // up the image there: the far side is the one turned towards the camera, the near one not.
+  const auto from_above = roi::ImageDown::fromDeskHomography(
+      cv::Matx33d(1000, 0, 100, 0, 1000, 200, 0, 0, 1), {400, 100}, {150, 200});
+  ASSERT_TRUE(from_above);
+  auto reorderedSeen = [&](const std::vector<Book2D>& P) {
+    std::vector<int> order = {0, 1};
+    nestedTiesLargerFirst(P, 0.05, &order, *from_above);
+    return order;
+  };
+  EXPECT_EQ(reorderedSeen({outlineWithEvidence(inner, 600), outlineWithEvidence(up, 590)}),
+            (std::vector<int>{0, 1}));
+  EXPECT_EQ(reorderedSeen({outlineWithEvidence(inner, 600), outlineWithEvidence(down, 590)}),
+            (std::vector<int>{1, 0}));
 }
 
 TEST(ViewRecognition, RejectsSideFaceOptionsThatMeanNothing) {
