@@ -40,22 +40,24 @@ double edgeSupport(const ViewResult& v, const features::FeatureOptions& f, cv::P
   return total > 0 ? static_cast<double>(backed) / total : 0.0;
 }
 
-// The top the side-face steps reason about: the match's corners, or, when their heights above
-// the desk lie more than `max_spread_m` apart (a flat top with a corner off in one view), the
-// left corners on the level plane that carries the cover best onto the right view.
 // The sides of a match's outline that lie on the desk in 3D rather than at its top's height:
 // lower than (1 - side_line_drop) times the height of its corners (sideLineHeight, measured
-// where a side crosses the epipolar lines by asin(side_line_min_sin) at least).
+// where a side crosses the epipolar lines by asin(side_line_min_sin) at least). F is the pair's
+// fundamental matrix.
 std::array<bool, 4> sidesOnDesk(const stereo::StereoBook& book, const camera::StereoCalibration& calib,
-                                const stereo::Plane& desk, const ChainOptions& o) {
+                                const cv::Matx33d& F, const stereo::Plane& desk, const ChainOptions& o) {
   std::array<bool, 4> on{};
   const double h = stereo::meanHeight(desk, book.corners_world);
   for (int k = 0; k < 4; ++k) {
-    const auto hk = sideLineHeight(book.left, book.right, k, calib, desk, o.side_line_min_sin);
+    const auto hk = sideLineHeight(book.left, book.right, k, calib, F, desk, o.side_line_min_sin);
     on[static_cast<size_t>(k)] = hk && *hk < (1 - o.side_line_drop) * h;
   }
   return on;
 }
+
+// The top the side-face steps reason about: the match's corners, or, when their heights above
+// the desk lie more than `max_spread_m` apart (a flat top with a corner off in one view), the
+// left corners on the level plane that carries the cover best onto the right view.
 
 Corners3 sideFaceTop(const StereoMatch& m, const camera::StereoCalibration& calib,
                      const cv::Mat& grey_L, const cv::Mat& grey_R, const stereo::Plane& desk,
@@ -315,7 +317,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       lifted = extendToSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces);
     if (!lifted) {
       lifted = liftSideFaces(top, m.book.left, m.book.right, lv, calib, *desk, o.side_faces,
-                             sidesOnDesk(m.book, calib, *desk, o));
+                             sidesOnDesk(m.book, calib, F, *desk, o));
     }
     if (!lifted) continue;
     const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
@@ -400,9 +402,11 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // the outline's own box predicts (see side_faces.h).
   // ... or when a side of the outline lies on the desk in 3D (sideLineHeight): a face's bottom.
   std::vector<int> desk_side(n, -1);  // -1 not computed, 0 no, 1 yes
+  std::optional<cv::Matx33d> F;       // computed when first needed
   auto onDeskSide = [&](size_t i) {
     if (desk_side[i] < 0) {
-      const auto sides = sidesOnDesk(m[i].book, calib, *desk, o);
+      if (!F) F = calib.fundamental();
+      const auto sides = sidesOnDesk(m[i].book, calib, *F, *desk, o);
       desk_side[i] = std::find(sides.begin(), sides.end(), true) != sides.end() ? 1 : 0;
     }
     return desk_side[i] == 1;

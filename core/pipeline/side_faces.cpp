@@ -85,13 +85,13 @@ std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
 }
 
 std::optional<double> sideLineHeight(const Quad& il, const Quad& ir, int k,
-                                     const camera::StereoCalibration& calib,
+                                     const camera::StereoCalibration& calib, const cv::Matx33d& F,
                                      const stereo::Plane& desk, double min_sin) {
   const cv::Point2d a = il[k], b = il[(k + 1) % 4], c = ir[k], d = ir[(k + 1) % 4];
   if (!(cv::norm(b - a) > 1 && cv::norm(d - c) > 1)) return std::nullopt;
   const cv::Point2d m = (a + b) * 0.5;
   // The epipolar line of the midpoint in the right view, against the right side's direction.
-  const cv::Vec3d e = calib.fundamental() * cv::Vec3d(m.x, m.y, 1);
+  const cv::Vec3d e = F * cv::Vec3d(m.x, m.y, 1);
   const cv::Point2d ed(-e[1], e[0]), sd = d - c;
   const double en = cv::norm(ed);
   if (!(en > 0)) return std::nullopt;

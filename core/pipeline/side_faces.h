@@ -59,9 +59,10 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& top, const Quad& ideal_le
 // the bottom edge of a side face that an outline runs down to ("top + side face") lies on the
 // desk, while the outline's corners, on the top's lateral edges, triangulate at the top's height.
 // nullopt where the side runs within asin(min_sin) of the epipolar line (a side along it has no
-// disparity of its own) or the ray runs parallel to the plane.
+// disparity of its own) or the ray runs parallel to the plane. F: calib.fundamental(), which
+// the callers have at hand.
 std::optional<double> sideLineHeight(const Quad& ideal_left, const Quad& ideal_right, int k,
-                                     const camera::StereoCalibration& calib,
+                                     const camera::StereoCalibration& calib, const cv::Matx33d& F,
                                      const stereo::Plane& desk, double min_sin);
 
 // A cover part taken for the top: a spine band printed along the cover has the colour of the

@@ -79,12 +79,15 @@ bool hasSideFace(const Quad& top, const segmentation::Segmentation& seg,
     // turns away): the same edge running on past either end, 5-30 % of the side's length further
     // (the profiles there), is longer than the book, the desk's grain or border or another
     // object's edge.
-    const std::vector<std::vector<double>> before = profilesAlong(-0.3, -0.05), after = profilesAlong(1.05, 1.3);
+    // Sampled only once an offset passes the test.
+    std::vector<std::vector<double>> before, after;
     for (int off = first; off <= until; ++off) {
       if (backedFraction(profiles, off) < o.support) continue;
-      if (o.max_run_on < 1 &&
-          (backedFraction(before, off) > o.max_run_on || backedFraction(after, off) > o.max_run_on))
-        continue;
+      if (o.max_run_on < 1) {
+        if (before.empty()) before = profilesAlong(-0.3, -0.05), after = profilesAlong(1.05, 1.3);
+        if (backedFraction(before, off) > o.max_run_on || backedFraction(after, off) > o.max_run_on)
+          continue;
+      }
       return true;
     }
   }

@@ -36,12 +36,9 @@ class ImageDown {
   // default.
   double focalPx() const { return f_; }
   bool focalFromHomography() const { return f_implied_; }
-  // The desk's downward normal in the camera frame (x right, y down, z forward); (0, 1, 0) for
-  // the default.
-  const cv::Vec3d& cameraDown() const { return d_; }
 
  private:
-  cv::Vec3d d_{0, 1, 0};
+  cv::Vec3d d_{0, 1, 0};  // the desk's downward normal in the camera frame (x right, y down)
   cv::Point2d c_{0, 0};
   double f_ = 0;
   bool f_implied_ = false;

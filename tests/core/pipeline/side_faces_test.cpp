@@ -78,8 +78,8 @@ TEST(SideLineHeight, TopSidesAtTheTopsHeightFaceBottomsOnTheDesk) {
   const Quad tl = project(calib.P_L, top), tr = project(calib.P_R, top);
   const Quad bl = project(calib.P_L, bottom), br = project(calib.P_R, bottom);
   for (int k = 0; k < 4; ++k) {
-    const auto at_top = sideLineHeight(tl, tr, k, calib, desk, 0.15);
-    const auto at_desk = sideLineHeight(bl, br, k, calib, desk, 0.15);
+    const auto at_top = sideLineHeight(tl, tr, k, calib, calib.fundamental(), desk, 0.15);
+    const auto at_desk = sideLineHeight(bl, br, k, calib, calib.fundamental(), desk, 0.15);
     ASSERT_TRUE(at_top.has_value()) << k;
     ASSERT_TRUE(at_desk.has_value()) << k;
     EXPECT_NEAR(*at_top, h, 1e-6) << k;
@@ -94,15 +94,15 @@ TEST(SideLineHeight, TopSidesAtTheTopsHeightFaceBottomsOnTheDesk) {
   Quad ol = tl, orr = tr;
   ASSERT_TRUE(meetLines(lat1, near_l, &ol[2]) && meetLines(near_l, lat3, &ol[3]));
   ASSERT_TRUE(meetLines(lat1r, near_r, &orr[2]) && meetLines(near_r, lat3r, &orr[3]));
-  const auto near_side = sideLineHeight(ol, orr, 2, calib, desk, 0.15);
+  const auto near_side = sideLineHeight(ol, orr, 2, calib, calib.fundamental(), desk, 0.15);
   ASSERT_TRUE(near_side.has_value());
   EXPECT_LT(*near_side, 0.1 * h);
   // A side along the epipolar lines: no height.
   const Quad flat_l = {cv::Point2d(300, 400), {500, 400}, {520, 500}, {280, 500}};
   Quad flat_r = flat_l;
   for (auto& p : flat_r) p.x -= 90;
-  EXPECT_FALSE(sideLineHeight(flat_l, flat_r, 0, calib, desk, 0.15).has_value());
-  EXPECT_TRUE(sideLineHeight(flat_l, flat_r, 1, calib, desk, 0.15).has_value());
+  EXPECT_FALSE(sideLineHeight(flat_l, flat_r, 0, calib, calib.fundamental(), desk, 0.15).has_value());
+  EXPECT_TRUE(sideLineHeight(flat_l, flat_r, 1, calib, calib.fundamental(), desk, 0.15).has_value());
   // The chain's options for it.
   ChainOptions o;
   o.side_line_drop = 0;
