@@ -19,10 +19,26 @@ inline double bilinear(const cv::Mat& img, int channel, double x, double y) {
 
 // Largest absolute channel difference between two points: the contrast of a colour edge.
 inline double maxChannelDifference(const cv::Mat& img, const cv::Point2d& a, const cv::Point2d& b) {
+  // bilinear() per channel, with the two points' neighbourhoods and weights found once.
+  const int ax = static_cast<int>(std::floor(a.x)), ay = static_cast<int>(std::floor(a.y));
+  const int bx = static_cast<int>(std::floor(b.x)), by = static_cast<int>(std::floor(b.y));
+  if (ax < 0 || ay < 0 || ax + 1 >= img.cols || ay + 1 >= img.rows || bx < 0 || by < 0 ||
+      bx + 1 >= img.cols || by + 1 >= img.rows)
+    return NAN;
+  const int cn = img.channels();
+  const double afx = a.x - ax, afy = a.y - ay, bfx = b.x - bx, bfy = b.y - by;
+  const uchar* a0 = img.ptr<uchar>(ay) + ax * cn;
+  const uchar* a1 = img.ptr<uchar>(ay + 1) + ax * cn;
+  const uchar* b0 = img.ptr<uchar>(by) + bx * cn;
+  const uchar* b1 = img.ptr<uchar>(by + 1) + bx * cn;
   double best = NAN;
-  for (int c = 0; c < img.channels(); ++c) {
-    const double d = bilinear(img, c, a.x, a.y) - bilinear(img, c, b.x, b.y);
-    if (std::isfinite(d) && !(std::abs(d) <= std::abs(best))) best = d;
+  for (int c = 0; c < cn; ++c) {
+    const double va = (1 - afy) * ((1 - afx) * a0[c] + afx * a0[c + cn]) +
+                      afy * ((1 - afx) * a1[c] + afx * a1[c + cn]);
+    const double vb = (1 - bfy) * ((1 - bfx) * b0[c] + bfx * b0[c + cn]) +
+                      bfy * ((1 - bfx) * b1[c] + bfx * b1[c + cn]);
+    const double d = va - vb;
+    if (!(std::abs(d) <= std::abs(best))) best = d;
   }
   return best;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -83,7 +84,9 @@ struct ParallelPair {
 }  // namespace
 
 std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const FeatureOptions& o,
-                                      bool* truncated, const Occluders* occluders) {
+                                      bool* truncated, const Occluders* occluders,
+                                      std::shared_ptr<const LineSupport> built,
+                                      std::shared_ptr<const LineSupport>* built_out) {
   o.check();
   if (truncated) *truncated = false;
   std::vector<Candidate> out;
@@ -95,13 +98,18 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
         ErrorCode::kBadArgument,
         "occluder labels must be 8-bit, one channel, of the ROI's size, for at most 8 outlines");
   std::vector<Line> lines = s.lines;
-  LineSupport support(s, o.support_tolerance_px, o.alignment_tol_deg);
+  if (!built || !built->builtWith(o.support_tolerance_px, o.alignment_tol_deg, s.lines.size()))
+    built = std::make_shared<const LineSupport>(s, o.support_tolerance_px, o.alignment_tol_deg);
+  if (built_out) *built_out = built;
+  std::optional<LineSupport> marked;  // with occluders, a copy to mark them in
+  if (occluded) marked.emplace(*built);
+  const LineSupport& support = marked ? *marked : *built;
   if (occluded) {
-    support.hide(hidden);  // before the hidden sides are looked for; add() extends it
+    marked->hide(hidden);  // before the hidden sides are looked for; add() extends it
     if (lines.size() >= 3) {
       const std::vector<Line> extra = hiddenSideLines(s, support, hidden, lines, o);
       lines.insert(lines.end(), extra.begin(), extra.end());
-      support.add(s, extra);
+      marked->add(s, extra);
     }
   }
   const int n = static_cast<int>(lines.size());
@@ -198,6 +206,20 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
                    [](const ParallelPair& x, const ParallelPair& y) { return x.angle < y.angle; });
   std::vector<double> pair_angle(pairs.size());
   for (size_t k = 0; k < pairs.size(); ++k) pair_angle[k] = pairs[k].angle;
+  // Whether line l's side between the two lines of pair p has the support a side needs, cached
+  // (-1: not yet counted): a line belongs to about 2 |pairs| / n pairs, so the outlines that
+  // share the side are many. Sides over occluders are counted by sides() only.
+  std::vector<int8_t> side_ok(static_cast<size_t>(n) * pairs.size(), -1);
+  auto side_backed = [&](int l, size_t p, const cv::Point2d& from, const cv::Point2d& to) {
+    int8_t& ok = side_ok[static_cast<size_t>(l) * pairs.size() + p];
+    if (ok < 0) {
+      const SideCount sc = support.count(l, from, to);
+      ok = static_cast<double>(sc.backed) / sc.samples >= o.min_side_support;
+    }
+    return ok != 0;
+  };
+  const uint8_t all_bits =
+      occluded ? static_cast<uint8_t>((1u << occluders->outlines.size()) - 1) : 0;
   std::vector<size_t> partners;
   for (size_t u = 0; u < pairs.size(); ++u) {
     partners.clear();
@@ -210,9 +232,9 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
         if (v > u) partners.push_back(v);
       }
     };
+    // The shifted intervals are disjoint (2 perp_tol < pi) and come in increasing order of angle,
+    // so the partners are ascending and distinct.
     for (const double shift : {-CV_PI, 0.0, CV_PI}) add_range(std::max(0.0, lo + shift), std::min(CV_PI, hi + shift));
-    std::sort(partners.begin(), partners.end());
-    partners.erase(std::unique(partners.begin(), partners.end()), partners.end());
     for (const size_t v : partners) {
       const ParallelPair& P = pairs[u];
       const ParallelPair& Q = pairs[v];
@@ -228,6 +250,16 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
       const Corner& c2 = corner(P.b, Q.b);
       const Corner& c3 = corner(P.b, Q.a);
       if (!(c0.ok && c1.ok && c2.ok && c3.ok)) continue;
+      // Sides 0 and 2 lie on pair u's lines between pair v's, sides 1 and 3 the other way round.
+      {
+        const std::array<int, 4> l = {P.a, Q.b, P.b, Q.a};
+        const std::array<const Corner*, 4> at = {&c0, &c1, &c2, &c3};
+        bool backed = true;
+        for (int k = 0; k < 4 && backed; ++k)
+          if (!(crosses[l[k]] & all_bits))
+            backed = side_backed(l[k], k % 2 == 0 ? v : u, at[k]->p, at[(k + 1) % 4]->p);
+        if (!backed) continue;
+      }
       // A book under an occluder has a border whose edges stop at it.
       if (occluded && !(touches[P.a] | touches[P.b] | touches[Q.a] | touches[Q.b])) continue;
       Quad q = {c0.p, c1.p, c2.p, c3.p};
@@ -266,8 +298,6 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
         }
         return c.meanSupport() >= o.min_mean_support;
       };
-      const uint8_t all_bits =
-          occluded ? static_cast<uint8_t>((1u << occluders->outlines.size()) - 1) : 0;
       if (!sides(all_bits, occluded)) continue;
       uint8_t bits = all_bits;  // the occluders in front of this outline
       if (occluded) {

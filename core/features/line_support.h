@@ -29,6 +29,11 @@ class LineSupport {
   // Profiles for more lines (indices continue), of the same segmentation.
   void add(const segmentation::Segmentation& s, const std::vector<segmentation::Line>& more);
   SideCount count(int line, const cv::Point2d& from, const cv::Point2d& to) const;
+  // What it was built for: these tolerances, and how many lines.
+  bool builtWith(double tolerance_px, double alignment_tol_deg, size_t lines) const {
+    return tolerance_px == tolerance_px_ && alignment_tol_deg == alignment_tol_deg_ &&
+           lines == lines_.size();
+  }
   // Ends of the runs of backed samples along the line of at least min_run samples (gaps up to
   // max_gap), full-image pixels, except ends next to hidden samples (hide()): where a border
   // stops in the open, at a corner.

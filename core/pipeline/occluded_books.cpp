@@ -69,7 +69,8 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
     const features::Occluders hidden =
         occluders(*kept, res->left, calib, desk, view.roi, left, grow, o.occluder_max_drop_m);
     ViewResult v = view;
-    v.candidates = features::findCandidates(view.segmentation, o.features, nullptr, &hidden);
+    v.candidates =
+        features::findCandidates(view.segmentation, o.features, nullptr, &hidden, view.line_support);
     v.positives.clear();
     appendPositives(&v, v.candidates, o);
     return v;

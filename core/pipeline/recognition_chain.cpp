@@ -246,7 +246,8 @@ ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::Ma
   v.roi = std::move(roi);
   v.marker = std::move(marker);
   v.segmentation = segmentation::segment(image, v.roi, o.boundary);
-  v.candidates = features::findCandidates(v.segmentation, o.features, &v.candidates_truncated);
+  v.candidates = features::findCandidates(v.segmentation, o.features, &v.candidates_truncated,
+                                          nullptr, nullptr, &v.line_support);
   appendPositives(&v, v.candidates, o);
   return v;
 }

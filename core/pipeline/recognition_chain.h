@@ -2,6 +2,7 @@
 // The ROVIS object recognition and reconstruction chain (paper Fig. 4), one stereo pair (or one
 // image) at a time: ROI -> boundary segmentation -> candidates -> classification -> sub-pixel
 // corners -> stereo matching -> triangulation -> object frames.
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -217,6 +218,9 @@ struct ViewResult {
   segmentation::Segmentation segmentation;
   std::vector<features::Candidate> candidates;  // all of N_#
   bool candidates_truncated = false;
+  // The edge evidence along the segmentation's lines the candidates were found with (the
+  // search under occluders reuses it); working pixels, so reset in delivered results.
+  std::shared_ptr<const features::LineSupport> line_support;
   std::vector<Book2D> positives;  // classified as books, duplicates removed
   std::vector<Book2D> books;      // 2D result (recognizeView only; view_books.h)
 };

@@ -157,6 +157,7 @@ void WorkingScale::toDelivered(ViewResult* v) const {
   s.smoothed.release();
   s.dx.release();
   s.dy.release();
+  v->line_support.reset();  // of the working image's lines
   for (auto& l : s.lines) l = toDelivered(l);
   auto candidate = [&](features::Candidate* c) {
     c->corners = toDelivered(c->corners);

@@ -103,7 +103,8 @@ void gradients(const cv::Mat& smoothed, cv::Mat* dx, cv::Mat* dy) {
   // below 2^25), summed over 3 rows then 3 columns with the border replicated, one output row at
   // a time from a ring of three energy rows.
   const int W = smoothed.cols, H = smoothed.rows, wc = W * cn;
-  std::vector<int32_t> ring(static_cast<size_t>(3) * wc), col(static_cast<size_t>(wc));
+  std::vector<int32_t> ring(static_cast<size_t>(3) * wc), col(static_cast<size_t>(wc)),
+      box(static_cast<size_t>(wc));
   auto energyRow = [&](int y, int32_t* e) {
     const short* px = dx->ptr<short>(y);
     const short* py = dy->ptr<short>(y);
@@ -119,18 +120,24 @@ void gradients(const cv::Mat& smoothed, cv::Mat* dx, cv::Mat* dy) {
     const int32_t* mid = rowOf(y);
     const int32_t* dn = rowOf(std::min(y + 1, H - 1));
     for (int i = 0; i < wc; ++i) col[i] = up[i] + mid[i] + dn[i];
+    // The 3x3 sums: the columns' sums of the pixel and its two neighbours (replicated at the
+    // image's left and right borders).
+    for (int i = cn; i < wc - cn; ++i) box[i] = col[i - cn] + col[i] + col[i + cn];
+    for (int c = 0; c < cn; ++c) {
+      const int r = (W - 1) * cn + c, rl = std::max(W - 2, 0) * cn + c;
+      box[c] = col[c] + col[c] + col[std::min(1, W - 1) * cn + c];
+      box[r] = col[rl] + col[r] + col[r];
+    }
     const short* px = dx->ptr<short>(y);
     const short* py = dy->ptr<short>(y);
     short* qx = ox.ptr<short>(y);
     short* qy = oy.ptr<short>(y);
     for (int x = 0; x < W; ++x) {
-      const int xl = std::max(x - 1, 0) * cn, xm = x * cn, xr = std::min(x + 1, W - 1) * cn;
+      const int xm = x * cn;
       int best = 0;
-      int32_t be = col[xl] + col[xm] + col[xr];
-      for (int c = 1; c < cn; ++c) {
-        const int32_t e = col[xl + c] + col[xm + c] + col[xr + c];
-        if (e > be) be = e, best = c;
-      }
+      int32_t be = box[xm];
+      for (int c = 1; c < cn; ++c)
+        if (box[xm + c] > be) be = box[xm + c], best = c;
       qx[x] = px[xm + best];
       qy[x] = py[xm + best];
     }

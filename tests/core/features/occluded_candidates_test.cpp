@@ -102,6 +102,39 @@ TEST(OccludedCandidates, ABookWhoseHiddenSideHasNoHoughLine) {
   EXPECT_GT(d, 10.0);
 }
 
+// The search under occluders may start from the plain search's edge evidence: the same
+// outlines, and the plain search's copy is left as it was (the occluders are marked in a copy).
+// Evidence built with other tolerances is not used.
+TEST(OccludedCandidates, ReusesThePlainSearchsEdgeEvidence) {
+  const Scene sc;
+  const Occluders occ = occludersOf({sc.cover}, sc.img.size());
+  std::shared_ptr<const LineSupport> plain;
+  const auto first = findCandidates(sc.s, {}, nullptr, nullptr, nullptr, &plain);
+  ASSERT_NE(plain, nullptr);
+  EXPECT_EQ(plain->crosses(0), 0);  // not marked
+  const auto fresh = findCandidates(sc.s, {}, nullptr, &occ);
+  const auto reused = findCandidates(sc.s, {}, nullptr, &occ, plain);
+  ASSERT_FALSE(fresh.empty());
+  ASSERT_EQ(reused.size(), fresh.size());
+  for (size_t i = 0; i < fresh.size(); ++i) {
+    EXPECT_EQ(reused[i].lines, fresh[i].lines);
+    EXPECT_EQ(maxCornerDistance(reused[i].corners, fresh[i].corners), 0.0);
+    EXPECT_EQ(reused[i].hidden_area, fresh[i].hidden_area);
+  }
+  for (size_t i = 0; i < sc.s.lines.size(); ++i) EXPECT_EQ(plain->crosses(static_cast<int>(i)), 0);
+  EXPECT_EQ(findCandidates(sc.s, {}, nullptr, nullptr, plain).size(), first.size());
+  // A support that does not back sides at all (tolerance 0, alignment within 0.01 degrees) would
+  // leave no outline; it is rebuilt with the options' tolerances instead.
+  const auto strict = std::make_shared<const LineSupport>(sc.s, 0.0, 0.01);
+  FeatureOptions strict_options;
+  strict_options.support_tolerance_px = 0.0;
+  strict_options.alignment_tol_deg = 0.01;
+  EXPECT_TRUE(findCandidates(sc.s, strict_options).empty());
+  std::shared_ptr<const LineSupport> used;
+  EXPECT_EQ(findCandidates(sc.s, {}, nullptr, nullptr, strict, &used).size(), first.size());
+  EXPECT_NE(used, strict);
+}
+
 TEST(OccludedCandidates, AnOutlineHiddenTooMuchIsNoBook) {
   const Scene sc;
   // The same object covering 60 % of the book.

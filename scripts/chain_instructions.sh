@@ -1,0 +1,17 @@
+#!/bin/bash
+# Instructions executed by the recognition chain (rovis::pipeline::recognizeStereo, inclusive) on
+# the first K simulated scenes at 500 lx, counted by valgrind's callgrind: a figure that does not
+# change with the load or speed of the machine, unlike the benchmark's times (this VM's vary by
+# +-20 % from one run to the next). Compare two builds of rovis-cli with it.
+#   scripts/chain_instructions.sh [K] [path/to/rovis-cli]   (default 2, build/app/rovis-cli)
+set -euo pipefail
+k=${1:-2}
+cli=${2:-build/app/rovis-cli}
+command -v valgrind >/dev/null || { echo "valgrind is not installed (apt-get install valgrind)" >&2; exit 1; }
+[ -x "$cli" ] || { echo "no rovis-cli at $cli: build it first (scripts/run.sh builds it)" >&2; exit 1; }
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
+valgrind --tool=callgrind --callgrind-out-file="$out" \
+  --toggle-collect='rovis::pipeline::recognizeStereo*' "$cli" demo --scenes "$k" >/dev/null 2>&1
+total=$(callgrind_annotate "$out" 2>/dev/null | awk '/PROGRAM TOTALS/ && !seen++ {gsub(",", "", $1); print $1}')
+echo "recognizeStereo over scenes 1-$k: $total instructions ($(( total / k / 1000000 )) M per stereo pair)"
