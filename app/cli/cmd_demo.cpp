@@ -39,6 +39,9 @@ std::string helpText() {
          "  --image-size WxH  the rig's sensor in pixels, same field of view (default 1024x768;\n"
          "                 a book counts as found within 8 px per 1024 px of width)\n"
          "  --no-marker    desks without the marker (the chain measures the desk in stereo)\n"
+         "  --camera-world the chain gets the rig's calibration with the left camera's frame as\n"
+         "                 the world (as calibrate writes it without --world-from-left); its\n"
+         "                 results are moved back into the robot base to be scored\n"
          "  --diagnose     say for every book that was not found at which stage it was lost,\n"
          "                 and what every false detection is\n" +
          chainUsage();
@@ -53,7 +56,7 @@ int runDemo(const std::vector<std::string>& argv) {
   std::set<std::string> keys = chainKeys();
   keys.insert({"seed", "scenes", "lux", "daylight", "image-size", "focal-px", "jpeg-quality", "extra-blur",
                "noise-seed", "tilt", "head-x", "baseline"});
-  const Args a(argv, keys, chainFlags({"diagnose", "no-marker", "left-only", "plain-desk"}));
+  const Args a(argv, keys, chainFlags({"diagnose", "no-marker", "left-only", "plain-desk", "camera-world"}));
   std::map<std::string, int> losses, false_kinds;
   auto diagnose = [&](const std::vector<eval::BookDiagnosis>& books,
                       const std::vector<eval::FalseDiagnosis>& falses) {
@@ -88,6 +91,11 @@ int runDemo(const std::vector<std::string>& argv) {
   rig.baseline_m = a.number("baseline", rig.baseline_m, 0.01, 2);
   rig.check();
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  // What the chain is given: the rig's calibration, or the same in the left camera's frame.
+  cv::Matx44d world_from_left = cv::Matx44d::eye();
+  const bool camera_world = a.has("camera-world");
+  const camera::StereoCalibration chain_calib =
+      camera_world ? calib.inLeftCameraFrame(&world_from_left) : calib;
   const int jpeg = a.integer("jpeg-quality", 0, 1, 100);
   const double blur = a.number("extra-blur", 0, 0, 10);
   // What a real camera's pipeline adds to the simulator's images: more blur, JPEG coding
@@ -146,7 +154,8 @@ int runDemo(const std::vector<std::string>& argv) {
     const auto t0 = std::chrono::steady_clock::now();
     pipeline::StereoResult res;
     try {
-      res = pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, o);
+      res = pipeline::recognizeStereo(r.left, r.right, chain_calib, std::nullopt, o);
+      if (camera_world) pipeline::transformWorld(&res, world_from_left);
     } catch (const Error& e) {
       // One scene the chain cannot take (the marker misread, say) is a result, not the end
       // of the run: its books count as not found.

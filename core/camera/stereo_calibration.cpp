@@ -112,6 +112,35 @@ cv::Vec3d StereoCalibration::cameraCentre(const cv::Matx34d& P) {
   return -(M.inv() * p4);
 }
 
+cv::Matx44d StereoCalibration::worldFromCamera(const cv::Matx34d& P) {
+  cv::Mat K, R, C;
+  cv::decomposeProjectionMatrix(cv::Mat(P), K, R, C);
+  cv::Matx33d Rc(R);
+  // decomposeProjectionMatrix leaves the signs of K's diagonal to the RQ step; P and -P are one
+  // camera, and a negative focal length is a flipped axis: make K's diagonal positive.
+  const cv::Matx33d Kc(K);
+  for (int i = 0; i < 3; ++i)
+    if (Kc(i, i) < 0)
+      for (int j = 0; j < 3; ++j) Rc(i, j) = -Rc(i, j);
+  if (cv::determinant(Rc) < 0) Rc = -Rc;  // P up to sign
+  const cv::Vec3d centre = cameraCentre(P);
+  cv::Matx44d T = cv::Matx44d::eye();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) T(i, j) = Rc(j, i);
+    T(i, 3) = centre[i];
+  }
+  return T;
+}
+
+StereoCalibration StereoCalibration::inLeftCameraFrame(cv::Matx44d* world_from_left) const {
+  const cv::Matx44d T = worldFromCamera(P_L);
+  StereoCalibration c = *this;
+  c.P_L = P_L * T;
+  c.P_R = P_R * T;
+  if (world_from_left) *world_from_left = T;
+  return c;
+}
+
 void StereoCalibration::check() const {
   if (image_size.width <= 0 || image_size.height <= 0)
     fail("image size must be positive, is " + std::to_string(image_size.width) + "x" +

@@ -49,6 +49,15 @@ struct StereoCalibration {
 
   // World point -> pixel of P (ideal, no distortion applied).
   static cv::Point2d project(const cv::Matx34d& P, const cv::Vec3d& X);
+
+  // The camera of P in the world: the rigid transform X_world = T X_camera (x right, y down in
+  // the image, z along the optical axis), from P = K [R | t] (K upper triangular, positive
+  // diagonal).
+  static cv::Matx44d worldFromCamera(const cv::Matx34d& P);
+  // The same rig with the left camera's frame as the world (P_L = K_L [I | 0]), as a stereo
+  // calibration from chessboards alone gives it; *world_from_left, when given, receives the
+  // transform that takes its world points back into this one's world.
+  StereoCalibration inLeftCameraFrame(cv::Matx44d* world_from_left = nullptr) const;
 };
 
 // Reads an OpenCV FileStorage file (.yml, .yaml, .xml, also .gz) with keys P_L, P_R (3x4),

@@ -168,6 +168,28 @@ const char* deskSourceName(DeskSource s) {
   return "none";
 }
 
+void transformWorld(StereoResult* r, const cv::Matx44d& T) {
+  const cv::Matx33d R = T.get_minor<3, 3>(0, 0);
+  const cv::Vec3d t(T(0, 3), T(1, 3), T(2, 3));
+  auto point = [&](const cv::Vec3d& X) { return cv::Vec3d(R * X + t); };
+  auto plane = [&](cv::Vec3d* n, double* d) {  // n . X = d -> (R n) . X' = d + (R n) . t
+    *n = R * *n;
+    *d += n->dot(t);
+  };
+  for (Book3D& b : r->books) {
+    for (cv::Vec3d& X : b.corners_world) X = point(X);
+    b.frame = objectFrame(b.corners_world);
+  }
+  if (r->desk_plane) plane(&r->desk_plane->n, &r->desk_plane->d);
+  if (r->stereo_desk) {
+    roi::StereoDesk& d = *r->stereo_desk;
+    plane(&d.n, &d.d);
+    d.origin = point(d.origin);
+    d.e1 = R * d.e1;
+    d.e2 = R * d.e2;
+  }
+}
+
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
                  const ChainOptions& o, std::optional<roi::MarkerDetection>* marker) {
   *marker = roi::detectMarker(grey, o.desk.marker_id);

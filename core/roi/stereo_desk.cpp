@@ -87,6 +87,28 @@ std::optional<PlaneFit> refit(const std::vector<Point3>& pts, const PlaneFit& p,
 
 }  // namespace
 
+bool isCameraFrame(const cv::Matx34d& P) {
+  const double scale = std::sqrt(P(2, 0) * P(2, 0) + P(2, 1) * P(2, 1) + P(2, 2) * P(2, 2));
+  if (!(scale > 0)) return false;
+  const double eps = 1e-9 * scale;  // P = K [I | 0] up to scale: K upper triangular, no t
+  return std::abs(P(1, 0)) <= eps && std::abs(P(2, 0)) <= eps && std::abs(P(2, 1)) <= eps &&
+         std::abs(P(0, 3)) <= eps * 1e3 && std::abs(P(1, 3)) <= eps * 1e3 &&
+         std::abs(P(2, 3)) <= eps;
+}
+
+double levelAngle(const cv::Vec3d& normal, const cv::Vec3d& towards_camera, bool camera_world) {
+  cv::Vec3d n = normal * (1.0 / cv::norm(normal));
+  if (!camera_world) return std::acos(std::min(1.0, std::abs(n[2])));
+  if (n.dot(towards_camera) < 0) n = -n;
+  // Up, in the camera's frame (x right, y down in the image, z along the optical axis), for a
+  // camera without roll pitched down by t in [0, 90] degrees: (0, -cos t, -sin t). The nearest
+  // of those directions to n is n's projection onto the y-z plane, clamped to that quarter.
+  const double py = std::min(0.0, n[1]), pz = std::min(0.0, n[2]);
+  const double len = std::hypot(py, pz);
+  if (!(len > 0)) return CV_PI / 2;  // n has no part pointing up at any pitch
+  return std::acos(std::clamp((n[1] * py + n[2] * pz) / len, -1.0, 1.0));
+}
+
 StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
                           const camera::StereoCalibration& calib, const StereoDeskOptions& o) {
   o.check();
@@ -203,12 +225,16 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   // World = robot base: its Z axis is the vertical (a chessboard lying on the desk as the world
   // frame gives the same axis), and a desk is level: only planes within max_tilt_from_z_deg of
   // it can be the desk (walls and the desk's front face cannot). Of those, one that lies on no
-  // other is preferred.
-  const double cos_z = std::cos(o.max_tilt_from_z_deg * CV_PI / 180.0);
+  // other is preferred. A world that is the left camera's frame says nothing of the vertical
+  // (levelAngle).
+  const bool camera_world = isCameraFrame(calib.P_L);
+  const double max_tilt = o.max_tilt_from_z_deg * CV_PI / 180.0;
   int chosen = -1;
   for (int pass = 0; pass < 2 && chosen < 0; ++pass)
     for (size_t i = 0; i < planes.size(); ++i) {
-      if (std::abs(planes[i].n[2]) < cos_z || (pass == 0 && !carries[i])) continue;
+      if (levelAngle(planes[i].n, C_L - centres[i], camera_world) > max_tilt ||
+          (pass == 0 && !carries[i]))
+        continue;
       const PlaneFit& p = planes[i];
       if (chosen < 0 || p.n.dot(C_L) - p.d < planes[chosen].n.dot(C_L) - planes[chosen].d)
         chosen = static_cast<int>(i);
@@ -217,7 +243,8 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
     throw Error(ErrorCode::kNotFound,
                 "no level plane in the stereo pair (the desk must be within " +
                     std::to_string(static_cast<int>(o.max_tilt_from_z_deg)) +
-                    " degrees of level, world Z up)");
+                    (camera_world ? " degrees of level, the camera looking at it from above)"
+                                  : " degrees of level, world Z up)"));
   PlaneFit best = planes[chosen];
   // The desk's own points, in a band half as wide: books' edges and side faces out. (A fit of
   // d = a x + b y + c in rectified disparity, where the matcher's error lives, was no better:

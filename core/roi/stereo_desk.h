@@ -59,7 +59,10 @@ struct StereoDeskOptions {
   // min_layer_gap_m and max_object_height_m below its centre, is a book's top.
   double max_layer_tilt_deg = 10.0;
   // Desks are level: only planes whose normal is within this of the world's Z axis (the robot
-  // base's vertical) can be one.
+  // base's vertical) can be one. When the world is the left camera's frame (P_L = K [I | 0], as
+  // a stereo calibration without the rig's pose in the robot base gives it: `rovis-cli
+  // calibrate` without --world-from-left), within this of "up" for some pitch of a camera that
+  // looks at the desk from above with little roll (levelAngle).
   double max_tilt_from_z_deg = 30.0;
   double min_layer_gap_m = 0.008;
   double max_object_height_m = 0.15;  // objects on the desk: up to this high above it
@@ -85,6 +88,17 @@ struct StereoDesk {
   // and parallels on any plane parallel to the desk map through its inverse to true ones.
   cv::Matx33d imageFromPlane(const cv::Matx34d& P) const;
 };
+
+// Whether P maps the world as the camera's own frame: P = K [I | 0] up to scale.
+bool isCameraFrame(const cv::Matx34d& P);
+
+// How far a plane with this normal is from level, in radians (towards_camera: from the plane to
+// the left camera). With the robot base as the world: the angle to its Z axis. With the left
+// camera's frame as the world (camera_world), where the vertical is not known: the angle to the
+// nearest "up" of a camera without roll pitched down by 0-90 degrees, (0, -cos t, -sin t) in the
+// camera's frame (y down in the image); 90 degrees for a normal with no upward part at any pitch
+// (the underside of a table, the ceiling).
+double levelAngle(const cv::Vec3d& normal, const cv::Vec3d& towards_camera, bool camera_world);
 
 // Throws rovis::Error(kNotFound) with the reason when no desk plane is found (too little
 // texture to match, no plane that holds enough points, a plane seen edge-on), kBadImage for

@@ -158,6 +158,18 @@ TEST_F(Cli, DemoWithoutTheCoverPlane) {
   EXPECT_LT(e_with, 0.6 * e_without) << with.out << without.out;
 }
 
+TEST_F(Cli, DemoWithTheLeftCamerasFrameAsTheWorld) {
+  // Scenes 1-2 without the marker: the calibration re-expressed in the left camera's frame (no
+  // vertical known; before, "no level plane" in every scene) finds the same books, moved back
+  // into the robot base at the same places.
+  const auto [robot, camera] = demoWithAndWithout("--seed 1 --scenes 2 --no-marker", "--camera-world");
+  EXPECT_EQ(camera.out.find("failed"), std::string::npos) << camera.out;
+  EXPECT_GT(demoFigure(camera.out, "found "), 0) << camera.out;
+  EXPECT_EQ(demoFigure(camera.out, "found "), demoFigure(robot.out, "found "));
+  EXPECT_NEAR(demoFigure(camera.out, "mean position error "),
+              demoFigure(robot.out, "mean position error "), 0.05);
+}
+
 TEST_F(Cli, DemoWithoutTheSideFit) {
   // Scenes 1-8: the sides on their Hough lines, which are fitted to everything on them across
   // the ROI: the same books, a larger yaw error.

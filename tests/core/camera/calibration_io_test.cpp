@@ -149,3 +149,56 @@ TEST(CalibrationLens, UndistortBeforeTriangulation) {
 
 }  // namespace
 }  // namespace rovis::camera
+
+namespace rovis::camera {
+namespace {
+
+// A camera's pose from its projection matrix, whatever the scale and sign of P: X_world = T
+// X_camera, and the rig re-expressed in the left camera's frame projects every point as before.
+TEST(CameraPose, WorldFromCameraUndoesKRt) {
+  const cv::Matx33d K(800, 0.5, 320, 0, 790, 240, 0, 0, 1);
+  cv::Matx33d R;
+  cv::Rodrigues(cv::Vec3d(0.4, -0.9, 0.3), R);
+  const cv::Vec3d centre(0.2, -0.5, 1.1);
+  const cv::Vec3d t = -(R * centre);
+  cv::Matx34d Rt;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) Rt(i, j) = R(i, j);
+    Rt(i, 3) = t[i];
+  }
+  for (const double scale : {1.0, 2.5, -0.7}) {
+    const cv::Matx34d P = (K * Rt) * scale;
+    const cv::Matx44d T = StereoCalibration::worldFromCamera(P);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(T(i, j), R(j, i), 1e-9) << "scale " << scale;
+      EXPECT_NEAR(T(i, 3), centre[i], 1e-9) << "scale " << scale;
+    }
+    // P T = K [I | 0] up to the scale.
+    const cv::Matx34d PT = P * T;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j)
+        EXPECT_NEAR(PT(i, j) / scale, j < 3 ? K(i, j) : 0.0, 1e-6) << i << "," << j;
+  }
+  StereoCalibration c;
+  c.image_size = {640, 480};
+  c.P_L = K * Rt;
+  cv::Matx34d shifted = Rt;
+  shifted(0, 3) -= 0.1;  // 10 cm to the right
+  c.P_R = K * shifted;
+  cv::Matx44d T;
+  const StereoCalibration cam = c.inLeftCameraFrame(&T);
+  EXPECT_NO_THROW(cam.check());
+  const cv::Vec3d X = centre + R.t() * cv::Vec3d(0.1, -0.05, 1.0);  // 1 m in front of the left camera
+  const cv::Vec4d Xh(X[0], X[1], X[2], 1);
+  const cv::Vec4d Xc = T.inv() * Xh;  // the same point in the left camera's frame
+  const cv::Vec3d Xcam(Xc[0], Xc[1], Xc[2]);
+  EXPECT_GT(Xcam[2], 0);
+  for (const bool left : {true, false}) {
+    const cv::Point2d a = StereoCalibration::project(left ? c.P_L : c.P_R, X);
+    const cv::Point2d b = StereoCalibration::project(left ? cam.P_L : cam.P_R, Xcam);
+    EXPECT_LT(cv::norm(a - b), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace rovis::camera

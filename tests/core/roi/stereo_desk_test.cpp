@@ -63,6 +63,56 @@ TEST(StereoDesk, FindsTheDeskPlaneAndEveryBookInsideItsRoi) {
   }
 }
 
+// A calibration whose world is the left camera's frame (P_L = K [I | 0]: a chessboard calibration
+// without the rig's pose in the robot base) does not say where up is; the desk is looked at from
+// above (tilt -50 here) and is found as with the robot base: the same plane, moved into the
+// camera's frame.
+TEST(StereoDesk, AWorldThatIsTheCamerasFrameStillFindsTheDesk) {
+  const camera::StereoCalibration robot = sim::rigCalibration(sim::RigOptions());
+  cv::Matx44d T;  // world_from_left: X_world = R^T X_cam + centre
+  const camera::StereoCalibration cam = robot.inLeftCameraFrame(&T);
+  const cv::Matx33d Rt = T.get_minor<3, 3>(0, 0);
+  const cv::Matx33d Rw = Rt.t();
+  const cv::Vec3d centre(T(0, 3), T(1, 3), T(2, 3));
+  EXPECT_LT(cv::norm(centre - camera::StereoCalibration::cameraCentre(robot.P_L)), 1e-9);
+  ASSERT_TRUE(isCameraFrame(cam.P_L));
+  ASSERT_FALSE(isCameraFrame(robot.P_L));
+  for (int seed : {1, 2}) {
+    const Pair p = markerless(seed);
+    const StereoDesk d = deskFromStereo(p.left, p.right, cam);
+    const StereoDesk w = deskFromStereo(p.left, p.right, robot);
+    // The robot-base plane n . X = d in the camera's frame: n_c = R n, d_c = d - n . centre.
+    const cv::Vec3d n_c = Rw * w.n;
+    EXPECT_GT(d.n.dot(n_c), std::cos(0.2 * CV_PI / 180)) << "scene " << seed;
+    EXPECT_NEAR(d.d, w.d - w.n.dot(centre), 0.002) << "scene " << seed;
+    EXPECT_NEAR(d.plane_points, w.plane_points, 0.02 * w.plane_points) << "scene " << seed;
+  }
+}
+
+TEST(StereoDesk, LevelIsAskedOfTheRobotBaseOrOfACameraLookingDown) {
+  const double deg = CV_PI / 180;
+  const cv::Vec3d to_camera(0, 0, -1);  // camera frame: the camera in front of the plane
+  // Robot base: the angle to Z, either sign.
+  EXPECT_NEAR(levelAngle({0, 0, 1}, {0, 0, 1}, false), 0, 1e-12);
+  EXPECT_NEAR(levelAngle({0, 0, -1}, {0, 0, 1}, false), 0, 1e-12);
+  EXPECT_NEAR(levelAngle({1, 0, 0}, {0, 0, 1}, false), 90 * deg, 1e-12);
+  // Camera frame: up for a camera looking level (0, -1, 0), straight down (0, 0, -1), or
+  // anything between is level; roll is not.
+  EXPECT_NEAR(levelAngle({0, -1, 0}, {0, -1, 0}, true), 0, 1e-12);
+  EXPECT_NEAR(levelAngle({0, 0, -1}, to_camera, true), 0, 1e-12);
+  EXPECT_NEAR(levelAngle({0, -std::cos(50 * deg), -std::sin(50 * deg)}, to_camera, true), 0, 1e-12);
+  EXPECT_NEAR(levelAngle({0, 2 * std::cos(50 * deg), 2 * std::sin(50 * deg)}, to_camera, true), 0,
+              1e-12);  // oriented towards the camera, any length
+  EXPECT_NEAR(levelAngle({std::sin(20 * deg), -std::cos(20 * deg), 0}, {0, -1, 0}, true), 20 * deg,
+              1e-9);
+  EXPECT_NEAR(levelAngle({1, 0, 0}, {1, 0, 0}, true), 90 * deg, 1e-12);  // a wall to the side
+  // The ceiling (its normal towards the camera points down in the image) at no pitch.
+  EXPECT_NEAR(levelAngle({0, 1, 0}, {0, 1, 0}, true), 90 * deg, 1e-12);
+  // Beyond the quarter: a plane tilted back past the line of sight is measured from it.
+  EXPECT_NEAR(levelAngle({0, std::sin(10 * deg), -std::cos(10 * deg)}, to_camera, true), 10 * deg,
+              1e-9);
+}
+
 // A wider lens (f = 650 px at 1024: the desk fills 19-21 % of the image) still finds the desk:
 // the region's size is judged as a solid angle and an area on the plane, not as a share of
 // the image (which refused every such desk). The plane is measured less well there (about 2.3
