@@ -25,7 +25,7 @@ const char* kHelp =
     "prints the reprojection and epipolar errors and the baseline.\n"
     "  --board WxH         inner corners of the chessboard (default 9x6; without --board,\n"
     "                      images of another board are calibrated with the board they hold)\n"
-    "  --square M          side of a square in metres (default 0.025)\n"
+    "  --square M          side of a square in metres, at most 0.5 (default 0.025)\n"
     "  --left-prefix P     (default left)\n"
     "  --right-prefix P    (default right)\n"
     "  --fix-aspect        fx = fy\n"
@@ -49,7 +49,7 @@ int runCalibrate(const std::vector<std::string>& argv) {
                {"fix-aspect", "rational", "keep-all-pairs"});
   camera::ChessboardOptions o;
   o.inner_corners = a.size("board", o.inner_corners, 2, 100);
-  o.square_m = a.number("square", o.square_m, 1e-4, 10);
+  o.square_m = a.number("square", o.square_m, 1e-4, 0.5);  // metres: 25, for 25 mm, is refused
   o.fix_aspect_ratio = a.has("fix-aspect");
   o.rational_model = a.has("rational");
   o.drop_outlier_pairs = !a.has("keep-all-pairs");

@@ -1,6 +1,7 @@
 #include "camera/stereo_calibration.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -153,6 +154,17 @@ void StereoCalibration::check() const {
   const double baseline = cv::norm(cl - cr);
   if (!std::isfinite(baseline) || baseline < 1e-6)
     fail("P_L and P_R have the same camera centre: no stereo baseline to triangulate with");
+  // The chain's lengths are metres (book heights, the desk's size, the depth range): a rig whose
+  // cameras are more than kMaxBaselineM apart is a calibration in other units, most often
+  // millimetres (a 12 cm rig then has a baseline of 120 "metres").
+  if (baseline > kMaxBaselineM) {
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "P_L and P_R put the cameras %.4g m apart (at most %.0f m expected): the world "
+                  "must be in metres (a calibration in millimetres is 1000 times too large)",
+                  baseline, kMaxBaselineM);
+    fail(what);
+  }
 }
 
 cv::Matx33d StereoCalibration::fundamental() const {

@@ -24,9 +24,11 @@ struct StereoCalibration {
   std::optional<Lens> lens_R;
 
   // Throws rovis::Error(kBadCalibration) naming the first problem: non-finite entries, a
-  // projection matrix whose left 3x3 block is singular, coincident camera centres, a
-  // non-positive image size, or a singular K.
+  // projection matrix whose left 3x3 block is singular, coincident camera centres, cameras more
+  // than kMaxBaselineM apart (a world in millimetres), a non-positive image size, or a
+  // singular K.
   void check() const;
+  static constexpr double kMaxBaselineM = 5.0;
 
   // Camera centre in world coordinates (the right null vector of P).
   static cv::Vec3d cameraCentre(const cv::Matx34d& P);

@@ -102,6 +102,17 @@ TEST_F(CalibrationIo, SameCameraCentre) {
   expectError(path("same.yml"), ErrorCode::kBadCalibration, "same camera centre");
 }
 
+TEST_F(CalibrationIo, AWorldInMillimetres) {
+  // The sample rig with every length in millimetres: its cameras are "metres" apart.
+  StereoCalibration c = sample();
+  const double baseline = cv::norm(StereoCalibration::cameraCentre(c.P_L) - StereoCalibration::cameraCentre(c.P_R));
+  ASSERT_LT(baseline, StereoCalibration::kMaxBaselineM);
+  for (cv::Matx34d* P : {&c.P_L, &c.P_R})
+    for (int i = 0; i < 3; ++i) (*P)(i, 3) *= 1000;
+  saveCalibration(c, path("mm.yml"));
+  expectError(path("mm.yml"), ErrorCode::kBadCalibration, "millimetres");
+}
+
 TEST_F(CalibrationIo, BadImageSize) {
   write("sz.yml",
         "%YAML:1.0\n---\nimage_width: 0\nimage_height: 480\n"
