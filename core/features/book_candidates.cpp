@@ -85,8 +85,8 @@ struct ParallelPair {
 
 std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const FeatureOptions& o,
                                       bool* truncated, const Occluders* occluders,
-                                      std::shared_ptr<const LineSupport> built,
-                                      std::shared_ptr<const LineSupport>* built_out) {
+                                      std::shared_ptr<const LineSupport> plain,
+                                      std::shared_ptr<const LineSupport>* support_out) {
   o.check();
   if (truncated) *truncated = false;
   std::vector<Candidate> out;
@@ -98,12 +98,12 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
         ErrorCode::kBadArgument,
         "occluder labels must be 8-bit, one channel, of the ROI's size, for at most 8 outlines");
   std::vector<Line> lines = s.lines;
-  if (!built || !built->builtWith(o.support_tolerance_px, o.alignment_tol_deg, s.lines.size()))
-    built = std::make_shared<const LineSupport>(s, o.support_tolerance_px, o.alignment_tol_deg);
-  if (built_out) *built_out = built;
+  if (!plain || !plain->builtFor(s, o.support_tolerance_px, o.alignment_tol_deg))
+    plain = std::make_shared<const LineSupport>(s, o.support_tolerance_px, o.alignment_tol_deg);
+  if (support_out) *support_out = plain;
   std::optional<LineSupport> marked;  // with occluders, a copy to mark them in
-  if (occluded) marked.emplace(*built);
-  const LineSupport& support = marked ? *marked : *built;
+  if (occluded) marked.emplace(*plain);
+  const LineSupport& support = marked ? *marked : *plain;
   if (occluded) {
     marked->hide(hidden);  // before the hidden sides are looked for; add() extends it
     if (lines.size() >= 3) {

@@ -124,14 +124,14 @@ struct Occluders {
 // lies inside the outline (within 4 px) hides nothing of it: it is a part of that cover, not in
 // front of it. Throws rovis::Error(kBadArgument) for labels of another size or type, or more
 // than 8 occluders.
-// `support`: the edge evidence along s.lines (LineSupport of s with the options' tolerances),
+// `plain`: the edge evidence along s.lines (LineSupport of s with the options' tolerances),
 // when already built for this segmentation (the search under occluders runs on the segmentation
 // already searched); built here when null. *support_out, when given, receives the one used
 // (before any occluders are marked).
 std::vector<Candidate> findCandidates(const segmentation::Segmentation& s,
                                       const FeatureOptions& options, bool* truncated = nullptr,
                                       const Occluders* occluders = nullptr,
-                                      std::shared_ptr<const LineSupport> support = nullptr,
+                                      std::shared_ptr<const LineSupport> plain = nullptr,
                                       std::shared_ptr<const LineSupport>* support_out = nullptr);
 
 }  // namespace rovis::features

@@ -13,8 +13,19 @@ LineSupport::LineSupport(const segmentation::Segmentation& s, double tolerance_p
 
 LineSupport::LineSupport(const segmentation::Segmentation& s, const std::vector<Line>& lines,
                          double tolerance_px, double alignment_tol_deg)
-    : rect_(s.roi.rect), tolerance_px_(tolerance_px), alignment_tol_deg_(alignment_tol_deg) {
+    : rect_(s.roi.rect), edges_data_(s.edges.data), tolerance_px_(tolerance_px),
+      alignment_tol_deg_(alignment_tol_deg) {
   add(s, lines);
+}
+
+bool LineSupport::builtFor(const segmentation::Segmentation& s, double tolerance_px,
+                           double alignment_tol_deg) const {
+  if (tolerance_px != tolerance_px_ || alignment_tol_deg != alignment_tol_deg_ ||
+      s.edges.data != edges_data_ || s.roi.rect != rect_ || s.lines.size() > lines_.size())
+    return false;
+  for (size_t i = 0; i < s.lines.size(); ++i)
+    if (s.lines[i].rho != lines_[i].rho || s.lines[i].theta != lines_[i].theta) return false;
+  return true;
 }
 
 void LineSupport::add(const segmentation::Segmentation& s, const std::vector<Line>& more) {

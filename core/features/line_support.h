@@ -29,11 +29,10 @@ class LineSupport {
   // Profiles for more lines (indices continue), of the same segmentation.
   void add(const segmentation::Segmentation& s, const std::vector<segmentation::Line>& more);
   SideCount count(int line, const cv::Point2d& from, const cv::Point2d& to) const;
-  // What it was built for: these tolerances, and how many lines.
-  bool builtWith(double tolerance_px, double alignment_tol_deg, size_t lines) const {
-    return tolerance_px == tolerance_px_ && alignment_tol_deg == alignment_tol_deg_ &&
-           lines == lines_.size();
-  }
+  // Whether it was built for this segmentation (the same edge image and lines) with these
+  // tolerances.
+  bool builtFor(const segmentation::Segmentation& s, double tolerance_px,
+                double alignment_tol_deg) const;
   // Ends of the runs of backed samples along the line of at least min_run samples (gaps up to
   // max_gap), full-image pixels, except ends next to hidden samples (hide()): where a border
   // stops in the open, at a corner.
@@ -70,6 +69,7 @@ class LineSupport {
   std::vector<Profile> profiles_;
   std::vector<segmentation::Line> lines_;
   cv::Rect rect_;
+  const uchar* edges_data_ = nullptr;  // the segmentation's edge image it was built on
   double tolerance_px_ = 0, alignment_tol_deg_ = 0;
   cv::Mat labels_;
   std::vector<uint8_t> crosses_, touches_;

@@ -133,6 +133,15 @@ TEST(OccludedCandidates, ReusesThePlainSearchsEdgeEvidence) {
   std::shared_ptr<const LineSupport> used;
   EXPECT_EQ(findCandidates(sc.s, {}, nullptr, nullptr, strict, &used).size(), first.size());
   EXPECT_NE(used, strict);
+  // Nor is one of another segmentation (another image: its edges are not these).
+  const Segmentation other = segmentation::segment(sc.img.clone(), whole(sc.img), {});
+  const auto foreign = std::make_shared<const LineSupport>(other, FeatureOptions{}.support_tolerance_px,
+                                                           FeatureOptions{}.alignment_tol_deg);
+  EXPECT_TRUE(foreign->builtFor(other, FeatureOptions{}.support_tolerance_px, FeatureOptions{}.alignment_tol_deg));
+  EXPECT_FALSE(foreign->builtFor(sc.s, FeatureOptions{}.support_tolerance_px, FeatureOptions{}.alignment_tol_deg));
+  findCandidates(sc.s, {}, nullptr, nullptr, foreign, &used);
+  EXPECT_NE(used, foreign);
+  EXPECT_TRUE(plain->builtFor(sc.s, FeatureOptions{}.support_tolerance_px, FeatureOptions{}.alignment_tol_deg));
 }
 
 TEST(OccludedCandidates, AnOutlineHiddenTooMuchIsNoBook) {
