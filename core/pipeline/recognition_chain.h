@@ -266,15 +266,15 @@ struct StereoResult {
 // marker, recognizeStereo may then choose another from the desk it measures in stereo.
 int chainWorkingWidth(const cv::Mat& image, const ChainOptions& options);
 
-// ROI from an explicit rectangle or, without one, from the desk marker (throws
-// rovis::Error(kNotFound) when the marker is not in view, unless whole_image_without_marker).
-// Either way without the image's dark frame (options.frame; kNotFound when the ROI lies in it).
 // The result's world coordinates taken into another world, X' = T X (T rigid): the books'
 // corners and frames (Euler angles recomputed), the desk plane and the stereo desk. What a
 // calibration in the left camera's frame gives, moved into the robot base by the rig's pose
 // (a hand-eye calibration found later), or back (rovis-cli demo --camera-world).
 void transformWorld(StereoResult* result, const cv::Matx44d& T);
 
+// ROI from an explicit rectangle or, without one, from the desk marker (throws
+// rovis::Error(kNotFound) when the marker is not in view, unless whole_image_without_marker).
+// Either way without the image's dark frame (options.frame; kNotFound when the ROI lies in it).
 ImageRoi findRoi(const cv::Mat& grey, const std::optional<cv::Rect>& explicit_roi,
                  const ChainOptions& options, std::optional<roi::MarkerDetection>* marker);
 

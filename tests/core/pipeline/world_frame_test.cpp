@@ -48,6 +48,19 @@ TEST(WorldFrame, ChainDoesNotDependOnTheWorldFrameOrTheScaleOfP) {
       ASSERT_TRUE(a.books[k].height_above_desk_m && b.books[k].height_above_desk_m);
       EXPECT_NEAR(*a.books[k].height_above_desk_m, *b.books[k].height_above_desk_m, 4e-4);
     }
+    // transformWorld takes the moved world's results back: corners, frames, the desk plane.
+    StereoResult back = b;
+    transformWorld(&back, T_inv);
+    ASSERT_TRUE(a.desk_plane && back.desk_plane) << seed;
+    EXPECT_GT(a.desk_plane->n.dot(back.desk_plane->n), std::cos(0.01 * CV_PI / 180)) << seed;
+    EXPECT_NEAR(a.desk_plane->d, back.desk_plane->d, 1e-4) << seed;
+    for (size_t k = 0; k < a.books.size(); ++k) {
+      for (int i = 0; i < 4; ++i)
+        EXPECT_LT(cv::norm(a.books[k].corners_world[i] - back.books[k].corners_world[i]), 4e-4) << seed;
+      EXPECT_LT(cv::norm(a.books[k].frame.origin - back.books[k].frame.origin), 4e-4) << seed;
+      EXPECT_LT(angleDifferenceDeg(a.books[k].frame.psi_deg, back.books[k].frame.psi_deg), 0.1) << seed;
+      EXPECT_LT(angleDifferenceDeg(a.books[k].frame.phi_deg, back.books[k].frame.phi_deg), 0.1) << seed;
+    }
   }
 }
 
