@@ -13,32 +13,6 @@ namespace rovis::camera {
 
 namespace {
 
-// P = K [R | t] with K upper triangular, positive diagonal, K(2,2) = 1.
-struct Pose {
-  cv::Matx33d K, R;
-  cv::Vec3d t;
-};
-
-Pose decompose(cv::Matx34d P) {
-  cv::Matx33d M = P.get_minor<3, 3>(0, 0);
-  if (cv::determinant(M) < 0) {
-    P = -P;
-    M = -M;
-  }
-  cv::Matx33d U, Q;
-  cv::RQDecomp3x3(M, U, Q);
-  for (int i = 0; i < 3; ++i) {
-    if (U(i, i) >= 0) continue;
-    for (int r = 0; r < 3; ++r) U(r, i) = -U(r, i);
-    for (int c = 0; c < 3; ++c) Q(i, c) = -Q(i, c);
-  }
-  Pose p;
-  p.t = U.inv() * cv::Vec3d(P(0, 3), P(1, 3), P(2, 3));
-  p.K = U * (1.0 / U(2, 2));
-  p.R = Q;
-  return p;
-}
-
 // Intrinsics of the image scaled by s (pixel centres at s (x + 0.5) - 0.5).
 cv::Matx33d scaled(const cv::Matx33d& K, double s) {
   const cv::Matx33d S(s, 0, 0.5 * s - 0.5, 0, s, 0.5 * s - 0.5, 0, 0, 1);
@@ -68,7 +42,8 @@ RectifiedPair rectifyPair(const cv::Mat& grey_L, const cv::Mat& grey_R,
   if (grey_L.size() != grey_R.size() || grey_L.size() != calib.image_size)
     throw Error(ErrorCode::kBadImage, "dense stereo needs two images of the calibration's size");
   if (working_width_px < 16) throw Error(ErrorCode::kBadArgument, "dense stereo: working width below 16 px");
-  const Pose L = decompose(calib.P_L), R = decompose(calib.P_R);
+  const CameraPose L = StereoCalibration::decompose(calib.P_L),
+                   R = StereoCalibration::decompose(calib.P_R);
   RectifiedPair out;
   const double s = std::min(1.0, static_cast<double>(working_width_px) / grey_L.cols);
   out.scale = s;

@@ -113,24 +113,43 @@ cv::Vec3d StereoCalibration::cameraCentre(const cv::Matx34d& P) {
   return -(M.inv() * p4);
 }
 
+CameraPose StereoCalibration::decompose(const cv::Matx34d& P_in) {
+  cv::Matx34d P = P_in;
+  cv::Matx33d M = P.get_minor<3, 3>(0, 0);
+  if (cv::determinant(M) < 0) {  // P and -P are one camera
+    P = -P;
+    M = -M;
+  }
+  cv::Matx33d U, Q;
+  cv::RQDecomp3x3(M, U, Q);
+  for (int i = 0; i < 3; ++i) {  // a negative focal length is a flipped axis
+    if (U(i, i) >= 0) continue;
+    for (int r = 0; r < 3; ++r) U(r, i) = -U(r, i);
+    for (int c = 0; c < 3; ++c) Q(i, c) = -Q(i, c);
+  }
+  CameraPose p;
+  p.t = U.inv() * cv::Vec3d(P(0, 3), P(1, 3), P(2, 3));
+  p.K = U * (1.0 / U(2, 2));
+  p.R = Q;
+  return p;
+}
+
 cv::Matx44d StereoCalibration::worldFromCamera(const cv::Matx34d& P) {
-  cv::Mat K, R, C;
-  cv::decomposeProjectionMatrix(cv::Mat(P), K, R, C);
-  cv::Matx33d Rc(R);
-  // decomposeProjectionMatrix leaves the signs of K's diagonal to the RQ step; P and -P are one
-  // camera, and a negative focal length is a flipped axis: make K's diagonal positive.
-  const cv::Matx33d Kc(K);
-  for (int i = 0; i < 3; ++i)
-    if (Kc(i, i) < 0)
-      for (int j = 0; j < 3; ++j) Rc(i, j) = -Rc(i, j);
-  if (cv::determinant(Rc) < 0) Rc = -Rc;  // P up to sign
-  const cv::Vec3d centre = cameraCentre(P);
+  const CameraPose p = decompose(P);
+  const cv::Matx33d Rt = p.R.t();
+  const cv::Vec3d centre = -(Rt * p.t);
   cv::Matx44d T = cv::Matx44d::eye();
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) T(i, j) = Rc(j, i);
+    for (int j = 0; j < 3; ++j) T(i, j) = Rt(i, j);
     T(i, 3) = centre[i];
   }
   return T;
+}
+
+bool StereoCalibration::isCameraFrame(const cv::Matx34d& P) {
+  const CameraPose p = decompose(P);
+  return cv::norm(p.R - cv::Matx33d::eye(), cv::NORM_INF) < 1e-9 &&
+         cv::norm(p.t, cv::NORM_INF) < 1e-9;
 }
 
 StereoCalibration StereoCalibration::inLeftCameraFrame(cv::Matx44d* world_from_left) const {

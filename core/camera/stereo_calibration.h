@@ -16,6 +16,11 @@ struct Lens {
   cv::Mat D;      // distortion coefficients in OpenCV's order (k1 k2 p1 p2 [k3 ...]), 1xN double
 };
 
+struct CameraPose {
+  cv::Matx33d K, R;
+  cv::Vec3d t;
+};
+
 struct StereoCalibration {
   cv::Matx34d P_L;  // world -> left image, pixels
   cv::Matx34d P_R;  // world -> right image, pixels
@@ -52,10 +57,14 @@ struct StereoCalibration {
   // World point -> pixel of P (ideal, no distortion applied).
   static cv::Point2d project(const cv::Matx34d& P, const cv::Vec3d& X);
 
+  // P = s K [R | t] (any scale s, also negative) with K upper triangular, positive diagonal,
+  // K(2,2) = 1, R a rotation.
+  static CameraPose decompose(const cv::Matx34d& P);
   // The camera of P in the world: the rigid transform X_world = T X_camera (x right, y down in
-  // the image, z along the optical axis), from P = K [R | t] (K upper triangular, positive
-  // diagonal).
+  // the image, z along the optical axis), from decompose(P).
   static cv::Matx44d worldFromCamera(const cv::Matx34d& P);
+  // Whether P maps the world as the camera's own frame: P = s K [I | 0].
+  static bool isCameraFrame(const cv::Matx34d& P);
   // The same rig with the left camera's frame as the world (P_L = K_L [I | 0]), as a stereo
   // calibration from chessboards alone gives it; *world_from_left, when given, receives the
   // transform that takes its world points back into this one's world.

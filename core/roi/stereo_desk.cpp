@@ -87,15 +87,6 @@ std::optional<PlaneFit> refit(const std::vector<Point3>& pts, const PlaneFit& p,
 
 }  // namespace
 
-bool isCameraFrame(const cv::Matx34d& P) {
-  const double scale = std::sqrt(P(2, 0) * P(2, 0) + P(2, 1) * P(2, 1) + P(2, 2) * P(2, 2));
-  if (!(scale > 0)) return false;
-  const double eps = 1e-9 * scale;  // P = K [I | 0] up to scale: K upper triangular, no t
-  return std::abs(P(1, 0)) <= eps && std::abs(P(2, 0)) <= eps && std::abs(P(2, 1)) <= eps &&
-         std::abs(P(0, 3)) <= eps * 1e3 && std::abs(P(1, 3)) <= eps * 1e3 &&
-         std::abs(P(2, 3)) <= eps;
-}
-
 double levelAngle(const cv::Vec3d& normal, const cv::Vec3d& towards_camera, bool camera_world) {
   cv::Vec3d n = normal * (1.0 / cv::norm(normal));
   if (!camera_world) return std::acos(std::min(1.0, std::abs(n[2])));
@@ -227,7 +218,7 @@ StereoDesk deskFromStereo(const cv::Mat& grey_L, const cv::Mat& grey_R,
   // it can be the desk (walls and the desk's front face cannot). Of those, one that lies on no
   // other is preferred. A world that is the left camera's frame says nothing of the vertical
   // (levelAngle).
-  const bool camera_world = isCameraFrame(calib.P_L);
+  const bool camera_world = camera::StereoCalibration::isCameraFrame(calib.P_L);
   const double max_tilt = o.max_tilt_from_z_deg * CV_PI / 180.0;
   int chosen = -1;
   for (int pass = 0; pass < 2 && chosen < 0; ++pass)

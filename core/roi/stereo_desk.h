@@ -89,9 +89,6 @@ struct StereoDesk {
   cv::Matx33d imageFromPlane(const cv::Matx34d& P) const;
 };
 
-// Whether P maps the world as the camera's own frame: P = K [I | 0] up to scale.
-bool isCameraFrame(const cv::Matx34d& P);
-
 // How far a plane with this normal is from level, in radians (towards_camera: from the plane to
 // the left camera). With the robot base as the world: the angle to its Z axis. With the left
 // camera's frame as the world (camera_world), where the vertical is not known: the angle to the

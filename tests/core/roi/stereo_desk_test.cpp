@@ -75,8 +75,8 @@ TEST(StereoDesk, AWorldThatIsTheCamerasFrameStillFindsTheDesk) {
   const cv::Matx33d Rw = Rt.t();
   const cv::Vec3d centre(T(0, 3), T(1, 3), T(2, 3));
   EXPECT_LT(cv::norm(centre - camera::StereoCalibration::cameraCentre(robot.P_L)), 1e-9);
-  ASSERT_TRUE(isCameraFrame(cam.P_L));
-  ASSERT_FALSE(isCameraFrame(robot.P_L));
+  ASSERT_TRUE(camera::StereoCalibration::isCameraFrame(cam.P_L));
+  ASSERT_FALSE(camera::StereoCalibration::isCameraFrame(robot.P_L));
   for (int seed : {1, 2}) {
     const Pair p = markerless(seed);
     const StereoDesk d = deskFromStereo(p.left, p.right, cam);
