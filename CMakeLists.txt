@@ -53,6 +53,10 @@ if(ROVIS_BUILD_GUI)
 endif()
 add_subdirectory(app)
 
+# A second renderer of the simulated desk (VTK), for tests and bench/vtk_scenes.cpp.
+if(ROVIS_BUILD_GUI AND (ROVIS_BUILD_TESTS OR ROVIS_BUILD_BENCHMARKS))
+  add_subdirectory(tests/support/vtk_desk)
+endif()
 if(ROVIS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -13,3 +13,9 @@ target_link_libraries(rovis_controller_study PRIVATE rovis_eval rovis_control)
 # Not a benchmark: the best the thresholds could do per illumination band (docs/paper-notes.md).
 add_executable(rovis_threshold_oracle threshold_oracle.cpp)
 target_link_libraries(rovis_threshold_oracle PRIVATE rovis_eval)
+
+# Not a benchmark: the chain on scenes drawn by VTK instead of core/sim (needs X; see the file).
+if(TARGET rovis_vtk_desk)
+  add_executable(rovis_vtk_scenes vtk_scenes.cpp)
+  target_link_libraries(rovis_vtk_scenes PRIVATE rovis_eval rovis_vtk_desk)
+endif()

@@ -25,6 +25,15 @@ foreach(_dir ${_stage_dirs})
 endforeach()
 
 add_subdirectory(app)
+# The chain on scenes drawn by VTK instead of core/sim (tests/support/vtk_desk): needs X.
+if(TARGET rovis_vtk_desk)
+  add_executable(rovis_vtk_desk_test vtk/vtk_desk_test.cpp)
+  target_link_libraries(rovis_vtk_desk_test PRIVATE rovis_eval rovis_vtk_desk GTest::gtest
+                        GTest::gtest_main)
+  add_test(NAME rovis_vtk_desk_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ui/run_under_x.sh $<TARGET_FILE:rovis_vtk_desk_test>)
+  set_tests_properties(rovis_vtk_desk_test PROPERTIES TIMEOUT 600)
+endif()
 if(ROVIS_BUILD_GUI)
   add_subdirectory(ui)
 endif()

@@ -1,0 +1,158 @@
+// rovis_vtk_scenes: the chain on the simulator's scenes drawn by another renderer (VTK,
+// tests/support/vtk_desk), scored against the ground truth like `rovis-cli demo`. Not a test and
+// not a benchmark: the measurement behind README's "scenes rendered by VTK" figures.
+//
+//   tests/ui/run_under_x.sh build/bench/rovis_vtk_scenes --scenes 100 [--seed 1] [--lux 500]
+//       [--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] [--diagnose]
+//       [--method open|closed|median|otsu]   (the evaluation's threshold methods; default open)
+//
+// --out DIR writes every scene as DIR/scene_N/{left.png,right.png,calib.yml,desk.yml,truth.json},
+// the layout `rovis-cli simulate` writes, so `rovis-cli detect` can be run on them.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "common/error.h"
+#include "eval/closed_loop_method.h"
+#include "eval/evaluation.h"
+#include "eval/scene_evaluation.h"
+#include "vtk_desk/vtk_desk_renderer.h"
+
+using namespace rovis;
+
+namespace {
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr,
+               "rovis_vtk_scenes: %s\nusage: rovis_vtk_scenes [--seed N] [--scenes K] [--lux L] "
+               "[--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] "
+               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG]\n",
+               why.c_str());
+  std::exit(2);
+}
+
+double number(const std::string& flag, const char* text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(v >= lo && v <= hi))
+    usage(flag + " takes a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int first = 1, n = 10;
+  std::string out;
+  bool diagnose = false;
+  std::string method_name = "open";
+  pipeline::ChainOptions options;
+  testing::VtkRenderOptions ro;
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) usage(f + " needs a value");
+      return argv[++i];
+    };
+    if (f == "--seed") first = static_cast<int>(number(f, value(), 0, 2e9));
+    else if (f == "--scenes") n = static_cast<int>(number(f, value(), 1, 10000));
+    else if (f == "--lux") ro.lux = number(f, value(), 1, 5000);
+    else if (f == "--daylight") ro.daylight_fraction = number(f, value(), 0, 1);
+    else if (f == "--jpeg-quality") ro.jpeg_quality = static_cast<int>(number(f, value(), 1, 100));
+    else if (f == "--no-shadows") ro.shadows = false;
+    else if (f == "--no-bayer") ro.bayer = false;
+    else if (f == "--out") out = value();
+    else if (f == "--diagnose") diagnose = true;
+    else if (f == "--method") method_name = value();
+    else if (f == "--canny-high") options.boundary.canny_high = number(f, value(), 1, 255);
+    else if (f == "--hough-threshold") options.boundary.hough_threshold = static_cast<int>(number(f, value(), 1, 1000));
+    else usage("unknown option " + f);
+  }
+  try {
+    testing::VtkDeskRenderer renderer;
+    const sim::RigOptions rig;
+    const camera::StereoCalibration calib = sim::rigCalibration(rig);
+    eval::Method method;
+    if (method_name == "open") method = eval::openLoopMethod(options);
+    else if (method_name == "closed") method = eval::closedLoopMethod(options);
+    else if (method_name == "median") method = eval::medianMethod(options);
+    else if (method_name == "otsu") method = eval::otsuMethod(options);
+    else usage("--method takes open, closed, median or otsu");
+    const eval::MatchOptions match;
+    int required = 0, found = 0, detections = 0, falses = 0, matched = 0, failed = 0;
+    double sum_pos = 0, sum_psi = 0, max_pos = 0;
+    std::map<std::string, int> losses, false_kinds;
+    for (int s = first; s < first + n; ++s) {
+      const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
+      const testing::VtkStereoRender r = renderer.render(scene, rig, ro, static_cast<uint64_t>(s));
+      if (!out.empty()) {
+        const std::string dir = out + "/scene_" + std::to_string(s);
+        std::filesystem::create_directories(dir);
+        if (!cv::imwrite(dir + "/left.png", r.left) || !cv::imwrite(dir + "/right.png", r.right))
+          throw Error(ErrorCode::kFileNotFound, "cannot write the images into " + dir);
+        camera::saveCalibration(calib, dir + "/calib.yml");
+        roi::saveDeskGeometry(sim::deskGeometry(scene.desk), dir + "/desk.yml");
+        sim::writeTruthJson(r.truth, dir + "/truth.json");
+      }
+      pipeline::StereoResult res;
+      try {
+        eval::MethodInfo info;
+        res = method.run(r.left, r.right, calib, &info);
+      } catch (const Error& e) {
+        const eval::SceneScore sc = eval::scoreScene(r.truth, {}, match);
+        std::printf("scene %d: %zu books, the chain failed: %s\n", s, r.truth.books.size(), e.what());
+        required += sc.required;
+        ++failed;
+        if (diagnose) losses["chain failed"] += sc.required;
+        continue;
+      }
+      const eval::SceneScore sc = eval::scoreScene(r.truth, res.books, match);
+      std::printf("scene %d: %zu books, %d to find, %d found, %d detected, %d false\n", s,
+                  r.truth.books.size(), sc.required, sc.found, sc.detections, sc.false_detections);
+      for (const auto& e : sc.errors) {
+        sum_pos += e.position_error_m;
+        sum_psi += e.psi_error_deg;
+        max_pos = std::max(max_pos, e.position_error_m);
+        ++matched;
+      }
+      if (diagnose) {
+        for (const auto& d : eval::diagnoseScene(r.truth, res, match)) {
+          if (d.loss == eval::Loss::kFound) continue;
+          std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
+          ++losses[eval::lossName(d.loss)];
+        }
+        for (const auto& f : eval::diagnoseFalseDetections(r.truth, res.books, match)) {
+          std::printf("  false detection %d: %s\n", f.detection, eval::falseKindName(f.kind));
+          ++false_kinds[eval::falseKindName(f.kind)];
+        }
+      }
+      required += sc.required;
+      found += sc.found;
+      detections += sc.detections;
+      falses += sc.false_detections;
+    }
+    std::printf("\n%s loop, VTK-rendered scenes %d-%d at %.0f lx (daylight %.2f, shadows %s, %s%s): found "
+                "%d of %d books (%.1f %%), %d of %d detections false, mean position error "
+                "%.2f mm (max %.2f), mean psi error %.2f deg\n",
+                method_name.c_str(), first, first + n - 1, ro.lux, ro.daylight_fraction, ro.shadows ? "on" : "off",
+                ro.bayer ? "Bayer" : "RGB",
+                ro.jpeg_quality ? (", JPEG " + std::to_string(ro.jpeg_quality)).c_str() : "",
+                found, required, required ? 100.0 * found / required : 100.0, falses, detections,
+                matched ? 1000 * sum_pos / matched : 0.0, 1000 * max_pos,
+                matched ? sum_psi / matched : 0.0);
+    if (failed) std::printf("the chain failed on %d of the %d scenes\n", failed, n);
+    if (diagnose) {
+      for (const auto& [k, v] : losses) std::printf("  lost: %-28s %d\n", k.c_str(), v);
+      for (const auto& [k, v] : false_kinds) std::printf("  false: %-44s %d\n", k.c_str(), v);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rovis_vtk_scenes: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
