@@ -458,6 +458,7 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
   // T_HG when more than T_HG of its edge pixels are its own.
   LineExplainer explainer(edges, dx, dy, o);
   std::vector<Line> lines;
+  std::vector<int> own_run;
   if (static_cast<int>(raw.size()) > o.max_maxima) raw.resize(static_cast<size_t>(o.max_maxima));
   for (const auto& m : raw) {
     const int own = explainer.explain(m);
@@ -468,9 +469,23 @@ std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::
     // Shift from ROI to full-image coordinates: rho' = rho + offset . n
     l.rho = m[0] + offset.x * std::cos(l.theta) + offset.y * std::sin(l.theta);
     lines.push_back(l);
-    if (static_cast<int>(lines.size()) >= o.max_lines) break;
+    own_run.push_back(own);
   }
-  return lines;
+  if (static_cast<int>(lines.size()) <= o.max_lines) return lines;
+  // More lines than the cap: keep those with the longest own evidence, in the order above.
+  // Not the most votes: where a grained desk top floods the ROI with edges, its long lines
+  // collect votes from scattered grain across the whole desk and would push every book side
+  // out (simulated scene 2 at T_H = 40: 120 grain lines, no candidate), while a book's side is
+  // one contiguous run.
+  std::vector<int> idx(lines.size());
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return own_run[a] > own_run[b]; });
+  idx.resize(static_cast<size_t>(o.max_lines));
+  std::sort(idx.begin(), idx.end());
+  std::vector<Line> kept;
+  kept.reserve(idx.size());
+  for (int i : idx) kept.push_back(lines[i]);
+  return kept;
 }
 
 Segmentation segment(const cv::Mat& image, const ImageRoi& roi, const BoundaryOptions& o) {

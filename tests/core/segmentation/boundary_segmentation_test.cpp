@@ -33,6 +33,50 @@ TEST(BoundarySegmentation, FindsTheFourSidesOfARotatedRectangle) {
   EXPECT_EQ(s.lines.size(), 4u);
 }
 
+// A grained desk: 75 long thin horizontal streaks across the whole image, broken every 40 px, so
+// each collects far more votes than a book side but none has more than 40 contiguous pixels.
+// The cap on lines (max_lines) keeps the rectangle's four sides, whose evidence is contiguous,
+// instead of the 120 streaks with the most votes.
+TEST(BoundarySegmentation, TheLineCapKeepsContiguousSidesOverAFloodOfGrain) {
+  const Quad q = test::rotatedRect({420, 300}, 200, 140, 8);
+  cv::Mat img = test::renderQuads({840, 600}, 120, {});
+  for (int k = 0; k < 75; ++k) {
+    const int y = 8 * k;
+    for (int x0 = (k * 13) % 40; x0 < img.cols; x0 += 52)
+      cv::line(img, {x0, y}, {std::min(img.cols - 1, x0 + 40), y}, cv::Scalar(0), 1);
+  }
+  // The book on top of the grain.
+  const cv::Mat book = test::renderQuads(img.size(), 120, {{q, 200}});
+  const cv::Mat inside = test::renderQuads(img.size(), 0, {{q, 255}}) > 127;
+  book.copyTo(img, inside);
+  BoundaryOptions o;
+  o.max_lines = 1000;
+  const Segmentation all = segment(img, whole(img), o);
+  o.max_lines = 40;
+  const Segmentation s = segment(img, whole(img), o);
+  ASSERT_GT(all.lines.size(), 80u) << "the grain must flood the cap";
+  ASSERT_EQ(static_cast<int>(s.lines.size()), o.max_lines);
+  auto sideLine = [&](const std::vector<Line>& lines, int k) -> const Line* {
+    const cv::Point2d a = q[k], b = q[(k + 1) % 4];
+    const cv::Point2d mid = (a + b) * 0.5, d = (b - a) / cv::norm(b - a);
+    for (const auto& l : lines) {
+      const double cross = std::abs(l.direction().x * d.y - l.direction().y * d.x);
+      if (cross < std::sin(1.5 * CV_PI / 180) && std::abs(l.distance(mid)) < 1.5) return &l;
+    }
+    return nullptr;
+  };
+  for (int k = 0; k < 4; ++k) {
+    const Line* side = sideLine(all.lines, k);
+    ASSERT_NE(side, nullptr) << "side " << k;
+    // The streaks outvote it: the 40 lines with the most votes would not hold it.
+    int stronger = 0;
+    for (const auto& l : all.lines) stronger += l.votes > side->votes;
+    EXPECT_GE(stronger, o.max_lines) << "side " << k;
+    const bool found = sideLine(s.lines, k) != nullptr;
+    EXPECT_TRUE(found) << "side " << k;
+  }
+}
+
 // Two borders 1 degree and 1 px apart in (rho, theta) but 600 px from the origin, so 3.4-8.5 px
 // apart where their edges are (a top's border and its side face's bottom edge): two lines, not
 // one near-duplicate.
