@@ -5,6 +5,7 @@
 //   tests/ui/run_under_x.sh build/bench/rovis_vtk_scenes --scenes 100 [--seed 1] [--lux 500]
 //       [--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] [--diagnose]
 //       [--method open|closed|median|otsu]   (the evaluation's threshold methods; default open)
+//       [--left-only]   the 2D recognition of the left image alone, as `detect --left` runs it
 //
 // --out DIR writes every scene as DIR/scene_N/{left.png,right.png,calib.yml,desk.yml,truth.json},
 // the layout `rovis-cli simulate` writes, so `rovis-cli detect` can be run on them.
@@ -31,7 +32,7 @@ namespace {
   std::fprintf(stderr,
                "rovis_vtk_scenes: %s\nusage: rovis_vtk_scenes [--seed N] [--scenes K] [--lux L] "
                "[--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] "
-               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG]\n",
+               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG] [--left-only]\n",
                why.c_str());
   std::exit(2);
 }
@@ -49,7 +50,7 @@ double number(const std::string& flag, const char* text, double lo, double hi) {
 int main(int argc, char** argv) {
   int first = 1, n = 10;
   std::string out;
-  bool diagnose = false;
+  bool diagnose = false, left_only = false;
   std::string method_name = "open";
   pipeline::ChainOptions options;
   testing::VtkRenderOptions ro;
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
     else if (f == "--no-bayer") ro.bayer = false;
     else if (f == "--out") out = value();
     else if (f == "--diagnose") diagnose = true;
+    else if (f == "--left-only") left_only = true;
     else if (f == "--method") method_name = value();
     else if (f == "--canny-high") options.boundary.canny_high = number(f, value(), 1, 255);
     else if (f == "--hough-threshold") options.boundary.hough_threshold = static_cast<int>(number(f, value(), 1, 1000));
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
     else if (method_name == "median") method = eval::medianMethod(options);
     else if (method_name == "otsu") method = eval::otsuMethod(options);
     else usage("--method takes open, closed, median or otsu");
+    if (left_only && method_name != "open") usage("--left-only runs the open loop only");
     const eval::MatchOptions match;
     int required = 0, found = 0, detections = 0, falses = 0, matched = 0, failed = 0;
     double sum_pos = 0, sum_psi = 0, max_pos = 0;
@@ -98,6 +101,31 @@ int main(int argc, char** argv) {
         camera::saveCalibration(calib, dir + "/calib.yml");
         roi::saveDeskGeometry(sim::deskGeometry(scene.desk), dir + "/desk.yml");
         sim::writeTruthJson(r.truth, dir + "/truth.json");
+      }
+      if (left_only) {
+        // As `detect --left`: the marker if it is in view, else the whole image.
+        pipeline::ChainOptions o2 = options;
+        o2.whole_image_without_marker = true;
+        const pipeline::ViewResult v = pipeline::recognizeView(r.left, std::nullopt, o2);
+        const eval::SceneScore sc = eval::scoreView(r.truth, v.books, match);
+        std::printf("scene %d: %zu books, %d to find, %d found, %d detected, %d false (left image)\n", s,
+                    r.truth.books.size(), sc.required, sc.found, sc.detections, sc.false_detections);
+        if (diagnose) {
+          for (const auto& d : eval::diagnoseView(r.truth, v, match)) {
+            if (d.loss == eval::Loss::kFound) continue;
+            std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
+            ++losses[eval::lossName(d.loss)];
+          }
+          for (const auto& f : eval::diagnoseFalseDetections(r.truth, eval::withoutPose(v.books), match)) {
+            std::printf("  false detection %d: %s\n", f.detection, eval::falseKindName(f.kind));
+            ++false_kinds[eval::falseKindName(f.kind)];
+          }
+        }
+        required += sc.required;
+        found += sc.found;
+        detections += sc.detections;
+        falses += sc.false_detections;
+        continue;
       }
       pipeline::StereoResult res;
       try {
@@ -136,15 +164,20 @@ int main(int argc, char** argv) {
       detections += sc.detections;
       falses += sc.false_detections;
     }
-    std::printf("\n%s loop, VTK-rendered scenes %d-%d at %.0f lx (daylight %.2f, shadows %s, %s%s): found "
-                "%d of %d books (%.1f %%), %d of %d detections false, mean position error "
-                "%.2f mm (max %.2f), mean psi error %.2f deg\n",
-                method_name.c_str(), first, first + n - 1, ro.lux, ro.daylight_fraction, ro.shadows ? "on" : "off",
+    const std::string what = std::string(left_only ? "left image alone (2D), " : "") + method_name +
+                             " loop, VTK-rendered scenes " + std::to_string(first) + "-" +
+                             std::to_string(first + n - 1);
+    std::printf("\n%s at %.0f lx (daylight %.2f, shadows %s, %s%s): found %d of %d books (%.1f %%), "
+                "%d of %d detections false",
+                what.c_str(), ro.lux, ro.daylight_fraction, ro.shadows ? "on" : "off",
                 ro.bayer ? "Bayer" : "RGB",
-                ro.jpeg_quality ? (", JPEG " + std::to_string(ro.jpeg_quality)).c_str() : "",
-                found, required, required ? 100.0 * found / required : 100.0, falses, detections,
-                matched ? 1000 * sum_pos / matched : 0.0, 1000 * max_pos,
-                matched ? sum_psi / matched : 0.0);
+                ro.jpeg_quality ? (", JPEG " + std::to_string(ro.jpeg_quality)).c_str() : "", found,
+                required, required ? 100.0 * found / required : 100.0, falses, detections);
+    if (!left_only)
+      std::printf(", mean position error %.2f mm (max %.2f), mean psi error %.2f deg",
+                  matched ? 1000 * sum_pos / matched : 0.0, 1000 * max_pos,
+                  matched ? sum_psi / matched : 0.0);
+    std::printf("\n");
     if (failed) std::printf("the chain failed on %d of the %d scenes\n", failed, n);
     if (diagnose) {
       for (const auto& [k, v] : losses) std::printf("  lost: %-28s %d\n", k.c_str(), v);
