@@ -97,8 +97,10 @@ cv::Vec3d centreOf(const cv::Matx34d& P, cv::Matx33d* M_inv) {
   return -(*M_inv * cv::Vec3d(P(0, 3), P(1, 3), P(2, 3)));
 }
 
-// Camera centres, and the left camera's frustum down to the desk plane (z = 0) or 1.5 m.
-vtkSmartPointer<vtkAssembly> rigProp(const camera::StereoCalibration& c) {
+// Camera centres, and the left camera's frustum down to the desk plane or 1.5 m: the measured
+// plane when there is one, else the simulator's desk top z = 0.
+vtkSmartPointer<vtkAssembly> rigProp(const camera::StereoCalibration& c,
+                                     const std::optional<stereo::Plane>& desk) {
   auto rig = vtkSmartPointer<vtkAssembly>::New();
   cv::Matx33d Minv_L, Minv_R;
   const cv::Vec3d CL = centreOf(c.P_L, &Minv_L), CR = centreOf(c.P_R, &Minv_R);
@@ -118,7 +120,12 @@ vtkSmartPointer<vtkAssembly> rigProp(const camera::StereoCalibration& c) {
     d /= cv::norm(d);
     // P (C + t d) = t p: positive t is in front of the camera.
     double t = 1.5;
-    if (d[2] < -1e-6) t = std::min(t, -CL[2] / d[2]);
+    const stereo::Plane plane = desk.value_or(stereo::Plane{{0, 0, 1}, 0});
+    const double along = plane.n.dot(d);
+    if (std::abs(along) > 1e-6) {
+      const double hit = (plane.d - plane.n.dot(CL)) / along;
+      if (hit > 0) t = std::min(t, hit);
+    }
     const cv::Vec3d X = CL + t * d;
     pts->InsertNextPoint(X[0], X[1], X[2]);
   }
@@ -167,8 +174,9 @@ DeskView3D::DeskView3D(QWidget* parent) : QOpenGLWidget(parent) {
   window_->AddObserver(vtkCommand::WindowMakeCurrentEvent, this, &DeskView3D::onMakeCurrent);
   window_->AddObserver(vtkCommand::WindowIsCurrentEvent, this, &DeskView3D::onIsCurrent);
   window_->AddObserver(vtkCommand::WindowFrameEvent, this, &DeskView3D::onFrame);
-  // The robot base frame.
-  renderer_->AddActor(axes(0.25));
+  // The world frame: the robot base (the simulated rig's and a hand-eye calibrated rig's).
+  world_axes_ = axes(0.25);
+  renderer_->AddActor(world_axes_);
   setFocusPolicy(Qt::NoFocus);
   setDesk(sim::DeskLayout{});
   resetView();
@@ -259,7 +267,11 @@ void DeskView3D::setRig(const camera::StereoCalibration& calib) {
   if (cv::norm(cv::Mat(calib.P_L), cv::Mat(rig_P_L_)) < 1e-6) return;  // unchanged
   rig_P_L_ = calib.P_L;
   if (rig_) renderer_->RemoveViewProp(rig_);
-  rig_ = rigProp(calib);
+  rig_calib_ = calib;
+  // A world that is the left camera's frame has its origin in the camera: small axes there, not
+  // the robot base's quarter-metre arrows in front of the view.
+  world_axes_->SetScale(camera::StereoCalibration::isCameraFrame(calib.P_L) ? 0.25 : 1.0);
+  rig_ = rigProp(calib, use_measured_ ? measured_plane_ : std::nullopt);
   renderer_->AddViewProp(rig_);
   update();
 }
@@ -327,12 +339,121 @@ void DeskView3D::rebuildBooks() {
 
 void DeskView3D::resetView() {
   vtkCamera* c = renderer_->GetActiveCamera();
+  if (use_measured_ && measured_plane_ && !rig_calib_.image_size.empty()) {
+    // The measured desk: from behind the left camera and a little to its right, its normal up.
+    const cv::Matx44d T = camera::StereoCalibration::worldFromCamera(rig_calib_.P_L);
+    const cv::Vec3d C(T(0, 3), T(1, 3), T(2, 3)), right(T(0, 0), T(1, 0), T(2, 0));
+    const cv::Vec3d back = C - measured_centre_;
+    const cv::Vec3d eye = measured_centre_ + 1.3 * back + 0.35 * cv::norm(back) * right +
+                          0.15 * cv::norm(back) * measured_plane_->n;
+    const cv::Vec3d& up = measured_plane_->n;
+    c->SetFocalPoint(measured_centre_[0], measured_centre_[1], measured_centre_[2]);
+    c->SetPosition(eye[0], eye[1], eye[2]);
+    c->SetViewUp(up[0], up[1], up[2]);
+    c->OrthogonalizeViewUp();
+    c->SetViewAngle(35);
+    renderer_->ResetCameraClippingRange();
+    update();
+    return;
+  }
   // From behind the robot's right shoulder, the desk filling the view.
   c->SetFocalPoint(0.62, 0.0, 0.1);
   c->SetPosition(-0.35, -0.75, 1.25);
   c->SetViewUp(0, 0, 1);
   c->SetViewAngle(35);
   renderer_->ResetCameraClippingRange();
+  update();
+}
+
+cv::Vec3d DeskView3D::viewUp() const {
+  double u[3];
+  renderer_->GetActiveCamera()->GetViewUp(u);
+  return {u[0], u[1], u[2]};
+}
+
+void DeskView3D::useMeasuredDesk(bool on) {
+  use_measured_ = on;
+  if (desk_) desk_->SetVisibility(!on);
+  if (measured_desk_) measured_desk_->SetVisibility(on);
+  update();
+}
+
+void DeskView3D::setMeasuredDesk(const pipeline::StereoResult& r) {
+  if (!use_measured_ || !r.desk_plane || rig_calib_.image_size.empty()) return;
+  const cv::Matx44d T = camera::StereoCalibration::worldFromCamera(rig_calib_.P_L);
+  const cv::Vec3d C(T(0, 3), T(1, 3), T(2, 3)), forward(T(0, 2), T(1, 2), T(2, 2));
+  stereo::Plane plane = *r.desk_plane;
+  const double nn = cv::norm(plane.n);
+  if (!(nn > 0)) return;
+  plane.n /= nn;
+  plane.d /= nn;
+  if (plane.signedDistance(C) < 0) {  // normal towards the rig: "up" for a desk it looks down on
+    plane.n = -plane.n;
+    plane.d = -plane.d;
+  }
+  // The outline: the stereo desk's region, else a 0.9 x 0.6 m plate under the books (or where
+  // the left camera's axis meets the plane), its long side across the view.
+  std::vector<cv::Vec3d> outline;
+  cv::Vec3d centre;
+  if (r.stereo_desk && r.stereo_desk->polygon.size() >= 3) {
+    const roi::StereoDesk& sd = *r.stereo_desk;
+    for (const auto& q : sd.polygon) outline.push_back(sd.origin + q.x * sd.e1 + q.y * sd.e2);
+    centre = sd.origin;
+  } else {
+    if (!r.books.empty()) {
+      centre = cv::Vec3d(0, 0, 0);
+      for (const auto& b : r.books) centre += b.frame.origin / static_cast<double>(r.books.size());
+    } else {
+      const double along = plane.n.dot(forward);
+      if (std::abs(along) < 1e-6) return;
+      centre = C + (plane.d - plane.n.dot(C)) / along * forward;
+    }
+    centre -= plane.signedDistance(centre) * plane.n;
+    cv::Vec3d e1 = forward - forward.dot(plane.n) * plane.n;
+    if (cv::norm(e1) < 1e-6) e1 = cv::Vec3d(T(0, 0), T(1, 0), T(2, 0));
+    e1 /= cv::norm(e1);
+    const cv::Vec3d e2 = plane.n.cross(e1);
+    for (const auto& [a, b] : {std::pair{-0.3, -0.45}, {0.3, -0.45}, {0.3, 0.45}, {-0.3, 0.45}})
+      outline.push_back(centre + a * e1 + b * e2);
+  }
+  // Unchanged within the measurement's noise: keep the props (and the user's view).
+  const bool first = !measured_plane_;
+  if (measured_plane_ && plane.n.dot(measured_plane_->n) > std::cos(0.5 * CV_PI / 180) &&
+      std::abs(plane.d - measured_plane_->d) < 0.003 && cv::norm(centre - measured_centre_) < 0.03 &&
+      outline.size() == measured_outline_.size())
+    return;
+  const bool turned = measured_plane_ && plane.n.dot(measured_plane_->n) < std::cos(10 * CV_PI / 180);
+  measured_plane_ = plane;
+  measured_centre_ = centre;
+  measured_outline_ = outline;
+  if (measured_desk_) renderer_->RemoveViewProp(measured_desk_);
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkCellArray> poly;
+  std::vector<vtkIdType> ids;
+  for (const auto& X : outline) {
+    // A hair below the plane, so that the books' bottoms are not hidden in it.
+    const cv::Vec3d Y = X - 0.001 * plane.n;
+    ids.push_back(pts->InsertNextPoint(Y[0], Y[1], Y[2]));
+  }
+  poly->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+  vtkNew<vtkPolyData> pd;
+  pd->SetPoints(pts);
+  pd->SetPolys(poly);
+  vtkNew<vtkPolyDataMapper> m;
+  m->SetInputData(pd);
+  auto a = vtkSmartPointer<vtkActor>::New();
+  a->SetMapper(m);
+  a->GetProperty()->SetColor(0.72, 0.55, 0.36);
+  a->GetProperty()->SetOpacity(0.9);
+  a->PickableOff();
+  measured_desk_ = a;
+  renderer_->AddViewProp(measured_desk_);
+  if (rig_) {  // the frustum ends on the new plane
+    renderer_->RemoveViewProp(rig_);
+    rig_ = rigProp(rig_calib_, measured_plane_);
+    renderer_->AddViewProp(rig_);
+  }
+  if (first || turned) resetView();
   update();
 }
 

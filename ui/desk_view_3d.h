@@ -5,6 +5,7 @@
 // rig with its viewing frustum, the robot base frame. Mouse: left rotate, middle (or shift+left)
 // pan, wheel or right zoom; a click on a book selects it.
 #include <map>
+#include <optional>
 #include <vector>
 
 #include <QOpenGLWidget>
@@ -12,6 +13,7 @@
 #include <vtkSmartPointer.h>
 
 #include "camera/stereo_calibration.h"
+#include "pipeline/recognition_chain.h"
 #include "sim/desk_scene.h"
 #include "ui/book_tracker.h"
 
@@ -38,6 +40,15 @@ class DeskView3D : public QOpenGLWidget {
   ~DeskView3D() override;
 
   void setDesk(const sim::DeskLayout& desk);
+  // A rig whose desk is not the simulator's layout (a recording, a live camera): draw the desk
+  // the chain measured instead (the stereo desk's region, or a plate on the marker's plane under
+  // the books), end the frustum on it, and take its normal as the view's "up". The world may be
+  // the left camera's frame, as a chessboard calibration gives it, where Z is the optical axis.
+  void useMeasuredDesk(bool on);
+  void setMeasuredDesk(const pipeline::StereoResult& result);
+  bool hasMeasuredDesk() const { return measured_plane_.has_value(); }
+  std::optional<stereo::Plane> measuredDesk() const { return measured_plane_; }
+  cv::Vec3d viewUp() const;     // the 3D camera's, for tests
   void setRig(const camera::StereoCalibration& calib);
   void setBooks(const std::vector<TrackedBook>& books);
   void setSelected(int id);
@@ -73,7 +84,12 @@ class DeskView3D : public QOpenGLWidget {
   vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
   vtkSmartPointer<vtkInteractorStyleTrackballCamera> style_;
   vtkSmartPointer<vtkCellPicker> picker_;
-  vtkSmartPointer<vtkProp3D> desk_, rig_;
+  vtkSmartPointer<vtkProp3D> desk_, rig_, measured_desk_, world_axes_;
+  camera::StereoCalibration rig_calib_;
+  bool use_measured_ = false;
+  std::optional<stereo::Plane> measured_plane_;  // normal towards the rig
+  cv::Vec3d measured_centre_;
+  std::vector<cv::Vec3d> measured_outline_;
   std::map<int, vtkSmartPointer<vtkAssembly>> book_props_;
   std::map<vtkActor*, int> book_of_actor_;
   std::vector<vtkSmartPointer<vtkProp>> labels_;

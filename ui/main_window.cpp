@@ -60,6 +60,7 @@ MainWindow::MainWindow(RigSession* session, QWidget* parent)
   if (!session_->simulated()) {  // no simulated rig to drive
     dock_rig_->hide();
     reseed_->setEnabled(false);
+    desk3d_->useMeasuredDesk(true);  // nor its desk layout: the desk the chain measures
   }
 }
 
@@ -285,6 +286,7 @@ void MainWindow::showFrame(const ProcessedFrame& f) {
   surface_->setOperatingPoint(f.canny_high, f.hough);
   surface_->setPath(f.controller.ran ? f.controller.path : std::vector<cv::Point>{});
   desk3d_->setRig(f.frame.calibration);
+  if (f.result) desk3d_->setMeasuredDesk(*f.result);
   if (f.error != last_error_) {
     if (!f.error.empty()) log(QString::fromStdString(f.error));
     last_error_ = f.error;

@@ -17,6 +17,7 @@
 #include "common/error.h"
 #include "sim/desk_scene.h"
 #include "ui/book_list.h"
+#include "ui/desk_view_3d.h"
 #include "ui/main_window.h"
 #include "ui/rig_session.h"
 #include "../support/desk_scenes.h"
@@ -87,6 +88,41 @@ TEST(Replay, ADeskWithoutItsMarkerIsMeasuredInStereo) {
   const rovis::test::TempDir temp("ui_replay_markerless");
   expectBooksOnAStaticRig(replayOfScene6(temp.path(), false), QString(),
                           "Marker: not in view, desk measured in stereo");
+}
+
+// A recording calibrated by chessboards alone: the world is the left camera's frame, whose Z is
+// the optical axis. The 3D view draws the desk the chain measured, with its normal as "up", not
+// the simulator's layout in a world where it does not lie.
+TEST(Replay, TheDeskViewStandsOnTheMeasuredDeskInACameraFrameWorld) {
+  for (const bool marker : {true, false}) {
+    const rovis::test::TempDir temp(marker ? "ui_replay_camframe" : "ui_replay_camframe_nomarker");
+    SessionOptions o = replayOfScene6(temp.path(), marker);
+    cv::Matx44d world_from_left;
+    const camera::StereoCalibration cam =
+        sim::rigCalibration(sim::RigOptions()).inLeftCameraFrame(&world_from_left);
+    camera::saveCalibration(cam, (temp.path() / "calib.yml").string());
+    // The desk's up (robot base +Z) in the left camera's frame.
+    const cv::Vec3d up(world_from_left(2, 0), world_from_left(2, 1), world_from_left(2, 2));
+    auto session = std::make_unique<RigSession>(o);
+    auto window = std::make_unique<MainWindow>(session.get());
+    window->resize(1600, 1000);
+    window->show();
+    (void)QTest::qWaitForWindowExposed(window.get());
+    session->start();
+    QElapsedTimer t;
+    t.start();
+    DeskView3D* v = window->deskView();
+    while ((window->bookList()->rowCount() < 3 || !v->hasMeasuredDesk()) && t.elapsed() < 30000)
+      QTest::qWait(20);
+    EXPECT_GE(window->bookList()->rowCount(), 3) << "marker " << marker;
+    ASSERT_TRUE(v->hasMeasuredDesk()) << "marker " << marker;
+    const cv::Vec3d n = v->measuredDesk()->n;
+    EXPECT_GT(n.dot(up), std::cos(3 * CV_PI / 180)) << "marker " << marker << ": " << n << " against " << up;
+    // The view is upright on it: its "up" leans the desk's way, not along the optical axis.
+    EXPECT_GT(v->viewUp().dot(up), 0.5) << "marker " << marker;
+    window->close();
+    EXPECT_EQ(session->runningThreads(), 0);
+  }
 }
 
 TEST(Capture, LivePairsReachTheBookList) {
