@@ -143,6 +143,9 @@ int main(int argc, char** argv) {
       std::printf("scene %d: %zu books, %d to find, %d found, %d detected, %d false\n", s,
                   r.truth.books.size(), sc.required, sc.found, sc.detections, sc.false_detections);
       for (const auto& e : sc.errors) {
+        if (diagnose && e.position_error_m > 0.005)
+          std::printf("  book %d: position error %.1f mm, psi error %.2f deg\n", e.truth_id,
+                      1000 * e.position_error_m, e.psi_error_deg);
         sum_pos += e.position_error_m;
         sum_psi += e.psi_error_deg;
         max_pos = std::max(max_pos, e.position_error_m);

@@ -163,7 +163,8 @@ void dropFlatPrints(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
 void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                     const ChainOptions& o, const std::vector<StereoMatch>& all,
-                    std::optional<stereo::HeightMap>* heights_out) {
+                    std::optional<stereo::HeightMap>* heights_out,
+                    std::vector<Quad>* seen_through) {
   if (!o.height_map.enabled || !(o.max_surface_beyond < 1) || kept->empty()) return;
   if (!res->desk_plane) {
     dropFlatPrints(kept, res, grey_L, grey_R, calib, o);
@@ -203,8 +204,11 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
   if (o.max_interior_below < 1)
     whole.erase(std::remove_if(whole.begin(), whole.end(),
                                [&](const StereoMatch& m) {
-                                 return m.height && interiorBelow(*heights, m.leftCorners(res->left), *m.height) >
-                                                        o.max_interior_below;
+                                 const bool below =
+                                     m.height && interiorBelow(*heights, m.leftCorners(res->left), *m.height) >
+                                                     o.max_interior_below;
+                                 if (below && seen_through) seen_through->push_back(m.leftCorners(res->left));
+                                 return below;
                                }),
                 whole.end());
   *kept = std::move(whole);

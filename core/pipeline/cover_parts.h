@@ -22,11 +22,13 @@ namespace rovis::pipeline {
 // interior lies below its top over more than ChainOptions::max_interior_below (interiorBelow:
 // the desk or a lower book seen through it) is dropped too. Nothing happens with
 // ChainOptions::height_map off or max_surface_beyond = 1, or where the pair cannot be matched.
-// With `heights`, the dense heights used (with the desk plane) are handed out there.
+// With `heights`, the dense heights used (with the desk plane) are handed out there; with
+// `seen_through`, the left outlines dropped because the desk or a lower book shows inside them.
 void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                     const ChainOptions& o, const std::vector<StereoMatch>& all,
-                    std::optional<stereo::HeightMap>* heights = nullptr);
+                    std::optional<stereo::HeightMap>* heights = nullptr,
+                    std::vector<Quad>* seen_through = nullptr);
 
 // Two outlines of one view whose opposite sides lie on the same two lines (within 2.5 px and 3
 // degrees) and that touch along them (the union at most 10 px longer than both together): the

@@ -523,15 +523,42 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
   else
     res.desk_plane = deskPlane(res.left, res.right, calib);
 
-  const std::vector<StereoMatch> matches =
+  std::vector<StereoMatch> matches =
       matchOutlines(res.left, res.right, grey_L, grey_R, calib, res.desk_plane, o);
   std::vector<StereoMatch> kept_matches;
-  for (int k : selectBooks(matches, res.left, res.right, calib, res.desk_plane, o))
-    kept_matches.push_back(matches[k]);
-  kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
-  addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
   std::optional<stereo::HeightMap> heights;
-  dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights);
+  // An outline that the dense heights drop because the desk shows inside it (two books' borders
+  // joined across the desk) may have displaced the books' own outlines in the selection: choose
+  // again without it (at most twice; rare, so the cost is that of the few pairs concerned).
+  // What the rounds add to res (addOccludedBooks appends outlines to both views, dropCoverParts
+  // the dropped parts): cut back to these sizes before another round.
+  const size_t n_cand_L = res.left.candidates.size(), n_cand_R = res.right.candidates.size();
+  const size_t n_pos_L = res.left.positives.size(), n_pos_R = res.right.positives.size();
+  const size_t n_dropped = res.dropped_parts_left.size();
+  for (int round = 0;; ++round) {
+    kept_matches.clear();
+    for (int k : selectBooks(matches, res.left, res.right, calib, res.desk_plane, o))
+      kept_matches.push_back(matches[k]);
+    kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
+    addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
+    std::vector<Quad> seen_through;
+    dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights, &seen_through);
+    if (seen_through.empty() || round == 2) break;
+    const size_t n_before = matches.size();
+    matches.erase(std::remove_if(matches.begin(), matches.end(),
+                                 [&](const StereoMatch& m) {
+                                   for (const Quad& q : seen_through)
+                                     if (maxCornerDistance(m.leftCorners(res.left), q) < 0.5) return true;
+                                   return false;
+                                 }),
+                  matches.end());
+    if (matches.size() == n_before) break;
+    res.left.candidates.resize(n_cand_L);
+    res.right.candidates.resize(n_cand_R);
+    res.left.positives.resize(n_pos_L);
+    res.right.positives.resize(n_pos_R);
+    res.dropped_parts_left.resize(n_dropped);
+  }
   if (o.fit_sides) fitBookSides(&kept_matches, res, calib, o);
   if (o.cover_plane.enabled) refineDepths(&kept_matches, res, grey_L, grey_R, calib, o);
   if (res.desk_plane)

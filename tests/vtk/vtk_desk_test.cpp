@@ -77,6 +77,23 @@ TEST(VtkDesk, TheChainFindsTheBooksAnotherRendererDraws) {
   EXPECT_LT(sum_psi / matched, 1.0);
 }
 
+// Scene 13: an outline along the far and near borders of two books side by side, across the desk
+// between them, won the selection over both books' own outlines; the dense heights then dropped
+// it (the desk shows inside it) and neither book was reported. The selection now runs again
+// without it: both books are found.
+TEST(VtkDesk, AnOutlineAcrossTheDeskDoesNotTakeTwoBooksPlaces) {
+  const sim::Scene scene = sim::generateScene(13);
+  const VtkStereoRender r = renderer().render(scene, sim::RigOptions{}, VtkRenderOptions{}, 13);
+  const pipeline::StereoResult res =
+      pipeline::recognizeStereo(r.left, r.right, sim::rigCalibration(sim::RigOptions{}),
+                                std::nullopt, pipeline::ChainOptions{});
+  int found = 0;
+  for (const auto& d : eval::diagnoseScene(r.truth, res))
+    if ((d.truth_id == 2 || d.truth_id == 3) && d.loss == eval::Loss::kFound) ++found;
+  EXPECT_EQ(found, 2);
+  EXPECT_EQ(eval::scoreScene(r.truth, res.books).false_detections, 0);
+}
+
 TEST(VtkDesk, BadOptionsAreRefused) {
   VtkRenderOptions o;
   o.lux = -1;
