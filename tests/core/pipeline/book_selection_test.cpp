@@ -246,9 +246,10 @@ TEST(BandAtLevel, TheChainTakesTheOutlineOutToTheBorder) {
 // Scene 13: the far borders of books 2 and 3 lie in line, and an outline joining the two books
 // across the desk between them (and one from book 2's side to book 0) won the selection. The
 // dense heights see the desk inside them: 53 and 27 % of their interiors lie far below their tops,
-// against none of a book's. The default (more than 30 %) drops the first; a stricter 20 % drops
-// both (it also dropped books of low-light pairs, whose dark covers' heights run down in
-// streaks). Book 2 itself stays lost (the selection had chosen against it).
+// against none of a book's. The default (more than 30 %) drops the first, and the selection then
+// runs again without it, which no longer chooses the second; a stricter 20 % drops both in the
+// first round (it also dropped books of low-light pairs, whose dark covers' heights run down in
+// streaks). Book 2 itself stays lost (the selection chooses against it in both rounds).
 TEST(SurfaceBeyond, AnOutlineWithTheDeskInsideIsNoBook) {
   const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
   const sim::StereoRender r = test::renderDesk(13);
@@ -262,7 +263,7 @@ TEST(SurfaceBeyond, AnOutlineWithTheDeskInsideIsNoBook) {
   EXPECT_EQ(with.found, without.found);
   EXPECT_EQ(stricter.found, without.found);
   EXPECT_EQ(without.false_detections, 2);
-  EXPECT_EQ(with.false_detections, 1);
+  EXPECT_EQ(with.false_detections, 0);  // 1 before the second selection round
   EXPECT_EQ(stricter.false_detections, 0);
   ChainOptions bad;
   bad.max_interior_below = 0;
