@@ -32,7 +32,7 @@ namespace {
   std::fprintf(stderr,
                "rovis_vtk_scenes: %s\nusage: rovis_vtk_scenes [--seed N] [--scenes K] [--lux L] "
                "[--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] "
-               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG] [--left-only]\n",
+               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG] [--left-only]\n  [--chain-blur SIGMA]\n",
                why.c_str());
   std::exit(2);
 }
@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     else if (f == "--left-only") left_only = true;
     else if (f == "--method") method_name = value();
     else if (f == "--canny-high") options.boundary.canny_high = number(f, value(), 1, 255);
+    else if (f == "--chain-blur") options.boundary.blur_sigma_px = number(f, value(), 0.3, 5);
     else if (f == "--hough-threshold") options.boundary.hough_threshold = static_cast<int>(number(f, value(), 1, 1000));
     else usage("unknown option " + f);
   }

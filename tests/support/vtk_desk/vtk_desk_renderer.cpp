@@ -23,7 +23,6 @@
 #include <vtkSmartPointer.h>
 #include <vtkTexture.h>
 #include <vtkTransform.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
 #include "common/error.h"
@@ -353,7 +352,10 @@ struct VtkDeskRenderer::Impl {
     cam->SetFocalPoint(C[0] + axis[0], C[1] + axis[1], C[2] + axis[2]);
     cam->SetViewUp(up[0], up[1], up[2]);
     cam->SetViewAngle(2.0 * std::atan(0.5 * size.height / K(1, 1)) * 180.0 / CV_PI);
-    // The principal point (OpenCV: pixel centres at integers; VTK: at half-integers, y up).
+    // The principal point (OpenCV: pixel centres at integers; VTK: at half-integers, y up), from
+    // vtkCamera's frustum, whose axis lands at -WindowCenter in normalised device coordinates.
+    // The rig's principal point is the image centre, where both terms vanish (checked by the
+    // test on the marker's corners); an off-centre one is untested.
     cam->SetWindowCenter(1.0 - 2.0 * (K(0, 2) + 0.5) / size.width,
                          2.0 * (K(1, 2) + 0.5) / size.height - 1.0);
     cam->SetClippingRange(0.05, 8.0);
