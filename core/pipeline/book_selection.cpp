@@ -505,7 +505,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         const cv::Vec3d nk(R(0, 2), R(1, 2), R(2, 2));
         gap = std::abs(nk.dot(m[i].book.frame.origin - m[k].book.frame.origin));
       }
-      if (gap < o.same_plane_m || ov > 0.9) {
+      if (gap < o.same_plane_m || ov > o.max_stack_overlap) {
         keep = false;
         break;
       }

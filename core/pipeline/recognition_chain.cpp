@@ -28,8 +28,9 @@ void ChainOptions::check() const {
   if (!(max_surface_beyond > 0 && max_surface_beyond <= 1))
     throw Error(ErrorCode::kBadArgument, "the surface beyond a book's side must be a fraction in (0, 1]");
   if (!(roi_margin_px >= 0)) throw Error(ErrorCode::kBadArgument, "ROI margin must be >= 0");
-  if (!(max_overlap > 0 && max_overlap <= 1) || !(max_covered > 0 && max_covered <= 1))
-    throw Error(ErrorCode::kBadArgument, "max overlap and max covered must be in (0, 1]");
+  if (!(max_overlap > 0 && max_overlap <= 1) || !(max_covered > 0 && max_covered <= 1) ||
+      !(max_stack_overlap > 0 && max_stack_overlap <= 1))
+    throw Error(ErrorCode::kBadArgument, "max overlap, max stack overlap and max covered must be in (0, 1]");
   view_side_face.check();
   if (!(same_plane_m > 0) || !(min_height_above_desk_m >= 0) ||
       !(max_height_above_desk_m > min_height_above_desk_m) || !(max_tilt_deg > 0 && max_tilt_deg <= 90) || !(side_face_match_px > 0) ||

@@ -152,8 +152,15 @@ struct ChainOptions {
   // (book_selection.cpp; in the 2D result view_books.h, nestedTiesLargerFirst). 0 = off.
   double nested_tie_fraction = 0.05;
   // Two overlapping books on different planes are a stack only if the upper one's side faces are
-  // seen ending on the lower one's top over at least this fraction (see book_selection.cpp).
+  // seen ending on the lower one's top over at least this fraction (see book_selection.cpp)...
   double min_stack_evidence = 0.5;
+  // ... and if they overlap by at most this fraction of the smaller one in the left image: more
+  // is one book matched at two heights (a second right partner, a variant of its outline), not
+  // a book on a book, whose lower one would be hidden more than the 30 % a book may be. Scenes
+  // 1-100 found / false at 0.5 / 0.7 / 0.8 / 0.9: 273 / 11, 274 / 11, 272 / 13, 271 / 14
+  // (seeds 101-200: 261 / 23, 262 / 23, 262 / 24, 262 / 24; the VTK renderer's 1-100:
+  // 259 / 17, 259 / 17, 259 / 17, 258 / 19).
+  double max_stack_overlap = 0.7;
   // A left outline without a right partner may have one side on the wrong line in one view;
   // that side is taken from the other view when it moves by at most this (0 = never;
   // book_selection.h, repairOneSide).

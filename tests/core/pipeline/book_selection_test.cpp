@@ -321,5 +321,36 @@ TEST(SelectBooks, AnOutlineDownASideFaceToTheDeskIsNoTopInDaylight) {
     EXPECT_GT(nearest(off), 8.0) << seed;
   }
 }
+// Scenes 22, 61 and 63: one book's outline matched at two heights (two right partners, or two
+// variants of the outline 6 mm and more apart in height), 70-90 % of the smaller one overlapping
+// in the left image, was taken for a book lying on a book: one false detection in each scene,
+// and each time a book that lost the selection to the pair. Overlapping that much they are one
+// book (ChainOptions::max_stack_overlap).
+TEST(SelectBooks, ABookMatchedAtTwoHeightsIsNoStack) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  int found_strict = 0, false_strict = 0, found_loose = 0, false_loose = 0;
+  for (int seed : {22, 61, 63}) {
+    const sim::StereoRender r = test::renderDesk(seed);
+    ChainOptions loose;
+    loose.max_stack_overlap = 0.9;  // the rule before
+    const eval::SceneScore a =
+        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+    const eval::SceneScore b =
+        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, loose).books);
+    found_strict += a.found;
+    false_strict += a.false_detections;
+    found_loose += b.found;
+    false_loose += b.false_detections;
+  }
+  EXPECT_EQ(false_strict, 0);
+  EXPECT_EQ(false_loose, 3);
+  EXPECT_EQ(found_strict, found_loose + 3);
+  ChainOptions bad;
+  bad.max_stack_overlap = 0;
+  EXPECT_THROW(bad.check(), Error);
+  bad.max_stack_overlap = 1.5;
+  EXPECT_THROW(bad.check(), Error);
+}
+
 }  // namespace
 }  // namespace rovis::pipeline
