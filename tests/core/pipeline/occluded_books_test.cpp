@@ -17,9 +17,11 @@ struct ChainRun {
 ChainRun run(int seed, bool find_occluded, double max_surface_beyond = ChainOptions().max_surface_beyond,
              double max_covered = ChainOptions().max_covered,
              double side_line_min_sin = ChainOptions().side_line_min_sin,
-             double max_interior_below = ChainOptions().max_interior_below) {
+             double max_interior_below = ChainOptions().max_interior_below,
+             double max_stack_overlap = ChainOptions().max_stack_overlap) {
   const sim::RigOptions rig;
   ChainOptions o;
+  o.max_stack_overlap = max_stack_overlap;
   o.side_line_min_sin = side_line_min_sin;
   o.max_interior_below = max_interior_below;
   o.find_occluded = find_occluded;
@@ -135,10 +137,14 @@ TEST(ImpossibleStacks, AnOutlineAcrossABookIsNoBookLyingOnIt) {
 // and most of the cover 2.4 cm lower was taken for a book below. The left view sees the cover
 // there at its own height. Since the selection measures the outlines' sides in 3D
 // (ChainOptions::side_line_drop) that outline no longer reaches the stack rule (2 false detections
-// either way): this is the stack rule alone, with the side lines not measured in either run.
+// either way), nor since the selection takes outlines overlapping by more than 70 % for one book
+// (ChainOptions::max_stack_overlap): this is the stack rule alone, with the side lines not
+// measured and the selection's old 90 % bound in both runs.
 TEST(ImpossibleStacks, APartOfABookTakenForOneBelowIsDropped) {
-  const ChainRun off = run(169, true, ChainOptions().max_surface_beyond, 1.0, 2.0);
-  const ChainRun on = run(169, true, ChainOptions().max_surface_beyond, ChainOptions().max_covered, 2.0);
+  const double interior = ChainOptions().max_interior_below;
+  const ChainRun off = run(169, true, ChainOptions().max_surface_beyond, 1.0, 2.0, interior, 0.9);
+  const ChainRun on = run(169, true, ChainOptions().max_surface_beyond, ChainOptions().max_covered,
+                          2.0, interior, 0.9);
   const auto score_off = eval::scoreScene(off.render.truth, off.result.books);
   const auto score_on = eval::scoreScene(on.render.truth, on.result.books);
   EXPECT_EQ(score_on.found, score_off.found);
