@@ -46,7 +46,7 @@ TEST(VtkDesk, ItsCamerasAreTheRigsCalibration) {
   }
 }
 
-// Scenes 1-8 at 500 lx (open loop, default options): measured 16 / 18 found, 0 of 17 false,
+// Scenes 1-8 at 500 lx (open loop, default options): measured 16 / 18 found, 1 of 18 false,
 // 1.26 mm, 0.17 degrees (rovis_vtk_scenes --scenes 8); the bounds leave room for another Mesa's
 // rounding.
 TEST(VtkDesk, TheChainFindsTheBooksAnotherRendererDraws) {
