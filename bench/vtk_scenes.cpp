@@ -91,6 +91,24 @@ int main(int argc, char** argv) {
     int required = 0, found = 0, detections = 0, falses = 0, matched = 0, failed = 0;
     double sum_pos = 0, sum_psi = 0, max_pos = 0;
     std::map<std::string, int> losses, false_kinds;
+    // One scene's score into the totals, and with --diagnose where its books went.
+    auto tally = [&](const eval::SceneScore& sc, const std::vector<eval::BookDiagnosis>& lost,
+                     const std::vector<eval::FalseDiagnosis>& wrong) {
+      required += sc.required;
+      found += sc.found;
+      detections += sc.detections;
+      falses += sc.false_detections;
+      if (!diagnose) return;
+      for (const auto& d : lost) {
+        if (d.loss == eval::Loss::kFound) continue;
+        std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
+        ++losses[eval::lossName(d.loss)];
+      }
+      for (const auto& f : wrong) {
+        std::printf("  false detection %d: %s\n", f.detection, eval::falseKindName(f.kind));
+        ++false_kinds[eval::falseKindName(f.kind)];
+      }
+    };
     for (int s = first; s < first + n; ++s) {
       const sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
       const testing::VtkStereoRender r = renderer.render(scene, rig, ro, static_cast<uint64_t>(s));
@@ -111,21 +129,9 @@ int main(int argc, char** argv) {
         const eval::SceneScore sc = eval::scoreView(r.truth, v.books, match);
         std::printf("scene %d: %zu books, %d to find, %d found, %d detected, %d false (left image)\n", s,
                     r.truth.books.size(), sc.required, sc.found, sc.detections, sc.false_detections);
-        if (diagnose) {
-          for (const auto& d : eval::diagnoseView(r.truth, v, match)) {
-            if (d.loss == eval::Loss::kFound) continue;
-            std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
-            ++losses[eval::lossName(d.loss)];
-          }
-          for (const auto& f : eval::diagnoseFalseDetections(r.truth, eval::withoutPose(v.books), match)) {
-            std::printf("  false detection %d: %s\n", f.detection, eval::falseKindName(f.kind));
-            ++false_kinds[eval::falseKindName(f.kind)];
-          }
-        }
-        required += sc.required;
-        found += sc.found;
-        detections += sc.detections;
-        falses += sc.false_detections;
+        tally(sc, diagnose ? eval::diagnoseView(r.truth, v, match) : std::vector<eval::BookDiagnosis>{},
+              diagnose ? eval::diagnoseFalseDetections(r.truth, eval::withoutPose(v.books), match)
+                       : std::vector<eval::FalseDiagnosis>{});
         continue;
       }
       pipeline::StereoResult res;
@@ -135,7 +141,7 @@ int main(int argc, char** argv) {
       } catch (const Error& e) {
         const eval::SceneScore sc = eval::scoreScene(r.truth, {}, match);
         std::printf("scene %d: %zu books, the chain failed: %s\n", s, r.truth.books.size(), e.what());
-        required += sc.required;
+        tally(sc, {}, {});
         ++failed;
         if (diagnose) losses["chain failed"] += sc.required;
         continue;
@@ -152,21 +158,9 @@ int main(int argc, char** argv) {
         max_pos = std::max(max_pos, e.position_error_m);
         ++matched;
       }
-      if (diagnose) {
-        for (const auto& d : eval::diagnoseScene(r.truth, res, match)) {
-          if (d.loss == eval::Loss::kFound) continue;
-          std::printf("  book %d not found: %s\n", d.truth_id, eval::lossName(d.loss));
-          ++losses[eval::lossName(d.loss)];
-        }
-        for (const auto& f : eval::diagnoseFalseDetections(r.truth, res.books, match)) {
-          std::printf("  false detection %d: %s\n", f.detection, eval::falseKindName(f.kind));
-          ++false_kinds[eval::falseKindName(f.kind)];
-        }
-      }
-      required += sc.required;
-      found += sc.found;
-      detections += sc.detections;
-      falses += sc.false_detections;
+      tally(sc, diagnose ? eval::diagnoseScene(r.truth, res, match) : std::vector<eval::BookDiagnosis>{},
+            diagnose ? eval::diagnoseFalseDetections(r.truth, res.books, match)
+                     : std::vector<eval::FalseDiagnosis>{});
     }
     const std::string what = std::string(left_only ? "left image alone (2D), " : "") + method_name +
                              " loop, VTK-rendered scenes " + std::to_string(first) + "-" +

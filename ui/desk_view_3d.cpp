@@ -264,14 +264,18 @@ void DeskView3D::setDesk(const sim::DeskLayout& d) {
 }
 
 void DeskView3D::setRig(const camera::StereoCalibration& calib) {
-  if (cv::norm(cv::Mat(calib.P_L), cv::Mat(rig_P_L_)) < 1e-6) return;  // unchanged
-  rig_P_L_ = calib.P_L;
-  if (rig_) renderer_->RemoveViewProp(rig_);
+  if (cv::norm(cv::Mat(calib.P_L), cv::Mat(rig_calib_.P_L)) < 1e-6) return;  // unchanged
   rig_calib_ = calib;
+  world_from_left_ = camera::StereoCalibration::worldFromCamera(calib.P_L);
   // A world that is the left camera's frame has its origin in the camera: small axes there, not
   // the robot base's quarter-metre arrows in front of the view.
   world_axes_->SetScale(camera::StereoCalibration::isCameraFrame(calib.P_L) ? 0.25 : 1.0);
-  rig_ = rigProp(calib, use_measured_ ? measured_plane_ : std::nullopt);
+  rebuildRig();
+}
+
+void DeskView3D::rebuildRig() {
+  if (rig_) renderer_->RemoveViewProp(rig_);
+  rig_ = rigProp(rig_calib_, use_measured_ ? measured_plane_ : std::nullopt);
   renderer_->AddViewProp(rig_);
   update();
 }
@@ -341,7 +345,7 @@ void DeskView3D::resetView() {
   vtkCamera* c = renderer_->GetActiveCamera();
   if (use_measured_ && measured_plane_ && !rig_calib_.image_size.empty()) {
     // The measured desk: from behind the left camera and a little to its right, its normal up.
-    const cv::Matx44d T = camera::StereoCalibration::worldFromCamera(rig_calib_.P_L);
+    const cv::Matx44d& T = world_from_left_;
     const cv::Vec3d C(T(0, 3), T(1, 3), T(2, 3)), right(T(0, 0), T(1, 0), T(2, 0));
     const cv::Vec3d back = C - measured_centre_;
     const cv::Vec3d eye = measured_centre_ + 1.3 * back + 0.35 * cv::norm(back) * right +
@@ -380,7 +384,7 @@ void DeskView3D::useMeasuredDesk(bool on) {
 
 void DeskView3D::setMeasuredDesk(const pipeline::StereoResult& r) {
   if (!use_measured_ || !r.desk_plane || rig_calib_.image_size.empty()) return;
-  const cv::Matx44d T = camera::StereoCalibration::worldFromCamera(rig_calib_.P_L);
+  const cv::Matx44d& T = world_from_left_;
   const cv::Vec3d C(T(0, 3), T(1, 3), T(2, 3)), forward(T(0, 2), T(1, 2), T(2, 2));
   stereo::Plane plane = *r.desk_plane;
   const double nn = cv::norm(plane.n);
@@ -420,12 +424,12 @@ void DeskView3D::setMeasuredDesk(const pipeline::StereoResult& r) {
   const bool first = !measured_plane_;
   if (measured_plane_ && plane.n.dot(measured_plane_->n) > std::cos(0.5 * CV_PI / 180) &&
       std::abs(plane.d - measured_plane_->d) < 0.003 && cv::norm(centre - measured_centre_) < 0.03 &&
-      outline.size() == measured_outline_.size())
+      outline.size() == measured_outline_size_)
     return;
   const bool turned = measured_plane_ && plane.n.dot(measured_plane_->n) < std::cos(10 * CV_PI / 180);
   measured_plane_ = plane;
   measured_centre_ = centre;
-  measured_outline_ = outline;
+  measured_outline_size_ = outline.size();
   if (measured_desk_) renderer_->RemoveViewProp(measured_desk_);
   vtkNew<vtkPoints> pts;
   vtkNew<vtkCellArray> poly;
@@ -448,11 +452,7 @@ void DeskView3D::setMeasuredDesk(const pipeline::StereoResult& r) {
   a->PickableOff();
   measured_desk_ = a;
   renderer_->AddViewProp(measured_desk_);
-  if (rig_) {  // the frustum ends on the new plane
-    renderer_->RemoveViewProp(rig_);
-    rig_ = rigProp(rig_calib_, measured_plane_);
-    renderer_->AddViewProp(rig_);
-  }
+  if (rig_) rebuildRig();  // the frustum ends on the new plane
   if (first || turned) resetView();
   update();
 }

@@ -78,6 +78,7 @@ class DeskView3D : public QOpenGLWidget {
   void onFrame(vtkObject*, unsigned long, void*);
   void setEventPosition(const QPointF& p, Qt::KeyboardModifiers m);
   void rebuildBooks();
+  void rebuildRig();  // the rig's prop, its frustum ending on the measured desk if in use
 
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
@@ -86,15 +87,15 @@ class DeskView3D : public QOpenGLWidget {
   vtkSmartPointer<vtkCellPicker> picker_;
   vtkSmartPointer<vtkProp3D> desk_, rig_, measured_desk_, world_axes_;
   camera::StereoCalibration rig_calib_;
+  cv::Matx44d world_from_left_ = cv::Matx44d::eye();  // of rig_calib_
   bool use_measured_ = false;
   std::optional<stereo::Plane> measured_plane_;  // normal towards the rig
   cv::Vec3d measured_centre_;
-  std::vector<cv::Vec3d> measured_outline_;
+  size_t measured_outline_size_ = 0;
   std::map<int, vtkSmartPointer<vtkAssembly>> book_props_;
   std::map<vtkActor*, int> book_of_actor_;
   std::vector<vtkSmartPointer<vtkProp>> labels_;
   std::vector<TrackedBook> books_;
-  cv::Matx34d rig_P_L_ = cv::Matx34d::zeros();
   int selected_ = -1;
   bool high_contrast_ = false;
   bool in_paint_ = false;

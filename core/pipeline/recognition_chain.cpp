@@ -538,6 +538,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
   const size_t n_dropped = res.dropped_parts_left.size();
   for (int round = 0;; ++round) {
     kept_matches.clear();
+    heights.reset();  // only this round's dense heights go on to the stack test
     for (int k : selectBooks(matches, res.left, res.right, calib, res.desk_plane, o))
       kept_matches.push_back(matches[k]);
     kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);

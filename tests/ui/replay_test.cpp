@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 
 #include <QDockWidget>
 #include <QLabel>
@@ -31,9 +32,12 @@ namespace fs = std::filesystem;
 
 // A rig the head does not move (a recording, a live camera) with scene 6 in view: at least three
 // of its four books reach the book list, the simulated rig's panel is hidden, every thread ends
-// with the window, and the log holds `log` (unless empty).
+// with the window, and the log holds `log` (unless empty). `ready`, when given, is waited for
+// too, and `check` runs on the window before it closes.
 void expectBooksOnAStaticRig(const SessionOptions& o, const QString& log,
-                             const QString& status = QString()) {
+                             const QString& status = QString(),
+                             const std::function<bool(MainWindow&)>& ready = {},
+                             const std::function<void(MainWindow&)>& check = {}) {
   auto session = std::make_unique<RigSession>(o);
   EXPECT_FALSE(session->simulated());
   auto window = std::make_unique<MainWindow>(session.get());
@@ -43,7 +47,8 @@ void expectBooksOnAStaticRig(const SessionOptions& o, const QString& log,
   session->start();
   QElapsedTimer t;
   t.start();
-  while (window->bookList()->rowCount() < 3 && t.elapsed() < 30000) QTest::qWait(20);
+  while ((window->bookList()->rowCount() < 3 || (ready && !ready(*window))) && t.elapsed() < 30000)
+    QTest::qWait(20);
   EXPECT_GE(window->bookList()->rowCount(), 3);  // scene 6 holds four books
   if (!log.isEmpty()) {
     EXPECT_TRUE(window->logView()->toPlainText().contains(log)) << window->logView()->toPlainText().toStdString();
@@ -57,6 +62,7 @@ void expectBooksOnAStaticRig(const SessionOptions& o, const QString& log,
   const auto* rig_dock = window->findChild<QDockWidget*>("dockRig");
   ASSERT_NE(rig_dock, nullptr);
   EXPECT_TRUE(rig_dock->isHidden());
+  if (check) check(*window);
   window->close();
   EXPECT_EQ(session->runningThreads(), 0);
 }
@@ -96,32 +102,23 @@ TEST(Replay, ADeskWithoutItsMarkerIsMeasuredInStereo) {
 TEST(Replay, TheDeskViewStandsOnTheMeasuredDeskInACameraFrameWorld) {
   for (const bool marker : {true, false}) {
     const rovis::test::TempDir temp(marker ? "ui_replay_camframe" : "ui_replay_camframe_nomarker");
-    SessionOptions o = replayOfScene6(temp.path(), marker);
+    const SessionOptions o = replayOfScene6(temp.path(), marker);
     cv::Matx44d world_from_left;
     const camera::StereoCalibration cam =
         sim::rigCalibration(sim::RigOptions()).inLeftCameraFrame(&world_from_left);
     camera::saveCalibration(cam, (temp.path() / "calib.yml").string());
     // The desk's up (robot base +Z) in the left camera's frame.
     const cv::Vec3d up(world_from_left(2, 0), world_from_left(2, 1), world_from_left(2, 2));
-    auto session = std::make_unique<RigSession>(o);
-    auto window = std::make_unique<MainWindow>(session.get());
-    window->resize(1600, 1000);
-    window->show();
-    (void)QTest::qWaitForWindowExposed(window.get());
-    session->start();
-    QElapsedTimer t;
-    t.start();
-    DeskView3D* v = window->deskView();
-    while ((window->bookList()->rowCount() < 3 || !v->hasMeasuredDesk()) && t.elapsed() < 30000)
-      QTest::qWait(20);
-    EXPECT_GE(window->bookList()->rowCount(), 3) << "marker " << marker;
-    ASSERT_TRUE(v->hasMeasuredDesk()) << "marker " << marker;
-    const cv::Vec3d n = v->measuredDesk()->n;
-    EXPECT_GT(n.dot(up), std::cos(3 * CV_PI / 180)) << "marker " << marker << ": " << n << " against " << up;
-    // The view is upright on it: its "up" leans the desk's way, not along the optical axis.
-    EXPECT_GT(v->viewUp().dot(up), 0.5) << "marker " << marker;
-    window->close();
-    EXPECT_EQ(session->runningThreads(), 0);
+    expectBooksOnAStaticRig(
+        o, QString(), QString(), [](MainWindow& w) { return w.deskView()->hasMeasuredDesk(); },
+        [&](MainWindow& w) {
+          const DeskView3D* v = w.deskView();
+          ASSERT_TRUE(v->hasMeasuredDesk()) << "marker " << marker;
+          const cv::Vec3d n = v->measuredDesk()->n;
+          EXPECT_GT(n.dot(up), std::cos(3 * CV_PI / 180)) << "marker " << marker << ": " << n << " against " << up;
+          // The view is upright on it: its "up" leans the desk's way, not along the optical axis.
+          EXPECT_GT(v->viewUp().dot(up), 0.5) << "marker " << marker;
+        });
   }
 }
 

@@ -115,6 +115,13 @@ struct Box {
   }
 };
 
+// An object's footprint box, turned by extra_yaw_deg more than the object (a book's cover drawn
+// from its other end).
+Box boxOf(const sim::DeskObject& o, double extra_yaw_deg = 0) {
+  return {o.centre, (o.yaw_deg + extra_yaw_deg) * CV_PI / 180.0, o.length_m, o.width_m, o.height_m,
+          o.base_z};
+}
+
 // Shadows, baked into the textures of the horizontal faces that receive them (desk top,
 // sheets, covers under other books): each caster's hull projected from each light onto the
 // receiver's plane, blurred into a penumbra, and the texture scaled by
@@ -183,7 +190,6 @@ void bakeShadows(cv::Mat* tex, const cv::Vec3d& o, const cv::Vec3d& u, const cv:
 
 std::vector<cv::Vec3d> boxPoints(const sim::DeskObject& o) {
   std::vector<cv::Vec3d> pts;
-  const double cs = std::cos(o.yaw_deg * CV_PI / 180), sn = std::sin(o.yaw_deg * CV_PI / 180);
   if (o.kind == sim::ObjectKind::kMug) {
     for (int k = 0; k < 24; ++k) {
       const double a = 2 * CV_PI * k / 24, r = o.length_m / 2;
@@ -192,12 +198,10 @@ std::vector<cv::Vec3d> boxPoints(const sim::DeskObject& o) {
     }
     return pts;
   }
-  for (double z : {o.base_z, o.base_z + o.height_m})
+  const Box b = boxOf(o);
+  for (double z : {0.0, b.H})
     for (double sx : {-0.5, 0.5})
-      for (double sy : {-0.5, 0.5}) {
-        const double x = sx * o.length_m, y = sy * o.width_m;
-        pts.emplace_back(o.centre.x + cs * x - sn * y, o.centre.y + sn * x + cs * y, z);
-      }
+      for (double sy : {-0.5, 0.5}) pts.push_back(b.at(sx * b.L, sy * b.W, z));
   return pts;
 }
 
@@ -207,8 +211,7 @@ void addBook(vtkRenderer* r, const sim::DeskObject& o, int index, uint64_t scene
   const vtk_tex::CoverLook look = vtk_tex::coverLook(seed);
   // The cover's top edge (texture row 0) at one of the two short ends, chosen per book.
   const bool flip = (seed >> 7) & 1;
-  Box b{o.centre, (o.yaw_deg + (flip ? 180.0 : 0.0)) * CV_PI / 180.0, o.length_m, o.width_m,
-        o.height_m, o.base_z};
+  const Box b = boxOf(o, flip ? 180.0 : 0.0);
   // Top: texture rows along the length (from +x to -x), columns from +y to -y.
   cv::Mat cov = vtk_tex::cover(look, o.title, texels(b.W, b.L, kTexel), seed);
   bakeShadows(&cov, b.at(b.L / 2, b.W / 2, b.H), b.dir(0, -b.W, 0), b.dir(-b.L, 0, 0), index, sh);
@@ -230,7 +233,7 @@ void addBook(vtkRenderer* r, const sim::DeskObject& o, int index, uint64_t scene
 }
 
 void addSheet(vtkRenderer* r, const sim::DeskObject& o, int index, const Shading& sh) {
-  Box b{o.centre, o.yaw_deg * CV_PI / 180.0, o.length_m, o.width_m, o.height_m, o.base_z};
+  const Box b = boxOf(o);
   cv::Mat tex = vtk_tex::sheet(texels(b.W, b.L, 0.0004), o.texture_seed);
   bakeShadows(&tex, b.at(b.L / 2, b.W / 2, b.H), b.dir(0, -b.W, 0), b.dir(-b.L, 0, 0), index, sh);
   r->AddActor(quad(b.at(b.L / 2, b.W / 2, b.H), b.dir(0, -b.W, 0), b.dir(-b.L, 0, 0), tex, 0.01, 5));
