@@ -18,6 +18,7 @@ std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-height-map");
   own.insert("no-side-face-test");
   own.insert("any-side-face");
+  own.insert("correlate-marker");
   return own;
 }
 
@@ -49,6 +50,9 @@ std::string chainUsage() {
          "                         the image from the marker's homography, else the bottom of\n"
          "                         the image): a view from above without the marker\n"
          "                         (ViewSideFaceOptions::min_facing = -1)\n"
+         "  --correlate-marker     the desk plane from the marker's whole interior correlated\n"
+         "                         between the views, not from its four corners alone\n"
+         "                         (ChainOptions::correlate_marker_plane; off by default)\n"
          "  --no-desk-scale        keep the working width whatever size the marker is seen at\n"
          "                         (ChainOptions::desk_px_per_m = 0)\n"
          "  --no-stereo-desk       without the marker in both views, fail (or, with --roi, run\n"
@@ -72,6 +76,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.height_map.enabled = !a.has("no-height-map");
   o.view_side_face.enabled = !a.has("no-side-face-test");
   if (a.has("any-side-face")) o.view_side_face.min_facing = -1;
+  o.correlate_marker_plane = a.has("correlate-marker");
   if (a.has("no-desk-scale")) o.desk_px_per_m = 0;
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");

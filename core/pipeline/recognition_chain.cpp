@@ -320,17 +320,33 @@ ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& ex
 namespace {
 
 std::optional<stereo::Plane> deskPlane(const ViewResult& l, const ViewResult& r,
-                                       const camera::StereoCalibration& calib) {
+                                       const camera::StereoCalibration& calib,
+                                       const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                       const ChainOptions& o) {
   if (!l.marker || !r.marker) return std::nullopt;
   const auto il = calib.undistortLeft({l.marker->corners.begin(), l.marker->corners.end()});
-  const auto ir = calib.undistortRight({r.marker->corners.begin(), r.marker->corners.end()});
-  std::vector<cv::Vec3d> pts;
-  for (int i = 0; i < 4; ++i) {
-    const auto t = camera::triangulate(calib.P_L, calib.P_R, il[i], ir[i]);
-    if (!t.in_front || t.reprojection_px > 3.0) return std::nullopt;
-    pts.push_back(t.X);
-  }
-  return stereo::fitPlane(pts, camera::StereoCalibration::cameraCentre(calib.P_L));
+  auto ir = calib.undistortRight({r.marker->corners.begin(), r.marker->corners.end()});
+  const cv::Vec3d viewpoint = camera::StereoCalibration::cameraCentre(calib.P_L);
+  auto plane = [&]() -> std::optional<stereo::Plane> {
+    std::vector<cv::Vec3d> pts;
+    for (int i = 0; i < 4; ++i) {
+      const auto t = camera::triangulate(calib.P_L, calib.P_R, il[i], ir[i]);
+      if (!t.in_front || t.reprojection_px > 3.0) return std::nullopt;
+      pts.push_back(t.X);
+    }
+    return stereo::fitPlane(pts, viewpoint);
+  };
+  const std::optional<stereo::Plane> corners = plane();
+  if (!corners || !o.correlate_marker_plane) return corners;
+  // The marker's plane from its whole pattern: the right corners carried over by the plane
+  // that correlates the marker's interior best between the views (as a cover's,
+  // stereo/cover_plane.h), when it does better than the corners' own.
+  const Quad ql = {il[0], il[1], il[2], il[3]}, qr = {ir[0], ir[1], ir[2], ir[3]};
+  const auto cp = stereo::refineCoverPlane(calib, grey_L, grey_R, ql, qr, o.cover_plane);
+  if (!cp) return corners;
+  ir.assign(cp->ideal_right.begin(), cp->ideal_right.end());
+  const std::optional<stereo::Plane> correlated = plane();
+  return correlated ? correlated : corners;
 }
 
 }  // namespace
@@ -522,7 +538,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
   if (res.stereo_desk)
     res.desk_plane = stereo::Plane{res.stereo_desk->n, res.stereo_desk->d};
   else
-    res.desk_plane = deskPlane(res.left, res.right, calib);
+    res.desk_plane = deskPlane(res.left, res.right, calib, grey_L, grey_R, o);
 
   std::vector<StereoMatch> matches =
       matchOutlines(res.left, res.right, grey_L, grey_R, calib, res.desk_plane, o);

@@ -208,6 +208,21 @@ struct ChainOptions {
   // Each chosen book's depth from its whole cover (stereo/cover_plane.h): the right corners are
   // the left ones carried over by the plane that correlates the covers best.
   stereo::CoverPlaneOptions cover_plane;
+  // The desk plane from the marker (both views) as the plane that correlates the marker's
+  // interior best between the views (with the cover_plane options), instead of the plane
+  // through its four triangulated corners. The corners lie 0.4 px inside the marker's true
+  // corners at 500 lx and 0.6-0.8 px at 900 lx (blur and gamma move a dark square's border
+  // inwards, over-exposure more), by slightly different amounts in the two views, and over the
+  // 8 cm marker that tilts the plane. Simulated scenes 1-30, mean tilt from the true desk /
+  // height error at the desk's centre, corners -> correlated: 500 lx 0.22 -> 0.14 degrees,
+  // 1.2 -> 0.6 mm; 900 lx 1.09 -> 0.17, 7.4 -> 1.0 mm; 1200 lx 1.58 -> 0.21, 6.0 -> 1.1 mm;
+  // 30 lx 0.69 -> 0.42, 3.1 -> 2.6 mm. Scenes 1-100 found / false: 900 lx 243 / 27 -> 274 / 13,
+  // 1200 lx 246 / 19 -> 270 / 14, 500 lx 274 / 11 -> 273 / 12. Off by default: on the VTK
+  // renders (tests/support/vtk_desk) the same change loses 9 books at 500 lx (259 / 17 ->
+  // 250 / 19; the dense heights then drop books as cover parts, though the plane is nearer the
+  // truth there too: 0.56 -> 0.42 degrees), and the closed-loop sweep gains 8 books but gets a
+  // 21 mm error at 23 lx (docs/paper-notes.md, "eleventh session").
+  bool correlate_marker_plane = false;
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };
