@@ -1,3 +1,4 @@
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -113,8 +114,13 @@ int runDemo(const std::vector<std::string>& argv) {
 
   int required = 0, found = 0, detections = 0, falses = 0, matched = 0, failed = 0;
   double sum_pos = 0, sum_psi = 0, sum_ms = 0;
-  int stereo_desks = 0;  // scenes whose desk was measured in stereo (no marker in both views)
-  double sum_tilt = 0, max_tilt = 0, sum_dz = 0, max_dz = 0;
+  // The desk plane against the simulated desk: from the marker ([0]) and measured in stereo
+  // (no marker in both views, [1]).
+  struct DeskStats {
+    int scenes = 0;
+    double sum_tilt = 0, max_tilt = 0, sum_dz = 0, max_dz = 0;
+  };
+  std::array<DeskStats, 2> desk_stats{};
   for (int s = first; s < first + n; ++s) {
     sim::Scene scene = sim::generateScene(static_cast<uint64_t>(s));
     scene.desk.draw_marker = !a.has("no-marker");
@@ -186,21 +192,23 @@ int runDemo(const std::vector<std::string>& argv) {
     if (a.has("diagnose"))
       diagnose(eval::diagnoseScene(r.truth, res, match, 3.0 * rig.image_size.width / 1024.0),
                eval::diagnoseFalseDetections(r.truth, res.books, match));
-    if (res.stereo_desk) {
-      // The simulated desk top is the plane Z = top_z: the measured plane's tilt from it, and its
-      // height above it at the desk's centre.
-      const roi::StereoDesk& d = *res.stereo_desk;
-      const double tilt = std::acos(std::min(1.0, std::abs(d.n[2]))) * 180 / CV_PI;
+    if (res.desk_plane && res.desk_source != pipeline::DeskSource::kNone) {
+      // The simulated desk top is the plane Z = top_z: the desk plane's tilt from it, and its
+      // height above it at the desk's centre (n . X = d).
+      const stereo::Plane& d = *res.desk_plane;
+      const double tilt = std::acos(std::min(1.0, std::abs(d.n[2]) / cv::norm(d.n))) * 180 / CV_PI;
       const double cx = 0.5 * (scene.desk.x_near + scene.desk.x_far);
       const double cy = 0.5 * (scene.desk.y_left + scene.desk.y_right);
       const double dz = (d.d - d.n[0] * cx - d.n[1] * cy) / d.n[2] - scene.desk.top_z;
-      std::printf("  desk measured in stereo: %.2f deg from level, %+.1f mm at its centre\n", tilt,
-                  1000 * dz);
-      ++stereo_desks;
-      sum_tilt += tilt;
-      max_tilt = std::max(max_tilt, tilt);
-      sum_dz += std::abs(dz);
-      max_dz = std::max(max_dz, std::abs(dz));
+      const bool stereo = res.desk_source == pipeline::DeskSource::kStereo;
+      std::printf("  desk %s: %.2f deg from level, %+.1f mm at its centre\n",
+                  stereo ? "measured in stereo" : "plane from the marker", tilt, 1000 * dz);
+      DeskStats& st = desk_stats[stereo ? 1 : 0];
+      ++st.scenes;
+      st.sum_tilt += tilt;
+      st.max_tilt = std::max(st.max_tilt, tilt);
+      st.sum_dz += std::abs(dz);
+      st.max_dz = std::max(st.max_dz, std::abs(dz));
     }
     required += sc.required;
     found += sc.found;
@@ -229,11 +237,15 @@ int runDemo(const std::vector<std::string>& argv) {
               detections, matched ? 1000 * sum_pos / matched : 0.0, matched ? sum_psi / matched : 0.0,
               n > failed ? sum_ms / (n - failed) : 0.0);
   if (failed) std::printf("the chain failed on %d of the %d scenes\n", failed, n);
-  if (stereo_desks)
-    std::printf("desk measured in stereo in %d scene(s): %.2f deg from level on average (at most "
-                "%.2f), %.1f mm off in height at its centre (at most %.1f)\n",
-                stereo_desks, sum_tilt / stereo_desks, max_tilt, 1000 * sum_dz / stereo_desks,
-                1000 * max_dz);
+  for (int k = 0; k < 2; ++k) {
+    const DeskStats& st = desk_stats[k];
+    if (st.scenes)
+      std::printf("desk %s in %d scene(s): %.2f deg from level on average (at most %.2f), %.1f mm "
+                  "off in height at its centre (at most %.1f)\n",
+                  k ? "measured in stereo" : "plane from the marker", st.scenes,
+                  st.sum_tilt / st.scenes, st.max_tilt, 1000 * st.sum_dz / st.scenes,
+                  1000 * st.max_dz);
+  }
   printDiagnosis();
   return 0;
 }

@@ -33,6 +33,7 @@ void BoundaryOptions::check() const {
   if (max_lines < 1) bad("max_lines must be at least 1");
   if (!(alignment_tol_deg > 0 && alignment_tol_deg <= 90)) bad("alignment tolerance must be in (0, 90] degrees");
   if (max_gap_px < 1) bad("max gap must be at least 1 px");
+  if (!(bridge_tol_deg >= 0 && bridge_tol_deg <= 90)) bad("bridge tolerance must be in [0, 90] degrees");
   if (min_line_px < 1) bad("minimum line evidence must be at least 1 px");
   if (max_maxima < 1) bad("max_maxima must be at least 1");
 }
@@ -326,6 +327,7 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   const BoundaryOptions& o = o_;
   const cv::Mat& edges = edges_;
   const double tol = o.alignment_tol_deg * CV_PI / 180.0;
+  const double bridge_tol = o.bridge_tol_deg * CV_PI / 180.0;
   auto apart = [](double a, double b) {  // undirected angle between two directions in [0, pi)
     const double d = std::abs(a - b);
     return std::min(d, CV_PI - d);
@@ -395,7 +397,7 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       const uchar any = steep ? near_h_.ptr<uchar>(i)[mc] : near_v_.ptr<uchar>(mc)[i];
       if (!any) continue;
     }
-    bool hit = false;
+    bool hit = false, bridge = false;
     for (int k = -1; k <= 1; ++k) {
       const int x = steep ? mc + k : i;
       const int y = steep ? i : mc + k;
@@ -404,7 +406,10 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       if (!(ga == ga)) continue;  // not an edge pixel (NaN)
       if (std::abs(x * c + y * s - rho) > 1.0) continue;
       const double a_this = apart(ga, theta);
-      if (a_this > tol) continue;  // gradient not across the line
+      if (a_this > tol) {  // gradient not across the line
+        bridge = bridge || a_this <= bridge_tol;
+        continue;
+      }
       // Claimed by a stronger line that explains this pixel's gradient at least as well: not
       // evidence for this one (an accumulator side lobe). A border crossing a strong line
       // keeps the shared pixels whose gradient is its own.
@@ -416,7 +421,11 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       --bound;
     }
     // One vote per row or column, so that a blob of edge pixels does not count thrice.
-    if (!hit) continue;
+    if (!hit) {
+      // The border goes on with its gradient tilted: the run is not broken here.
+      if (bridge && i - last <= o.max_gap_px) last = i;
+      continue;
+    }
     if (i - last > o.max_gap_px) run = 0;
     if (run == 0) run_start = i;
     last = i;

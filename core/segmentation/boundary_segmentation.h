@@ -32,6 +32,16 @@ struct BoundaryOptions {
   // A line's evidence must be contiguous: gaps longer than this (rows or columns along the line)
   // split it, and one piece must have more than T_HG pixels.
   int max_gap_px = 8;
+  // ... but an edge pixel on the line whose gradient is off the line's normal by more than
+  // alignment_tol_deg and at most bridge_tol_deg does not end the run (it counts for nothing):
+  // the border is there, its gradient tilted by what touches it (a printed picture running up
+  // to the cover's edge: simulated scene 27's 63 px side, aligned over 22 + 23 rows either side
+  // of 10 rows tilted by 23-32 degrees, was no line). At most alignment_tol_deg: no bridging.
+  // Scenes 1-100 found / false 274 / 11 -> 276 / 10, the dark quick evaluation (closed loop)
+  // 130 / 31 -> 131 / 30; seeds 101-200, daylight 1 and the VTK renders unchanged (35 degrees
+  // gives the same; a gap of 12 or 16 instead gives 277 / 10 and 278 / 9 on scenes 1-100 but
+  // 261 / 25 and 260 / 26 on seeds 101-200 against 262 / 23).
+  double bridge_tol_deg = 45.0;
   // A maximum with at most this many votes, or whose own evidence (longest run of unclaimed
   // aligned pixels) is at most this, is no line at any T_HG and claims no pixels; one with more claims its pixels whatever T_HG is,
   // so the lines of a higher T_HG are those of a lower one that have more than T_HG own pixels
@@ -89,7 +99,8 @@ inline bool aligned(int gx, int gy, double c, double s, double cos_tol) {
          (gx != 0 || gy != 0);
 }
 // Explains edge pixels away, strongest Hough maximum first: a maximum's own evidence is its
-// longest contiguous run (gaps up to max_gap_px) of edge pixels within 1 px whose gradient lies
+// longest contiguous run (gaps up to max_gap_px; a pixel tilted within bridge_tol_deg bridges
+// without counting) of edge pixels within 1 px whose gradient lies
 // across it (alignment_tol_deg) and that no stronger line claimed with a gradient it explains as
 // well; maxima with at most min_line_px votes, runs of at most min_line_px, and near-duplicates of a stronger line (merge_angle_deg,
 // merge_distance_px), give 0; otherwise the maximum claims its pixels. This removes the side

@@ -156,6 +156,33 @@ TEST(BoundarySegmentation, MaskAndRoiOffset) {
   for (const auto& l : m.lines) EXPECT_GT(std::abs(l.distance({500, 300})), 3.0);
 }
 
+// A border whose gradient tilts over a stretch (a printed picture running up to a cover's edge
+// turns it by 23-32 degrees over 10 rows of simulated scene 27): aligned over 28 and 30 rows
+// either side, it has no run above the 30 pixels a line needs unless the tilted rows bridge the
+// gap; a gradient turned further than bridge_tol_deg (an edge crossing the line) still splits it.
+TEST(LineExplainer, ABorderWhoseGradientTiltsOverAStretchIsOneLine) {
+  const int x = 40, y0 = 10, y1 = 80;  // the border: column x, rows [y0, y1)
+  auto own = [&](double tilt_deg, double bridge_tol_deg) {
+    cv::Mat edges = cv::Mat::zeros(100, 100, CV_8U), dx = cv::Mat::zeros(100, 100, CV_16S),
+            dy = cv::Mat::zeros(100, 100, CV_16S);
+    for (int y = y0; y < y1; ++y) {
+      const bool tilted = y >= y0 + 28 && y < y1 - 30;  // 12 rows, more than max_gap_px
+      const double a = tilted ? tilt_deg * CV_PI / 180.0 : 0.0;
+      edges.at<uchar>(y, x) = 255;
+      dx.at<short>(y, x) = static_cast<short>(std::lround(200 * std::cos(a)));
+      dy.at<short>(y, x) = static_cast<short>(std::lround(200 * std::sin(a)));
+    }
+    BoundaryOptions o;
+    o.bridge_tol_deg = bridge_tol_deg;
+    LineExplainer e(edges, dx, dy, o);
+    return e.explain(cv::Vec3f(static_cast<float>(x), 0.0f, static_cast<float>(y1 - y0)));
+  };
+  EXPECT_EQ(own(30, 45), 58);   // 28 + 30 aligned rows, one run
+  EXPECT_EQ(own(30, 22.5), 0);  // no bridging (at most alignment_tol_deg): two runs of 28 and 30
+  EXPECT_EQ(own(60, 45), 0);    // turned too far: not the border's own gradient
+  EXPECT_EQ(own(0, 45), 70);    // all aligned
+}
+
 TEST(BoundarySegmentation, BadInput) {
   const cv::Mat img(100, 100, CV_8U, cv::Scalar(0));
   EXPECT_THROW(segment(cv::Mat(), whole(img), {}), Error);
@@ -166,6 +193,9 @@ TEST(BoundarySegmentation, BadInput) {
   EXPECT_THROW(o.check(), Error);
   o = {};
   o.hough_threshold = -1;
+  EXPECT_THROW(o.check(), Error);
+  o = {};
+  o.bridge_tol_deg = 91;
   EXPECT_THROW(o.check(), Error);
 }
 
