@@ -6,7 +6,7 @@
 //       [--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] [--diagnose]
 //       [--method open|closed|median|otsu]   (the evaluation's threshold methods; default open)
 //       [--left-only]   the 2D recognition of the left image alone, as `detect --left` runs it
-//       [--correlate-marker]   ChainOptions::correlate_marker_plane, as `demo --correlate-marker`
+//       [--correlate-marker] [--marker-corners]   the desk plane from the marker as `demo` takes them
 //
 // --out DIR writes every scene as DIR/scene_N/{left.png,right.png,calib.yml,desk.yml,truth.json},
 // the layout `rovis-cli simulate` writes, so `rovis-cli detect` can be run on them.
@@ -33,7 +33,7 @@ namespace {
   std::fprintf(stderr,
                "rovis_vtk_scenes: %s\nusage: rovis_vtk_scenes [--seed N] [--scenes K] [--lux L] "
                "[--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] "
-               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG] [--left-only]\n  [--chain-blur SIGMA] [--correlate-marker]\n",
+               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG] [--left-only]\n  [--chain-blur SIGMA] [--correlate-marker] [--marker-corners]\n",
                why.c_str());
   std::exit(2);
 }
@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     else if (f == "--diagnose") diagnose = true;
     else if (f == "--left-only") left_only = true;
     else if (f == "--correlate-marker") options.correlate_marker_plane = true;
+    else if (f == "--marker-corners") options.correlate_marker_clipped = 2;
     else if (f == "--method") method_name = value();
     else if (f == "--canny-high") options.boundary.canny_high = number(f, value(), 1, 255);
     else if (f == "--chain-blur") options.boundary.blur_sigma_px = number(f, value(), 0.3, 5);

@@ -19,6 +19,7 @@ std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-side-face-test");
   own.insert("any-side-face");
   own.insert("correlate-marker");
+  own.insert("marker-corners");
   return own;
 }
 
@@ -51,8 +52,10 @@ std::string chainUsage() {
          "                         the image): a view from above without the marker\n"
          "                         (ViewSideFaceOptions::min_facing = -1)\n"
          "  --correlate-marker     the desk plane from the marker's whole interior correlated\n"
-         "                         between the views, not from its four corners alone\n"
-         "                         (ChainOptions::correlate_marker_plane; off by default)\n"
+         "                         between the views, not from its four corners, also where the\n"
+         "                         marker is not over-exposed (ChainOptions::correlate_marker_plane)\n"
+         "  --marker-corners       the desk plane from the marker's four corners even where it\n"
+         "                         is over-exposed (ChainOptions::correlate_marker_clipped = 2)\n"
          "  --no-desk-scale        keep the working width whatever size the marker is seen at\n"
          "                         (ChainOptions::desk_px_per_m = 0)\n"
          "  --no-stereo-desk       without the marker in both views, fail (or, with --roi, run\n"
@@ -77,6 +80,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.view_side_face.enabled = !a.has("no-side-face-test");
   if (a.has("any-side-face")) o.view_side_face.min_facing = -1;
   o.correlate_marker_plane = a.has("correlate-marker");
+  if (a.has("marker-corners")) o.correlate_marker_clipped = 2;
   if (a.has("no-desk-scale")) o.desk_px_per_m = 0;
   if (a.has("desk")) o.desk = roi::loadDeskGeometry(a.str("desk"));
   const std::string cls = a.str("classifier", "");

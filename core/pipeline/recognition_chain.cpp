@@ -38,6 +38,8 @@ void ChainOptions::check() const {
       !(nested_tie_fraction >= 0 && nested_tie_fraction < 1) ||
       !(repair_max_shift_px >= 0) || !(level_cover_spread_m > 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
+  if (!(correlate_marker_clipped >= 0))
+    throw Error(ErrorCode::kBadArgument, "correlate_marker_clipped must be a fraction >= 0 (above 1: never)");
   if (!(max_interior_below > 0 && max_interior_below <= 1))
     throw Error(ErrorCode::kBadArgument, "max_interior_below must be in (0, 1]");
   if (!(side_line_drop > 0 && side_line_drop <= 1) || !(side_line_min_sin >= 0))
@@ -319,6 +321,26 @@ ViewResult recognizeView(const cv::Mat& image, const std::optional<cv::Rect>& ex
 
 namespace {
 
+// Whether more than `fraction` of the view's marker (its quad grown by 20 % about its centre:
+// the white cells and the paper around) is at 250 grey levels or more: over-exposed.
+bool markerClipped(const ViewResult& v, const cv::Mat& grey, double fraction) {
+  if (!v.marker || !(fraction <= 1)) return false;
+  cv::Point2d c(0, 0);
+  for (const auto& p : v.marker->corners) c += p * 0.25;
+  std::vector<cv::Point> poly;
+  for (const auto& p : v.marker->corners) {
+    const cv::Point2d q = c + (p - c) * 1.2;
+    poly.emplace_back(cvRound(q.x), cvRound(q.y));
+  }
+  const cv::Rect box = cv::boundingRect(poly) & cv::Rect(0, 0, grey.cols, grey.rows);
+  if (box.empty()) return false;
+  for (auto& p : poly) p -= box.tl();
+  cv::Mat mask = cv::Mat::zeros(box.size(), CV_8U);
+  cv::fillConvexPoly(mask, poly, cv::Scalar(255));
+  const int total = cv::countNonZero(mask);
+  return total > 0 && cv::countNonZero((grey(box) >= 250) & mask) > fraction * total;
+}
+
 std::optional<stereo::Plane> deskPlane(const ViewResult& l, const ViewResult& r,
                                        const camera::StereoCalibration& calib,
                                        const cv::Mat& grey_L, const cv::Mat& grey_R,
@@ -337,7 +359,10 @@ std::optional<stereo::Plane> deskPlane(const ViewResult& l, const ViewResult& r,
     return stereo::fitPlane(pts, viewpoint);
   };
   const std::optional<stereo::Plane> corners = plane();
-  if (!corners || !o.correlate_marker_plane) return corners;
+  if (!corners) return corners;
+  if (!o.correlate_marker_plane && !(markerClipped(l, grey_L, o.correlate_marker_clipped) ||
+                                     markerClipped(r, grey_R, o.correlate_marker_clipped)))
+    return corners;
   // The marker's plane from its whole pattern: the right corners carried over by the plane
   // that correlates the marker's interior best between the views (as a cover's,
   // stereo/cover_plane.h), when it does better than the corners' own.

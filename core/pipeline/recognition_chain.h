@@ -208,20 +208,23 @@ struct ChainOptions {
   // Each chosen book's depth from its whole cover (stereo/cover_plane.h): the right corners are
   // the left ones carried over by the plane that correlates the covers best.
   stereo::CoverPlaneOptions cover_plane;
-  // The desk plane from the marker (both views) as the plane that correlates the marker's
-  // interior best between the views (with the cover_plane options), instead of the plane
-  // through its four triangulated corners. The corners lie 0.4 px inside the marker's true
-  // corners at 500 lx and 0.6-0.8 px at 900 lx (blur and gamma move a dark square's border
-  // inwards, over-exposure more), by slightly different amounts in the two views, and over the
-  // 8 cm marker that tilts the plane. Simulated scenes 1-30, mean tilt from the true desk /
-  // height error at the desk's centre, corners -> correlated: 500 lx 0.22 -> 0.14 degrees,
-  // 1.2 -> 0.6 mm; 900 lx 1.09 -> 0.17, 7.4 -> 1.0 mm; 1200 lx 1.58 -> 0.21, 6.0 -> 1.1 mm;
-  // 30 lx 0.69 -> 0.42, 3.1 -> 2.6 mm. Scenes 1-100 found / false: 900 lx 243 / 27 -> 274 / 13,
-  // 1200 lx 246 / 19 -> 270 / 14, 500 lx 274 / 11 -> 273 / 12. Off by default: on the VTK
-  // renders (tests/support/vtk_desk) the same change loses 9 books at 500 lx (259 / 17 ->
-  // 250 / 19; the dense heights then drop books as cover parts, though the plane is nearer the
-  // truth there too: 0.56 -> 0.42 degrees), and the closed-loop sweep gains 8 books but gets a
-  // 21 mm error at 23 lx (docs/paper-notes.md, "eleventh session").
+  // The desk plane from the marker (both views): the plane through its four triangulated
+  // corners, or the plane that correlates the marker's interior best between the views (with
+  // the cover_plane options; the corners' plane where that fails). The corners lie 0.4 px inside
+  // the marker's true corners at 500 lx and 0.6-0.8 px at 900 lx (blur and gamma move a dark
+  // square's border inwards, over-exposure clipping more), by slightly different amounts in the
+  // two views, and over the 8 cm marker that tilts the plane: scenes 1-100, mean (max) tilt
+  // from the true desk 0.23 (0.43) degrees at 500 lx, 1.09 (1.41) at 900 lx, 5.7 mm of height
+  // at the desk's centre; correlated 0.14 and 0.17 degrees, 0.7 mm.
+  // The correlation is used where the marker is over-exposed in either view: more than
+  // correlate_marker_clipped of its quad (grown by 20 %) at 250 grey levels or more (core/sim
+  // and the VTK renders: none at 500 lx, 38-43 % from 700 lx on; > 1: never), or always with
+  // correlate_marker_plane. Scenes 1-100 at 900 lx 243 / 26 -> 274 / 12 found / false, the
+  // sweep's closed loop 444 / 67 -> 453 / 63 (bright band 50 -> 57 of 63), 500 lx unchanged;
+  // the VTK renders at 1000 lx 255 / 23 -> 252 / 26 (their corners do not tilt the plane there).
+  // Always (correlate_marker_plane): the VTK renders at 500 lx 259 / 17 -> 250 / 19 and a
+  // 21 mm error in the sweep at 23 lx (docs/paper-notes.md, eleventh session).
+  double correlate_marker_clipped = 0.05;
   bool correlate_marker_plane = false;
 
   void check() const;  // throws rovis::Error(kBadArgument)
