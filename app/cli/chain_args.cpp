@@ -13,6 +13,7 @@ std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-occlusion-search");
   own.insert("no-cover-plane");
   own.insert("no-side-fit");
+  own.insert("no-left-lift");
   own.insert("no-stereo-desk");
   own.insert("no-desk-scale");
   own.insert("no-height-map");
@@ -39,6 +40,9 @@ std::string chainUsage() {
          "  --no-side-fit          keep each chosen book's sides on their Hough lines instead of\n"
          "                         fitting them to the edges between its corners\n"
          "                         (ChainOptions::fit_sides)\n"
+         "  --no-left-lift         do not lift a \"top + side face\" outline that only the left\n"
+         "                         view has to its top (with the height its far half correlates\n"
+         "                         at between the views; ChainOptions::lift_left_only)\n"
          "  --no-height-map        keep chosen outlines whose surface runs on beyond a side (parts\n"
          "                         of a cover), and do not widen outlines over a band at their\n"
          "                         level (dense stereo, ChainOptions::height_map)\n"
@@ -75,6 +79,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.find_occluded = !a.has("no-occlusion-search");
   o.cover_plane.enabled = !a.has("no-cover-plane");
   o.fit_sides = !a.has("no-side-fit");
+  o.lift_left_only = !a.has("no-left-lift");
   o.stereo_desk.enabled = !a.has("no-stereo-desk");
   o.height_map.enabled = !a.has("no-height-map");
   o.view_side_face.enabled = !a.has("no-side-face-test");

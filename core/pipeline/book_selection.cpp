@@ -175,7 +175,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
                                        const cv::Mat& grey_L, const cv::Mat& grey_R,
                                        const camera::StereoCalibration& calib,
                                        const std::optional<stereo::Plane>& desk,
-                                       const ChainOptions& o) {
+                                       const ChainOptions& o, DeskSource desk_source) {
   const cv::Matx33d F = calib.fundamental();
   const auto& PL = lv.positives;
   const auto& PR = rv.positives;
@@ -328,6 +328,38 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       m.outline_left = dl;
     }
   }
+  // A "top + side face" outline that no right outline matches, or whose match was not lifted,
+  // from the left view and the correlated height of its far half (liftLeftOutline). Not for one
+  // inside another plausible book (a cover part), as above.
+  if (o.lift_left_only) {
+    const size_t n_out = out.size();
+    LiftCache heights;
+    for (size_t i = 0; i < PL.size(); ++i) {
+      const int k = PL[i].candidate.side_face_side;
+      if (k < 0) continue;
+      bool skip = false;
+      for (size_t j = 0; j < n_out && !skip; ++j)
+        skip = (static_cast<size_t>(out[j].left) == i && out[j].outline_left) ||
+               (!side_face_only(out[j]) && inside(static_cast<int>(i), out[j].left));
+      if (skip) continue;
+      const Quad il = toQuad(calib.undistortLeft(toVec(PL[i].corners)));
+      const auto lifted = liftLeftOutline(il, k, grey_L, grey_R, lv, calib, *desk, o.min_height_above_desk_m,
+                                          o.max_height_above_desk_m, o.side_faces,
+                                          desk_source != DeskSource::kMarker, &heights);
+      if (!lifted) continue;
+      const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
+      const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));
+      const auto book = stereo::reconstructBook(calib, F, lifted->ideal_left, lifted->ideal_right, grey_L, grey_R, dl, dr, o.stereo);
+      if (!book) continue;
+      StereoMatch m;
+      m.left = static_cast<int>(i);
+      m.book = *book;
+      m.image_right = dr;
+      m.outline_left = dl;
+      m.score = book->ncc;
+      if (physical(&m)) out.push_back(m);
+    }
+  }
   // Lifted is what set outline_left here: these outlines skip the one-side repair above.
   out.erase(std::remove_if(out.begin(), out.end(),
                            [&](const StereoMatch& m) { return side_face_only(m) && !m.outline_left; }),
@@ -443,16 +475,24 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
   // Near-ties: two overlapping outlines whose edge evidence is within rank_tie_fraction (an inner
   // frame and its cover, a band edge and the border) are ordered by the box model instead, when
-  // the lower one's side faces are seen clearly better (rank_tie_side_margin). One pass over
-  // neighbours in the rank. On demo --scenes 100: 232 / 58 found / false against 230 / 59;
+  // the lower one's side faces are seen clearly better (rank_tie_side_margin). One pass, each
+  // outline against the next one in the rank that overlaps it. On demo --scenes 100: 232 / 58 found / false against 230 / 59;
   // seeds 101-200: 227 / 59 against 223 / 64; 60 scenes at 60 lx: 93 / 63 against 94 / 62.
   for (size_t k = 0; k + 1 < order.size(); ++k) {
-    const int a = order[k], b = order[k + 1];
+    const int a = order[k];
+    // Its next overlapping outline within the window: outlines of other books may lie between
+    // in the rank (a book's tie was decided by whether another book's outline ranked between).
+    size_t l = k + 1;
+    while (l < order.size() && rank(a) - rank(order[l]) <= o.rank_tie_fraction * std::abs(rank(a)) &&
+           !(smallerOverlap(m[a].leftCorners(lv), m[order[l]].leftCorners(lv)) > o.max_overlap))
+      ++l;
+    if (l == order.size()) continue;
+    const int b = order[l];
     if (rank(a) - rank(b) <= o.rank_tie_fraction * std::abs(rank(a)) &&
         smallerOverlap(m[a].leftCorners(lv), m[b].leftCorners(lv)) > o.max_overlap &&
         (sideEvidence(static_cast<size_t>(b)) > sideEvidence(static_cast<size_t>(a)) + o.rank_tie_side_margin ||
          (desk && onDeskSide(static_cast<size_t>(a)) && !onDeskSide(static_cast<size_t>(b)))))
-      std::swap(order[k], order[k + 1]);
+      std::swap(order[k], order[l]);
   }
   // Nested near-ties: an outline and the one that has one of its sides moved outwards, parallel
   // (a printed band or frame line inside the cover, and the cover's border beyond it). Print
@@ -485,7 +525,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
     if (dropped[i]) continue;
     bool keep = true;
     for (int k : kept) {
-      if (m[k].right == m[i].right) {
+      if (m[i].right >= 0 && m[k].right == m[i].right) {
         keep = false;
         break;
       }

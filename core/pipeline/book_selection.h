@@ -10,7 +10,9 @@
 namespace rovis::pipeline {
 
 struct StereoMatch {
-  int left = -1, right = -1;  // indices into the views' positives
+  // Indices into the views' positives; right = -1 for a top lifted from the left view alone
+  // (side_faces.h, liftLeftOutline).
+  int left = -1, right = -1;
   stereo::StereoBook book;
   Quad image_right;           // delivered right pixels, corresponding to the left corners
   double score = 0;
@@ -23,9 +25,13 @@ struct StereoMatch {
     return outline_left ? *outline_left : left.positives[this->left].corners;
   }
   // Edge evidence of the outline in both views (Candidate::evidence of the matched outlines).
+  // Without a right outline the left one's counts twice: its right counterpart cannot exist as
+  // an outline (liftLeftOutline), and counted once the top lost to its own printed frames,
+  // which both views outline (the VTK renders, scenes 1-100: 261 / 16 found / false against
+  // 259 / 17 without the lift either way; scenes 1-100 277 / 10 against 276 / 10).
   double evidence(const ViewResult& left, const ViewResult& right) const {
-    return left.positives[this->left].candidate.evidence() +
-           right.positives[this->right].candidate.evidence();
+    const double l = left.positives[this->left].candidate.evidence();
+    return this->right >= 0 ? l + right.positives[this->right].candidate.evidence() : 2 * l;
   }
 };
 
@@ -36,11 +42,13 @@ bool liesOnDesk(const stereo::StereoBook& book, const stereo::Plane& desk, const
 // For every left outline the best right outline (appearance, epipolar distance, 3D shape); the
 // chosen match must then be physically plausible on the desk, or the outline is dropped (a
 // worse match is not tried instead: that is how a sheet of paper gets lifted into the air).
+// `desk_source`: where `desk` comes from (a plane measured in stereo is trusted less locally:
+// side_faces.h, liftLeftOutline).
 std::vector<StereoMatch> matchOutlines(const ViewResult& left, const ViewResult& right,
                                        const cv::Mat& grey_L, const cv::Mat& grey_R,
                                        const camera::StereoCalibration& calib,
                                        const std::optional<stereo::Plane>& desk,
-                                       const ChainOptions& o);
+                                       const ChainOptions& o, DeskSource desk_source);
 
 // A left and a right outline that agree on the epipolar lines but not on a rectangle in 3D:
 // one side may lie on the wrong line in one view (a side face's edge next to a border that has

@@ -81,7 +81,7 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   const ViewResult r2 = search(res->right, false);
   if (r2.positives.empty()) return;
 
-  const std::vector<StereoMatch> matches = matchOutlines(l2, r2, grey_L, grey_R, calib, desk, o);
+  const std::vector<StereoMatch> matches = matchOutlines(l2, r2, grey_L, grey_R, calib, desk, o, res->desk_source);
   std::vector<StereoMatch> found;
   std::vector<bool> replaced(kept->size(), false);
   for (const int k : selectBooks(matches, l2, r2, calib, desk, o)) {
@@ -130,7 +130,7 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
     if (!replaced[j]) out.push_back((*kept)[j]);
   for (StereoMatch m : found) {
     m.left += offset_L;
-    m.right += offset_R;
+    if (m.right >= 0) m.right += offset_R;
     out.push_back(m);
   }
   *kept = std::move(out);

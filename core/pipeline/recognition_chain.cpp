@@ -509,7 +509,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     res.desk_plane = markerDeskPlane(res.left, res.right, calib, grey_L, grey_R, o);
 
   std::vector<StereoMatch> matches =
-      matchOutlines(res.left, res.right, grey_L, grey_R, calib, res.desk_plane, o);
+      matchOutlines(res.left, res.right, grey_L, grey_R, calib, res.desk_plane, o, res.desk_source);
   std::vector<StereoMatch> kept_matches;
   std::optional<stereo::HeightMap> heights;
   // An outline that the dense heights drop because the desk shows inside it (two books' borders

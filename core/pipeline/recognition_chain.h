@@ -165,6 +165,10 @@ struct ChainOptions {
   // that side is taken from the other view when it moves by at most this (0 = never;
   // book_selection.h, repairOneSide).
   double repair_max_shift_px = 20.0;
+  // A "top + side face" outline that only the left view has (the right view's outline bends
+  // where the top's lateral edge meets the face's vertical edge) is lifted to its top with the
+  // height of its far half correlated between the views (side_faces.h, liftLeftOutline).
+  bool lift_left_only = true;
   // After the books are chosen, look again for books they partly hide (pipeline/occluded_books.h).
   bool find_occluded = true;
   // ... where an outline found so replaces a chosen one inside it in its plane (a part of its

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/sampling.h"
+#include "stereo/cover_plane.h"
 
 namespace rovis::pipeline {
 namespace {
@@ -167,6 +168,32 @@ std::vector<Quad> sideFaceOutlines(const Corners3& P, const Quad& q,
   return out;
 }
 
+namespace {
+
+// Hypothesis "side k of the outline whose top is P (world) is a side face's bottom", with the
+// top's near edge lifted to `lifted_left` (ideal left pixels) at height h: the box's vertical
+// edges at the lifted corners run down to the desk, and nothing lies on the desk below side k.
+bool liftBacked(const Corners3& P, int k, const Quad& lifted_left, double h, const ViewResult& lv,
+                const camera::StereoCalibration& calib, const stereo::Plane& desk,
+                const SideFaceOptions& so) {
+  int vb = 0, vt = 0;
+  for (int e : {k, (k + 1) % 4}) {
+    const auto X = stereo::backProject(calib.P_L, lifted_left[e], stereo::Plane{desk.n, desk.d + h});
+    if (!X) continue;
+    const cv::Point2d foot = camera::StereoCalibration::project(calib.P_L, *X - desk.n * h);
+    const auto px = calib.distortLeft({lifted_left[e], foot});
+    int t = 0;
+    vb += backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[0], px[1], so, &t,
+                        so.min_vertical_px);
+    vt += t;
+  }
+  if (vt == 0 || static_cast<double>(vb) / vt < so.min_lift_evidence) return false;
+  const auto [bb, bt] = sideBottom(P, k, lv, calib, desk, so);
+  return !(bt > 0 && static_cast<double>(bb) / bt > so.max_below_evidence);
+}
+
+}  // namespace
+
 std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left,
                                        const Quad& ideal_right, const ViewResult& lv,
                                        const camera::StereoCalibration& calib,
@@ -196,23 +223,7 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left
         ok = false;
     }
     if (!ok) continue;
-    // Hypothesis "side k is a side face's bottom": the box's vertical edges at the lifted top
-    // corners run down to it, and nothing lies on the desk below side k.
-    int vb = 0, vt = 0;
-    for (int e : {k, (k + 1) % 4}) {
-      const auto X = stereo::backProject(calib.P_L, moved[0][e], stereo::Plane{desk.n, desk.d + h});
-      if (!X) continue;
-      const cv::Point2d foot = camera::StereoCalibration::project(calib.P_L, *X - desk.n * h);
-      const auto px = calib.distortLeft({moved[0][e], foot});
-      int t = 0;
-      vb += backedSamples(lv.segmentation.smoothed, lv.roi.rect.tl(), px[0], px[1], so, &t,
-                          so.min_vertical_px);
-      vt += t;
-    }
-    const auto [bb, bt] = sideBottom(P, k, lv, calib, desk, so);
-    const double vertical = vt > 0 ? static_cast<double>(vb) / vt : 0.0;
-    const double below = bt > 0 ? static_cast<double>(bb) / bt : 0.0;
-    if (!on_desk[static_cast<size_t>(k)] && (vt == 0 || vertical < so.min_lift_evidence || below > so.max_below_evidence)) continue;
+    if (!on_desk[static_cast<size_t>(k)] && !liftBacked(P, k, moved[0], h, lv, calib, desk, so)) continue;
     q = moved;
     changed = true;
   }
@@ -303,6 +314,103 @@ std::optional<LiftedTop> extendToSideFaces(const Corners3& P, const Quad& ideal_
   }
   if (!changed) return std::nullopt;
   return LiftedTop{q[0], q[1]};
+}
+
+namespace {
+
+// levelCoverHeight over a wide range: scanned in 6 mm steps on a 12 x 12 grid first (the
+// correlation's peak is about a pixel of disparity wide, a centimetre at the desk), then in its
+// default steps and grid within 8 mm of the best. A quad within 1.5 px of one met before (`seen`) takes its height: the many
+// variants of one outline share their far halves and their sides.
+std::optional<double> levelHeight(const camera::StereoCalibration& calib, const cv::Mat& grey_L,
+                                  const cv::Mat& grey_R, const Quad& q, const stereo::Plane& desk,
+                                  double lo_m, double hi_m,
+                                  std::vector<std::pair<Quad, std::optional<double>>>* seen) {
+  if (seen)
+    for (const auto& [p, h] : *seen)
+      if (maxCornerDistance(p, q) < 1.5) return h;
+  stereo::LevelCoverOptions coarse;
+  coarse.step_m = 0.006;
+  coarse.grid = 12;
+  std::optional<double> h = stereo::levelCoverHeight(calib, grey_L, grey_R, q, desk, lo_m, hi_m, coarse);
+  if (h)
+    h = stereo::levelCoverHeight(calib, grey_L, grey_R, q, desk, std::max(lo_m, *h - 0.008),
+                                 std::min(hi_m, *h + 0.008));
+  if (seen) seen->emplace_back(q, h);
+  return h;
+}
+
+}  // namespace
+
+std::optional<LiftedTop> liftLeftOutline(const Quad& il, int k, const cv::Mat& grey_L,
+                                         const cv::Mat& grey_R, const ViewResult& lv,
+                                         const camera::StereoCalibration& calib,
+                                         const stereo::Plane& desk, double lo_m, double hi_m,
+                                         const SideFaceOptions& so, bool measure_support,
+                                         LiftCache* cache) {
+  if (k < 0 || k > 3) return std::nullopt;
+  const int k1 = (k + 1) % 4, k2 = (k + 2) % 4, k3 = (k + 3) % 4;
+  // The half of the outline away from side k lies on the top whatever the face's height (a book
+  // is far less thick than it is deep).
+  Quad far = il;
+  far[k] = 0.5 * (il[k] + il[k3]);
+  far[k1] = 0.5 * (il[k1] + il[k2]);
+  const auto top_h = levelHeight(calib, grey_L, grey_R, far, desk, lo_m, hi_m, cache ? &cache->tops : nullptr);
+  if (!top_h) return std::nullopt;
+  // What the face stands on, just beyond side k, measured in the same way where the desk plane
+  // may be off there (a desk measured in stereo: 2 degrees off with a wide lens). Not where the
+  // marker gives the plane to a millimetre: a strip of desk measures a few millimetres off, and
+  // tens where its grain runs along the epipolar lines. A strip of about a tenth of the
+  // outline's depth, from 2 px beyond the side; where it has nothing to correlate (a plain
+  // desk), the desk plane stands.
+  std::optional<double> ground;
+  if (measure_support) {
+    const cv::Point2d centre = 0.25 * (il[0] + il[1] + il[2] + il[3]);
+    cv::Point2d along = il[k1] - il[k];
+    const double side_len = cv::norm(along);
+    if (!(side_len > 0)) return std::nullopt;
+    along *= 1.0 / side_len;
+    cv::Point2d outward(-along.y, along.x);
+    if (outward.dot(0.5 * (il[k] + il[k1]) - centre) < 0) outward = -outward;
+    const double depth = 0.5 * (cv::norm(il[k2] - il[k1]) + cv::norm(il[k] - il[k3]));
+    const double w = std::max(8.0, 0.1 * depth);
+    const Quad strip = {il[k] + 2.0 * outward, il[k1] + 2.0 * outward, il[k1] + (2.0 + w) * outward,
+                        il[k] + (2.0 + w) * outward};
+    ground = levelHeight(calib, grey_L, grey_R, strip, desk, -0.03, std::max(-0.03, *top_h - lo_m),
+                         cache ? &cache->grounds : nullptr);
+  }
+  stereo::Plane support = desk;
+  if (ground) support.d += *ground;
+  const double h = *top_h - (ground ? *ground : 0.0);
+  if (!(h >= lo_m)) return std::nullopt;
+  const stereo::Plane top{desk.n, desk.d + *top_h};
+  Corners3 P;
+  for (int i = 0; i < 4; ++i) {
+    const auto X = stereo::backProject(calib.P_L, il[i], top);
+    if (!X) return std::nullopt;
+    P[i] = *X;
+  }
+  if (!sideVisible(P, k, camera::StereoCalibration::cameraCentre(calib.P_L), support)) return std::nullopt;
+  // Side k's image line put on the surface beyond and lifted by the face's height.
+  const auto b0 = stereo::backProject(calib.P_L, il[k], support);
+  const auto b1 = stereo::backProject(calib.P_L, il[k1], support);
+  if (!b0 || !b1) return std::nullopt;
+  Quad moved;
+  if (!replaceSide(il, k, lineThrough(camera::StereoCalibration::project(calib.P_L, *b0 + desk.n * h),
+                                      camera::StereoCalibration::project(calib.P_L, *b1 + desk.n * h)),
+                   &moved))
+    return std::nullopt;
+  if (std::min(cv::norm(moved[k] - il[k]), cv::norm(moved[k1] - il[k1])) < so.min_band_px) return std::nullopt;
+  if (!quadInside(moved, il, 1.0)) return std::nullopt;
+  if (!liftBacked(P, k, moved, h, lv, calib, support, so)) return std::nullopt;
+  // The right view's quad: the lifted top, on its plane along the left rays, projected.
+  LiftedTop out{moved, {}};
+  for (int i = 0; i < 4; ++i) {
+    const auto X = stereo::backProject(calib.P_L, moved[i], top);
+    if (!X) return std::nullopt;
+    out.ideal_right[i] = camera::StereoCalibration::project(calib.P_R, *X);
+  }
+  return out;
 }
 
 }  // namespace rovis::pipeline

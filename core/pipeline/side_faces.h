@@ -10,6 +10,7 @@
 // face against desk); for "top + side" the predicted bottom lies on the empty desk beyond.
 #include <array>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "camera/stereo_calibration.h"
@@ -52,6 +53,27 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& top, const Quad& ideal_le
                                        const camera::StereoCalibration& calib,
                                        const stereo::Plane& desk, const SideFaceOptions& so = {},
                                        const std::array<bool, 4>& on_desk = {});
+
+// An outline "top + side face" (ideal left pixels; side k on the face's bottom) that only the
+// left view has: in the right view the top's lateral edge and the face's vertical edge below it
+// are not collinear (the baseline turns one against the other), so no right outline runs along
+// both. The top's height is that of the level plane that carries the outline's far half (on the
+// top whatever the face) best onto the right view (stereo/cover_plane.h, levelCoverHeight,
+// between lo_m and hi_m); side k is then lifted as in liftSideFaces and accepted on the same
+// evidence, inside the outline. The right quad is the lifted top projected into the right view.
+// With measure_support, the face's bottom is put on the surface measured just beyond side k
+// (the desk, or a lower book) rather than on `desk` (for a desk plane measured in stereo, which
+// can be degrees off). With `cache` (one per pair), heights correlated for quads met before are
+// reused.
+struct LiftCache {
+  std::vector<std::pair<Quad, std::optional<double>>> tops, grounds;
+};
+std::optional<LiftedTop> liftLeftOutline(const Quad& ideal_left, int k, const cv::Mat& grey_L,
+                                         const cv::Mat& grey_R, const ViewResult& left,
+                                         const camera::StereoCalibration& calib,
+                                         const stereo::Plane& desk, double lo_m, double hi_m,
+                                         const SideFaceOptions& so = {}, bool measure_support = false,
+                                         LiftCache* cache = nullptr);
 
 // Height above `desk` of the edge that side k of a pair of corresponding outlines (ideal pixels,
 // left and right) is in 3D: where the left ray through the side's midpoint meets the plane that

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "pipeline/recognition_chain.h"
 #include "pipeline/side_faces.h"
+#include "segmentation/boundary_segmentation.h"
 #include "sim/desk_scene.h"
 
 namespace rovis::pipeline {
@@ -247,6 +248,61 @@ TEST(SideFaces, ATopWhoseCornersDisagreeInHeightTakesTheCoversLevel) {
   ChainOptions bad;
   bad.level_cover_spread_m = 0;
   EXPECT_THROW(bad.check(), Error);
+}
+
+}  // namespace
+}  // namespace rovis::pipeline
+
+namespace rovis::pipeline {
+namespace {
+
+// Scene 97, book 0 (4.4 cm thick): its top's right border has no contrast against the page
+// edges below it, so the left view's only outline of it is "top + side face" (side 1 on the
+// pages' bottom on the desk). The right view has no such outline: there the top's lateral edges
+// and the vertical edges below them are not collinear. Lifted from the left view alone, with the
+// height of the outline's far half correlated between the views, the top is found; without the
+// lift, nowhere.
+TEST(SideFaces, ATopPlusSideFaceOutlineOnlyTheLeftViewHasIsLiftedToTheTop) {
+  const sim::RigOptions rig;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(97), rig, {}, {}, 97);
+  const sim::BookTruth& book = r.truth.books.at(0);
+  const ViewResult lv = recognizeView(r.left, std::nullopt, ChainOptions{});
+  const stereo::Plane desk{{0, 0, 1}, 0.0};
+  const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+  const Quad truth_left = project(calib.P_L, book.corners_world);
+  const Quad truth_right = project(calib.P_R, book.corners_world);
+  // The "top + side face" outline: corners 1 and 2 where the top's lateral lines meet the
+  // pages' bottom edge (the left view's outline, to a pixel).
+  const Quad outline = {cv::Point2d(335, 283), cv::Point2d(465, 318), cv::Point2d(404, 424), cv::Point2d(262, 381)};
+  const auto lifted = liftLeftOutline(outline, 1, gl, gr, lv, calib, desk, 0.005, 0.4);
+  ASSERT_TRUE(lifted.has_value());
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(cv::norm(lifted->ideal_left[i] - truth_left[i]), 3.0) << i << " " << lifted->ideal_left[i];
+    EXPECT_LT(cv::norm(lifted->ideal_right[i] - truth_right[i]), 3.0) << i << " " << lifted->ideal_right[i];
+  }
+  // The top itself read as "top + side face": its side 1 lifted would lie on the cover, where
+  // the box's vertical edges are not seen.
+  EXPECT_FALSE(liftLeftOutline(truth_left, 1, gl, gr, lv, calib, desk, 0.005, 0.4).has_value());
+  // No side k, no lift.
+  EXPECT_FALSE(liftLeftOutline(outline, 4, gl, gr, lv, calib, desk, 0.005, 0.4).has_value());
+  // In the chain.
+  EXPECT_LT(nearestReported(r, calib, book, ChainOptions{}), 3.0);
+  ChainOptions off;
+  off.lift_left_only = false;
+  EXPECT_GT(nearestReported(r, calib, book, off), 8.0);
+}
+
+// Scene 129, book 0: its top and the outline 8 px short of its near side tie in edge evidence,
+// and the box model decides the tie (rank_tie_fraction). Another book's lifted outline (book 2,
+// liftLeftOutline) ranks between the two; the tie is still decided between the two outlines
+// that overlap, not between neighbours in the rank.
+TEST(SideFaces, AnotherBooksOutlineBetweenTwoTiedOutlinesDoesNotDecideTheirTie) {
+  const sim::RigOptions rig;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(129), rig, {}, {}, 129);
+  EXPECT_LT(nearestReported(r, calib, r.truth.books.at(0), ChainOptions{}), 3.0);
+  EXPECT_LT(nearestReported(r, calib, r.truth.books.at(2), ChainOptions{}), 3.0);
 }
 
 }  // namespace
