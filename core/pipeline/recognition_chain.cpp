@@ -38,6 +38,8 @@ void ChainOptions::check() const {
       !(nested_tie_fraction >= 0 && nested_tie_fraction < 1) ||
       !(repair_max_shift_px >= 0) || !(level_cover_spread_m > 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
+  if (!(flat_cover_max_tilt_deg >= 0 && flat_cover_max_tilt_deg <= 90))
+    throw Error(ErrorCode::kBadArgument, "flat_cover_max_tilt_deg must be in [0, 90] (90: never)");
   if (!(correlate_marker_clipped >= 0))
     throw Error(ErrorCode::kBadArgument, "correlate_marker_clipped must be a fraction >= 0 (above 1: never)");
   if (!(max_interior_below > 0 && max_interior_below <= 1))
@@ -445,6 +447,38 @@ void fitBookSides(std::vector<StereoMatch>* matches, const StereoResult& res,
 // the book stays where it was in the left view. What hides what is taken from the matches as
 // selected, before any of them is refined. A book whose refined top does not lie on the desk as a
 // book does (liesOnDesk) is dropped.
+// Angle between a book's top and the desk plane, degrees.
+double tiltDeg(const stereo::StereoBook& b, const stereo::Plane& desk) {
+  const cv::Matx33d& R = b.frame.R;
+  const double c = std::abs(R(0, 2) * desk.n[0] + R(1, 2) * desk.n[1] + R(2, 2) * desk.n[2]);
+  return std::acos(std::min(1.0, c)) * 180.0 / CV_PI;
+}
+
+// A cover the correlation cannot place (too flat: over-exposed, or dark and noisy) keeps its
+// corners' depth, and one side on the wrong line in one view (3 px on a side face's or a
+// shadow's edge) tilts that top by several degrees and puts it 1-2 cm off. Books lie flat:
+// where such a top tilts more than flat_cover_max_tilt_deg, the one-side repair
+// (repairOneSide: a side taken from the other view through the level plane of the opposite
+// side's corners, backed by the view's edges) replaces it when that halves the tilt.
+void levelFlatCover(StereoMatch* m, const StereoResult& res, const cv::Mat& grey_L,
+                    const cv::Mat& grey_R, const camera::StereoCalibration& calib,
+                    const cv::Matx33d& F, const ChainOptions& o) {
+  const stereo::Plane& desk = *res.desk_plane;
+  const double tilt = tiltDeg(m->book, desk);
+  if (!(tilt > o.flat_cover_max_tilt_deg)) return;
+  const auto rep = repairOneSide(m->book.left, m->book.right, res.left, res.right, calib, F, desk, o);
+  if (!rep) return;
+  auto book = stereo::triangulateBook(calib, F, rep->ideal_left, rep->ideal_right, o.stereo);
+  if (!book) return;
+  book->frame = objectFrame(book->corners_world);
+  if (!(tiltDeg(*book, desk) < 0.5 * tilt)) return;
+  m->image_right = toQuad(calib.distortRight(toVec(rep->ideal_right)));
+  if (rep->view == 0) m->outline_left = toQuad(calib.distortLeft(toVec(rep->ideal_left)));
+  book->ncc = stereo::quadNcc(grey_L, m->leftCorners(res.left), grey_R, m->image_right, stereo::kCoverGrid);
+  m->height = stereo::meanHeight(desk, book->corners_world);
+  m->book = *book;
+}
+
 void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
                   const cv::Mat& grey_L, const cv::Mat& grey_R,
                   const camera::StereoCalibration& calib, const ChainOptions& o) {
@@ -468,6 +502,8 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
     }
     const auto plane = stereo::refineCoverPlane(calib, grey_L, grey_R, s.book.left, s.book.right,
                                                 o.cover_plane, hidden);
+    if (!plane && res.desk_plane && o.flat_cover_max_tilt_deg < 90)
+      levelFlatCover(&(*matches)[i], res, grey_L, grey_R, calib, F, o);
     if (!plane) continue;
     auto book = stereo::triangulateBook(calib, F, s.book.left, plane->ideal_right, o.stereo);
     if (!book) continue;

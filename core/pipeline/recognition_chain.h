@@ -169,6 +169,13 @@ struct ChainOptions {
   // where the top's lateral edge meets the face's vertical edge) is lifted to its top with the
   // height of its far half correlated between the views (side_faces.h, liftLeftOutline).
   bool lift_left_only = true;
+  // A chosen top whose cover is too flat to correlate (ChainOptions::cover_plane cannot refine
+  // it) and that tilts more than this against the desk has a side on the wrong line in one
+  // view; the one-side repair (repairOneSide) replaces it where that halves the tilt
+  // (recognition_chain.cpp, levelFlatCover). Books lie flat; one on a book's edge tilts by up
+  // to max_tilt_deg, and keeps its tilt unless another side is backed by the image's edges
+  // where a level top would have it. 90 = never.
+  double flat_cover_max_tilt_deg = 3.0;
   // After the books are chosen, look again for books they partly hide (pipeline/occluded_books.h).
   bool find_occluded = true;
   // ... where an outline found so replaces a chosen one inside it in its plane (a part of its

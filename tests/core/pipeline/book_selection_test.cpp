@@ -331,10 +331,14 @@ TEST(SelectBooks, ABookMatchedAtTwoHeightsIsNoStack) {
   int found_strict = 0, false_strict = 0, found_loose = 0, false_loose = 0;
   for (int seed : {22, 61, 63}) {
     const sim::StereoRender r = test::renderDesk(seed);
-    ChainOptions loose;
+    // Without the repair of tilted flat covers (levelFlatCover), which takes scene 63's book
+    // back from the pair under the rule before as well: this rule alone.
+    ChainOptions strict;
+    strict.flat_cover_max_tilt_deg = 90;
+    ChainOptions loose = strict;
     loose.max_stack_overlap = 0.9;  // the rule before
     const eval::SceneScore a =
-        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, strict).books);
     const eval::SceneScore b =
         eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, loose).books);
     found_strict += a.found;
