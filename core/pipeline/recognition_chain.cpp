@@ -459,7 +459,8 @@ double tiltDeg(const stereo::StereoBook& b, const stereo::Plane& desk) {
 // shadow's edge) tilts that top by several degrees and puts it 1-2 cm off. Books lie flat:
 // where such a top tilts more than flat_cover_max_tilt_deg, the one-side repair
 // (repairOneSide: a side taken from the other view through the level plane of the opposite
-// side's corners, backed by the view's edges) replaces it when that halves the tilt.
+// side's corners, backed by the view's edges) replaces it when the repaired top lies within
+// flat_cover_max_tilt_deg of the desk and that halves the tilt.
 void levelFlatCover(StereoMatch* m, const StereoResult& res, const cv::Mat& grey_L,
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                     const cv::Matx33d& F, const ChainOptions& o) {
@@ -471,7 +472,9 @@ void levelFlatCover(StereoMatch* m, const StereoResult& res, const cv::Mat& grey
   auto book = stereo::triangulateBook(calib, F, rep->ideal_left, rep->ideal_right, o.stereo);
   if (!book) return;
   book->frame = objectFrame(book->corners_world);
-  if (!(tiltDeg(*book, desk) < 0.5 * tilt)) return;
+  // Level after the repair, not only less tilted: a repair of the wrong side lowers the tilt
+  // as well (the sweep's pair 27: 9.2 -> 3.4 degrees, and 5 -> 10 mm off).
+  if (!(tiltDeg(*book, desk) < std::min(0.5 * tilt, o.flat_cover_max_tilt_deg))) return;
   m->image_right = toQuad(calib.distortRight(toVec(rep->ideal_right)));
   if (rep->view == 0) m->outline_left = toQuad(calib.distortLeft(toVec(rep->ideal_left)));
   book->ncc = stereo::quadNcc(grey_L, m->leftCorners(res.left), grey_R, m->image_right, stereo::kCoverGrid);

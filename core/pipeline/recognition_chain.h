@@ -171,7 +171,8 @@ struct ChainOptions {
   bool lift_left_only = true;
   // A chosen top whose cover is too flat to correlate (ChainOptions::cover_plane cannot refine
   // it) and that tilts more than this against the desk has a side on the wrong line in one
-  // view; the one-side repair (repairOneSide) replaces it where that halves the tilt
+  // view; the one-side repair (repairOneSide) replaces it where the repaired top lies within
+  // this of the desk and that halves the tilt
   // (recognition_chain.cpp, levelFlatCover). Books lie flat; one on a book's edge tilts by up
   // to max_tilt_deg, and keeps its tilt unless another side is backed by the image's edges
   // where a level top would have it. 90 = never.
