@@ -14,6 +14,7 @@ std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-cover-plane");
   own.insert("no-side-fit");
   own.insert("no-left-lift");
+  own.insert("no-level-repair");
   own.insert("no-stereo-desk");
   own.insert("no-desk-scale");
   own.insert("no-height-map");
@@ -43,6 +44,9 @@ std::string chainUsage() {
          "  --no-left-lift         do not lift a \"top + side face\" outline that only the left\n"
          "                         view has to its top (with the height its far half correlates\n"
          "                         at between the views; ChainOptions::lift_left_only)\n"
+         "  --no-level-repair      keep the corners' depth of a top whose cover is too flat to\n"
+         "                         correlate even where it tilts more than 3 degrees against the\n"
+         "                         desk (ChainOptions::flat_cover_max_tilt_deg = 90)\n"
          "  --no-height-map        keep chosen outlines whose surface runs on beyond a side (parts\n"
          "                         of a cover), and do not widen outlines over a band at their\n"
          "                         level (dense stereo, ChainOptions::height_map)\n"
@@ -80,6 +84,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.cover_plane.enabled = !a.has("no-cover-plane");
   o.fit_sides = !a.has("no-side-fit");
   o.lift_left_only = !a.has("no-left-lift");
+  if (a.has("no-level-repair")) o.flat_cover_max_tilt_deg = 90;
   o.stereo_desk.enabled = !a.has("no-stereo-desk");
   o.height_map.enabled = !a.has("no-height-map");
   o.view_side_face.enabled = !a.has("no-side-face-test");

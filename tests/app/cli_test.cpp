@@ -181,6 +181,15 @@ TEST_F(Cli, DemoWithoutTheSideFit) {
   EXPECT_LT(e_with, e_without) << with.out << without.out;
 }
 
+TEST_F(Cli, DemoWithoutTheLeftOnlyLift) {
+  // Scene 97: a book whose only outline runs down its spine to the desk in the left view alone
+  // is found by the lift from the left view (side_faces.h, liftLeftOutline), not without it.
+  const auto [with, without] = demoWithAndWithout("--seed 97 --scenes 1", "--no-left-lift");
+  EXPECT_EQ(demoFigure(with.out, "found "), demoFigure(without.out, "found ") + 1) << with.out << without.out;
+  // And --no-level-repair is a flag detect and demo know.
+  EXPECT_EQ(run("demo --seed 1 --scenes 1 --no-level-repair").code, 0);
+}
+
 TEST_F(Cli, DemoWithoutTheHeightMap) {
   // Scene 100: a part of a cover is reported as a book unless the dense heights show the cover
   // running on beyond it.
