@@ -320,8 +320,8 @@ namespace {
 
 // levelCoverHeight over a wide range: scanned in 6 mm steps on a 12 x 12 grid first (the
 // correlation's peak is about a pixel of disparity wide, a centimetre at the desk), then in its
-// default steps and grid within 8 mm of the best. A quad within 1.5 px of one met before (`seen`) takes its height: the many
-// variants of one outline share their far halves and their sides.
+// default steps and grid within 8 mm of the best. A quad within 1.5 px of one met before
+// (`seen`) takes its height: the many variants of one outline share their far halves and sides.
 std::optional<double> levelHeight(const camera::StereoCalibration& calib, const cv::Mat& grey_L,
                                   const cv::Mat& grey_R, const Quad& q, const stereo::Plane& desk,
                                   double lo_m, double hi_m,
