@@ -157,6 +157,12 @@ std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const 
   return best;
 }
 
+double tiltDeg(const stereo::StereoBook& book, const stereo::Plane& desk) {
+  const cv::Matx33d& R = book.frame.R;
+  const double c = std::abs(R(0, 2) * desk.n[0] + R(1, 2) * desk.n[1] + R(2, 2) * desk.n[2]);
+  return std::acos(std::min(1.0, c)) * 180.0 / CV_PI;
+}
+
 bool liesOnDesk(const stereo::StereoBook& book, const stereo::Plane& desk, const ChainOptions& o) {
   double lowest = 1e9, highest = -1e9;
   for (const auto& X : book.corners_world) {
@@ -166,9 +172,7 @@ bool liesOnDesk(const stereo::StereoBook& book, const stereo::Plane& desk, const
   }
   if (lowest < o.min_height_above_desk_m || highest > o.max_height_above_desk_m) return false;
   // Books lie flat on the desk (paper Section III.D), and so do books lying on books.
-  const cv::Matx33d& R = book.frame.R;
-  const double cos_tilt = std::abs(R(0, 2) * desk.n[0] + R(1, 2) * desk.n[1] + R(2, 2) * desk.n[2]);
-  return cos_tilt >= std::cos(o.max_tilt_deg * CV_PI / 180.0);
+  return tiltDeg(book, desk) <= o.max_tilt_deg;
 }
 
 std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& rv,
@@ -476,8 +480,9 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // Near-ties: two overlapping outlines whose edge evidence is within rank_tie_fraction (an inner
   // frame and its cover, a band edge and the border) are ordered by the box model instead, when
   // the lower one's side faces are seen clearly better (rank_tie_side_margin). One pass, each
-  // outline against the next one in the rank that overlaps it. On demo --scenes 100: 232 / 58 found / false against 230 / 59;
-  // seeds 101-200: 227 / 59 against 223 / 64; 60 scenes at 60 lx: 93 / 63 against 94 / 62.
+  // outline against the next one in the rank that overlaps it. On demo --scenes 100: 232 / 58
+  // found / false against 230 / 59; seeds 101-200: 227 / 59 against 223 / 64; 60 scenes at
+  // 60 lx: 93 / 63 against 94 / 62.
   for (size_t k = 0; k + 1 < order.size(); ++k) {
     const int a = order[k];
     // Its next overlapping outline within the window: outlines of other books may lie between

@@ -35,6 +35,9 @@ struct StereoMatch {
   }
 };
 
+// Angle between a book's top (its frame's z axis) and the desk plane, degrees.
+double tiltDeg(const stereo::StereoBook& book, const stereo::Plane& desk);
+
 // Whether a book's top can lie as triangulated: every corner between min_height_above_desk_m
 // and max_height_above_desk_m above the desk, the top within max_tilt_deg of it.
 bool liesOnDesk(const stereo::StereoBook& book, const stereo::Plane& desk, const ChainOptions& o);

@@ -172,10 +172,9 @@ struct ChainOptions {
   // A chosen top whose cover is too flat to correlate (ChainOptions::cover_plane cannot refine
   // it) and that tilts more than this against the desk has a side on the wrong line in one
   // view; the one-side repair (repairOneSide) replaces it where the repaired top lies within
-  // this of the desk and that halves the tilt
-  // (recognition_chain.cpp, levelFlatCover). Books lie flat; one on a book's edge tilts by up
-  // to max_tilt_deg, and keeps its tilt unless another side is backed by the image's edges
-  // where a level top would have it. 90 = never.
+  // this of the desk and that halves the tilt (book_refinement.cpp, levelFlatCover). Books lie
+  // flat; one on a book's edge tilts by up to max_tilt_deg, and keeps its tilt unless another
+  // side is backed by the image's edges where a level top would have it. 90 = never.
   double flat_cover_max_tilt_deg = 3.0;
   // After the books are chosen, look again for books they partly hide (pipeline/occluded_books.h).
   bool find_occluded = true;
@@ -210,7 +209,7 @@ struct ChainOptions {
   // beyond a book on a plain desk the matcher would carry the book's border across the desk.
   double no_desk_min_texture = 2.0;
   // Each chosen book's sides fitted again to the edges between its corners, in both views,
-  // before its depth is refined (recognition_chain.cpp, fitBookSides): a Hough line is fitted to
+  // before its depth is refined (book_refinement.h, fitBookSides): a Hough line is fitted to
   // all its edges across the ROI. Scenes 1-100 mean Psi error 0.15 -> 0.10 degrees, position
   // 1.11 -> 1.05 mm; seeds 101-200 0.16 -> 0.11 degrees, 1.02 -> 0.92 mm, the same books found.
   // The closed-loop sweep (docs/evaluation): 1.22 -> 1.07 mm, 0.19 -> 0.15 degrees, but 438 ->

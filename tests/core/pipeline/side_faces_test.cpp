@@ -11,6 +11,7 @@
 #include "pipeline/side_faces.h"
 #include "segmentation/boundary_segmentation.h"
 #include "sim/desk_scene.h"
+#include "../../support/desk_scenes.h"
 
 namespace rovis::pipeline {
 namespace {
@@ -263,9 +264,8 @@ namespace {
 // height of the outline's far half correlated between the views, the top is found; without the
 // lift, nowhere.
 TEST(SideFaces, ATopPlusSideFaceOutlineOnlyTheLeftViewHasIsLiftedToTheTop) {
-  const sim::RigOptions rig;
-  const camera::StereoCalibration calib = sim::rigCalibration(rig);
-  const sim::StereoRender r = sim::renderStereo(sim::generateScene(97), rig, {}, {}, 97);
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(97);
   const sim::BookTruth& book = r.truth.books.at(0);
   const ViewResult lv = recognizeView(r.left, std::nullopt, ChainOptions{});
   const stereo::Plane desk{{0, 0, 1}, 0.0};
@@ -298,9 +298,8 @@ TEST(SideFaces, ATopPlusSideFaceOutlineOnlyTheLeftViewHasIsLiftedToTheTop) {
 // liftLeftOutline) ranks between the two; the tie is still decided between the two outlines
 // that overlap, not between neighbours in the rank.
 TEST(SideFaces, AnotherBooksOutlineBetweenTwoTiedOutlinesDoesNotDecideTheirTie) {
-  const sim::RigOptions rig;
-  const camera::StereoCalibration calib = sim::rigCalibration(rig);
-  const sim::StereoRender r = sim::renderStereo(sim::generateScene(129), rig, {}, {}, 129);
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  const sim::StereoRender r = test::renderDesk(129);
   EXPECT_LT(nearestReported(r, calib, r.truth.books.at(0), ChainOptions{}), 3.0);
   EXPECT_LT(nearestReported(r, calib, r.truth.books.at(2), ChainOptions{}), 3.0);
 }
