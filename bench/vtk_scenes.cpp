@@ -8,6 +8,7 @@
 //       [--left-only]   the 2D recognition of the left image alone, as `detect --left` runs it
 //       [--correlate-marker] [--marker-corners]   the desk plane from the marker as `demo` takes them
 //       [--no-left-lift]                          no "top + side face" lift from the left view alone
+//       [--no-implausible-repair]                 no one-side repair of matches that cannot lie on the desk
 //
 // --out DIR writes every scene as DIR/scene_N/{left.png,right.png,calib.yml,desk.yml,truth.json},
 // the layout `rovis-cli simulate` writes, so `rovis-cli detect` can be run on them.
@@ -34,7 +35,7 @@ namespace {
   std::fprintf(stderr,
                "rovis_vtk_scenes: %s\nusage: rovis_vtk_scenes [--seed N] [--scenes K] [--lux L] "
                "[--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] "
-               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG] [--left-only]\n  [--chain-blur SIGMA] [--correlate-marker] [--marker-corners] [--no-left-lift]\n",
+               "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG] [--left-only]\n  [--chain-blur SIGMA] [--correlate-marker] [--marker-corners] [--no-left-lift] [--no-implausible-repair]\n",
                why.c_str());
   std::exit(2);
 }
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
     else if (f == "--correlate-marker") options.correlate_marker_plane = true;
     else if (f == "--marker-corners") options.correlate_marker_clipped = 2;
     else if (f == "--no-left-lift") options.lift_left_only = false;
+    else if (f == "--no-implausible-repair") options.repair_implausible_max_shift_px = 0;
     else if (f == "--method") method_name = value();
     else if (f == "--canny-high") options.boundary.canny_high = number(f, value(), 1, 255);
     else if (f == "--chain-blur") options.boundary.blur_sigma_px = number(f, value(), 0.3, 5);

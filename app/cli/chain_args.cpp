@@ -15,6 +15,7 @@ std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("no-side-fit");
   own.insert("no-left-lift");
   own.insert("no-level-repair");
+  own.insert("no-implausible-repair");
   own.insert("no-stereo-desk");
   own.insert("no-desk-scale");
   own.insert("no-height-map");
@@ -47,6 +48,10 @@ std::string chainUsage() {
          "  --no-level-repair      keep the corners' depth of a top whose cover is too flat to\n"
          "                         correlate even where it tilts more than 3 degrees against the\n"
          "                         desk (ChainOptions::flat_cover_max_tilt_deg = 90)\n"
+         "  --no-implausible-repair  drop a left outline whose best right partner triangulates\n"
+         "                         into a top that cannot lie on the desk, instead of trying to\n"
+         "                         repair one side moved by at most 8 px (ChainOptions::\n"
+         "                         repair_implausible_max_shift_px = 0)\n"
          "  --no-height-map        keep chosen outlines whose surface runs on beyond a side (parts\n"
          "                         of a cover), and do not widen outlines over a band at their\n"
          "                         level (dense stereo, ChainOptions::height_map)\n"
@@ -85,6 +90,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   o.fit_sides = !a.has("no-side-fit");
   o.lift_left_only = !a.has("no-left-lift");
   if (a.has("no-level-repair")) o.flat_cover_max_tilt_deg = 90;
+  if (a.has("no-implausible-repair")) o.repair_implausible_max_shift_px = 0;
   o.stereo_desk.enabled = !a.has("no-stereo-desk");
   o.height_map.enabled = !a.has("no-height-map");
   o.view_side_face.enabled = !a.has("no-side-face-test");

@@ -112,7 +112,8 @@ bool isFaceBottom(const Quad& q, int k, const cv::Vec3d& A, const cv::Vec3d& B,
 std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const ViewResult& lv,
                                           const ViewResult& rv, const camera::StereoCalibration& calib,
                                           const cv::Matx33d& F, const stereo::Plane& desk,
-                                          const ChainOptions& o) {
+                                          const ChainOptions& o, double max_shift_px) {
+  if (max_shift_px < 0) max_shift_px = o.repair_max_shift_px;
   const std::array<const cv::Matx34d*, 2> Ps = {&calib.P_L, &calib.P_R};
   std::array<camera::Triangulated, 4> t;
   for (int c = 0; c < 4; ++c) t[c] = camera::triangulate(calib.P_L, calib.P_R, il[c], ir[c]);
@@ -138,7 +139,7 @@ std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const 
       Quad moved;
       if (!replaceSide(q[v], k, side, &moved)) continue;
       const double shift = std::max(cv::norm(moved[k] - q[v][k]), cv::norm(moved[(k + 1) % 4] - q[v][(k + 1) % 4]));
-      if (shift < 1.0 || shift > o.repair_max_shift_px) continue;
+      if (shift < 1.0 || shift > max_shift_px) continue;
       const Quad old = q[v];
       q[v] = moved;
       const auto delivered = v == 0 ? calib.distortLeft(toVec(q[v])) : calib.distortRight(toVec(q[v]));
@@ -229,6 +230,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     size_t left;
     stereo::EpipolarQuad EL;
     std::vector<ShapeFailed> failed;
+    bool implausible = false;  // its best pair fit the shape but could not lie on the desk
   };
   std::vector<Pending> pending;
   std::vector<StereoMatch> out;
@@ -238,6 +240,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     const double area_L = area(il);
     std::vector<double> samples_L;
     StereoMatch best;
+    ShapeFailed best_failed{0, 0, 0};
     std::vector<ShapeFailed> shape_failed;
     for (size_t j = 0; j < PR.size(); ++j) {
       // The same outline seen from two points a baseline apart keeps roughly its image area.
@@ -257,13 +260,24 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       if (sr.empty()) sr = stereo::sampleQuad(grey_R, dr, stereo::kCoverGrid);
       book->ncc = stereo::sampledNcc(samples_L, sr);
       if (book->ncc < o.stereo.min_ncc) continue;
-      if (offer(&best, i, j, *book, dr)) best.book.frame = objectFrame(best.book.corners_world);
+      if (offer(&best, i, j, *book, dr)) {
+        best.book.frame = objectFrame(best.book.corners_world);
+        best_failed = {ep, j, s};
+      }
     }
     if (best.left < 0) {
       if (!shape_failed.empty()) pending.push_back({i, EL, std::move(shape_failed)});
       continue;
     }
-    if (physical(&best)) out.push_back(best);
+    if (physical(&best)) {
+      out.push_back(best);
+    } else if (desk && o.repair_implausible_max_shift_px > 0) {
+      // A top that cannot lie so (a corner below the desk's book height, tilted) may have one
+      // side on the wrong line in one view just as a shape that fails: the repair below.
+      std::vector<ShapeFailed> failed = {best_failed};
+      failed.insert(failed.end(), shape_failed.begin(), shape_failed.end());
+      pending.push_back({i, EL, std::move(failed), true});
+    }
   }
   // No right outline fits as it is: one side may lie on the wrong line in one view (a side
   // face's edge next to a border without a Hough line of its own); repairOneSide(), closest
@@ -282,7 +296,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     for (const ShapeFailed& f : p.failed) {
       Quad ir;
       for (int k = 0; k < 4; ++k) ir[k] = ER[f.right].corners[(k + f.shift) % 4];
-      const auto rep = repairOneSide(p.EL.corners, ir, lv, rv, calib, F, *desk, o);
+      const auto rep = repairOneSide(p.EL.corners, ir, lv, rv, calib, F, *desk, o,
+                                     p.implausible ? o.repair_implausible_max_shift_px : o.repair_max_shift_px);
       if (!rep) continue;
       const Quad dl = toQuad(calib.distortLeft(toVec(rep->ideal_left)));
       const Quad dr = toQuad(calib.distortRight(toVec(rep->ideal_right)));

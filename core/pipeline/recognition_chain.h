@@ -165,6 +165,16 @@ struct ChainOptions {
   // that side is taken from the other view when it moves by at most this (0 = never;
   // book_selection.h, repairOneSide).
   double repair_max_shift_px = 20.0;
+  // ... and a left outline whose best right partner fits the shape but cannot lie on the desk
+  // (a corner below min_height_above_desk_m, the top tilted more than max_tilt_deg: one side a
+  // few pixels off in one view moves a thin book's corner by a centimetre in depth) is repaired
+  // the same way, by at most this (0 = never). A larger shift puts the side on another border
+  // (a side face's bottom, a neighbour), whose repaired top then competes with the book's own
+  // outline. Found / false at 4 / 6 / 8 / 12 / 20 px: scenes 1-100 277 / 10, 278 / 9, 279 / 9,
+  // 279 / 9, 277 / 11; the VTK renderer's 1-100 263 / 17, 263 / 17, 263 / 17, 263 / 18,
+  // 262 / 19; seeds 101-200 267 / 21 at every one (none: 277 / 10, 261 / 16, 263 / 23;
+  // docs/paper-notes.md).
+  double repair_implausible_max_shift_px = 8.0;
   // A "top + side face" outline that only the left view has (the right view's outline bends
   // where the top's lateral edge meets the face's vertical edge) is lifted to its top with the
   // height of its far half correlated between the views (side_faces.h, liftLeftOutline).

@@ -190,6 +190,14 @@ TEST_F(Cli, DemoWithoutTheLeftOnlyLift) {
   EXPECT_EQ(run("demo --seed 1 --scenes 1 --no-level-repair").code, 0);
 }
 
+TEST_F(Cli, DemoWithoutTheImplausibleRepair) {
+  // Scene 75: a thin book's left and right outlines fit a rectangle in 3D but one end a few
+  // pixels off in one view puts the top where no book can lie; the one-side repair finds it
+  // (ChainOptions::repair_implausible_max_shift_px), --no-implausible-repair does not.
+  const auto [with, without] = demoWithAndWithout("--seed 75 --scenes 1", "--no-implausible-repair");
+  EXPECT_EQ(demoFigure(with.out, "found "), demoFigure(without.out, "found ") + 1) << with.out << without.out;
+}
+
 TEST_F(Cli, DemoWithoutTheHeightMap) {
   // Scene 100: a part of a cover is reported as a book unless the dense heights show the cover
   // running on beyond it.

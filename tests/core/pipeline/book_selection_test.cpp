@@ -99,6 +99,27 @@ TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
   EXPECT_FALSE(repairOneSide(bad, R, lv, rv, calib, F, desk, o).has_value());
 }
 
+// Scenes 24, 40 and 75: a book's left and right outlines fit a rectangle in 3D, but one side a
+// few pixels off in one view (the right outline on the pages' face, a thin book's end) puts a
+// corner below the desk's book height or tilts the top past max_tilt_deg. The match was dropped
+// and the book lost; the one-side repair of misshapen pairs now repairs it too.
+TEST(MatchOutlines, APairThatCannotLieOnTheDeskIsRepairedLikeAMisshapenOne) {
+  const sim::RigOptions rig;
+  const auto calib = sim::rigCalibration(rig);
+  ChainOptions with, without;
+  without.repair_implausible_max_shift_px = 0;
+  for (const uint64_t seed : {24u, 40u, 75u}) {
+    const auto r = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
+    const auto a = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, with).books);
+    const auto b = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, without).books);
+    EXPECT_EQ(a.found, b.found + 1) << seed;
+    EXPECT_LE(a.false_detections, b.false_detections) << seed;
+  }
+  ChainOptions bad;
+  bad.repair_implausible_max_shift_px = -1;
+  EXPECT_THROW(bad.check(), Error);
+}
+
 // Scenes 34 and 49: a printed line parallel to a border inside the cover gave an outline that
 // tied with the cover's on edge evidence and was reported instead of the book. With the nested
 // near-tie rule the cover comes first. The heights, which now widen such an outline to the
