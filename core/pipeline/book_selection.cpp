@@ -305,7 +305,11 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       if (book && offer(&best, p.left, f.right, *book, dr))
         best.outline_left = rep->view == 0 ? std::optional<Quad>(dl) : std::nullopt;
     }
-    if (best.left >= 0 && physical(&best)) out.push_back(best);
+    if (best.left < 0) continue;
+    // A pair that lay implausibly is taken only where its repair leaves the top level: one side
+    // on the wrong line is what the repair mends, and a top still tilted has another one.
+    if (p.implausible && tiltDeg(best.book, *desk) > o.repair_implausible_max_tilt_deg) continue;
+    if (physical(&best)) out.push_back(best);
   }
   // An outline with the corners of one side unbacked (features::FeatureOptions::
   // side_face_outlines) is a book only as "top + side face" lifted to its top.

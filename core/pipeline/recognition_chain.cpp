@@ -35,6 +35,7 @@ void ChainOptions::check() const {
       !(rank_tie_fraction >= 0 && rank_tie_fraction < 1) || !(rank_tie_side_margin >= 0) ||
       !(nested_tie_fraction >= 0 && nested_tie_fraction < 1) ||
       !(repair_max_shift_px >= 0) || !(repair_implausible_max_shift_px >= 0) ||
+      !(repair_implausible_max_tilt_deg >= 0) ||
       !(level_cover_spread_m > 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
   if (!(flat_cover_max_tilt_deg >= 0 && flat_cover_max_tilt_deg <= 90))

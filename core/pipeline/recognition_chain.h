@@ -175,6 +175,11 @@ struct ChainOptions {
   // 262 / 19; seeds 101-200 267 / 21 at every one (none: 277 / 10, 261 / 16, 263 / 23;
   // docs/paper-notes.md).
   double repair_implausible_max_shift_px = 8.0;
+  // ... and such a repair is kept only when the repaired top lies within this of the desk plane
+  // (the repair puts the moved side through the plane parallel to the desk; a top still tilted
+  // has another side off). Seeds 101-200 267 / 21 -> 267 / 19 found / false, the VTK renderer's
+  // 1-100 263 / 17 -> 264 / 16, scenes 1-100 unchanged at 279 / 9; 5 degrees: 267 / 20, 279 / 9.
+  double repair_implausible_max_tilt_deg = 3.0;
   // A "top + side face" outline that only the left view has (the right view's outline bends
   // where the top's lateral edge meets the face's vertical edge) is lifted to its top with the
   // height of its far half correlated between the views (side_faces.h, liftLeftOutline).

@@ -118,6 +118,9 @@ TEST(MatchOutlines, APairThatCannotLieOnTheDeskIsRepairedLikeAMisshapenOne) {
   ChainOptions bad;
   bad.repair_implausible_max_shift_px = -1;
   EXPECT_THROW(bad.check(), Error);
+  bad = ChainOptions();
+  bad.repair_implausible_max_tilt_deg = -1;
+  EXPECT_THROW(bad.check(), Error);
 }
 
 // Scenes 34 and 49: a printed line parallel to a border inside the cover gave an outline that
