@@ -279,9 +279,9 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       pending.push_back({i, EL, std::move(failed), true});
     }
   }
-  // No right outline fits as it is: one side may lie on the wrong line in one view (a side
-  // face's edge next to a border without a Hough line of its own); repairOneSide(), closest
-  // epipolar partners first. Not for an outline inside a matched one (a cover part: repairing
+  // No right outline fits as it is, or the one that fits gives a top that cannot lie on the
+  // desk: one side may lie on the wrong line in one view (a side face's edge next to a border
+  // without a Hough line of its own); repairOneSide(), closest epipolar partners first. Not for an outline inside a matched one (a cover part: repairing
   // it would invent a book).
   const size_t matched = out.size();
   for (Pending& p : pending) {

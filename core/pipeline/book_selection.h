@@ -44,7 +44,9 @@ bool liesOnDesk(const stereo::StereoBook& book, const stereo::Plane& desk, const
 
 // For every left outline the best right outline (appearance, epipolar distance, 3D shape); the
 // chosen match must then be physically plausible on the desk, or the outline is dropped (a
-// worse match is not tried instead: that is how a sheet of paper gets lifted into the air).
+// worse match is not tried instead: that is how a sheet of paper gets lifted into the air)
+// unless the one-side repair (repairOneSide, by at most repair_implausible_max_shift_px) makes
+// it a level top.
 // `desk_source`: where `desk` comes from (a plane measured in stereo is trusted less locally:
 // side_faces.h, liftLeftOutline).
 std::vector<StereoMatch> matchOutlines(const ViewResult& left, const ViewResult& right,
