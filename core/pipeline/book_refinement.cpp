@@ -48,7 +48,8 @@ void levelFlatCover(StereoMatch* m, const StereoResult& res, const cv::Mat& grey
   const stereo::Plane& desk = *res.desk_plane;
   const double tilt = tiltDeg(m->book, desk);
   if (!(tilt > o.flat_cover_max_tilt_deg)) return;
-  const auto rep = repairOneSide(m->book.left, m->book.right, res.left, res.right, calib, F, desk, o);
+  const auto rep = repairOneSide(m->book.left, m->book.right, res.left, res.right, calib, F, desk, o,
+                                 o.repair_max_shift_px);
   if (!rep) return;
   auto book = stereo::triangulateBook(calib, F, rep->ideal_left, rep->ideal_right, o.stereo);
   if (!book) return;

@@ -113,7 +113,6 @@ std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const 
                                           const ViewResult& rv, const camera::StereoCalibration& calib,
                                           const cv::Matx33d& F, const stereo::Plane& desk,
                                           const ChainOptions& o, double max_shift_px) {
-  if (max_shift_px < 0) max_shift_px = o.repair_max_shift_px;
   const std::array<const cv::Matx34d*, 2> Ps = {&calib.P_L, &calib.P_R};
   std::array<camera::Triangulated, 4> t;
   for (int c = 0; c < 4; ++c) t[c] = camera::triangulate(calib.P_L, calib.P_R, il[c], ir[c]);
@@ -281,8 +280,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   }
   // No right outline fits as it is, or the one that fits gives a top that cannot lie on the
   // desk: one side may lie on the wrong line in one view (a side face's edge next to a border
-  // without a Hough line of its own); repairOneSide(), closest epipolar partners first. Not for an outline inside a matched one (a cover part: repairing
-  // it would invent a book).
+  // without a Hough line of its own); repairOneSide(), closest epipolar partners first. Not
+  // for an outline inside a matched one (a cover part: repairing it would invent a book).
   const size_t matched = out.size();
   for (Pending& p : pending) {
     if (PL[p.left].candidate.side_face_side >= 0) continue;  // the lift below or nothing

@@ -59,8 +59,9 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& left, const ViewResult&
 // one side may lie on the wrong line in one view (a side face's edge next to a border that has
 // no Hough line of its own). The top is parallel to the desk through the opposite side's
 // corners; the side is taken from the other view through that plane and accepted when it moves
-// by 1 px to max_shift_px (negative: repair_max_shift_px), the view's edges back it over min_mean_support of its length
-// (they are there, the Hough line is not) or the replaced side lies where the bottom edge of the
+// by 1 px to max_shift_px (repair_max_shift_px, or repair_implausible_max_shift_px for a pair
+// that fits the shape but not the desk), the view's edges back it over min_mean_support of its
+// length (they are there, the Hough line is not) or the replaced side lies where the bottom edge of the
 // side face below it would be (within the SideFaceOptions search: the top's border has no
 // contrast against a side face of its colour, lit as brightly, in that view), and the 3D quad
 // then passes the shape checks. The best-shaped of the eight hypotheses (view, side), in ideal
@@ -73,7 +74,7 @@ std::optional<RepairedPair> repairOneSide(const Quad& ideal_left, const Quad& id
                                           const ViewResult& left, const ViewResult& right,
                                           const camera::StereoCalibration& calib,
                                           const cv::Matx33d& F, const stereo::Plane& desk,
-                                          const ChainOptions& o, double max_shift_px = -1);
+                                          const ChainOptions& o, double max_shift_px);
 
 // Indices of the matches that are books: outlines that run down a book's visible side face to
 // the desk are replaced by the top face they contain; then largest first, an outline is dropped

@@ -22,6 +22,13 @@ cv::Point2d meet(const cv::Vec3d& l1, const cv::Vec3d& l2) {
   return {h[0] / h[2], h[1] / h[2]};
 }
 
+// Books found and false detections of the chain with options o on simulated scene `seed`.
+eval::SceneScore chainScore(uint64_t seed, const ChainOptions& o) {
+  const sim::RigOptions rig;
+  const auto r = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
+  return eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o).books);
+}
+
 // A view whose only edges are the segment a-b (1 px wide, gradient across it).
 ViewResult viewWithEdge(cv::Size size, const std::optional<std::pair<cv::Point2d, cv::Point2d>>& seg) {
   ViewResult v;
@@ -69,7 +76,7 @@ TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
 
   const ViewResult lv = viewWithEdge(calib.image_size, std::make_pair(L[2], L[3]));
   const ViewResult rv = viewWithEdge(calib.image_size, std::nullopt);
-  const auto rep = repairOneSide(bad, R, lv, rv, calib, F, desk, o);
+  const auto rep = repairOneSide(bad, R, lv, rv, calib, F, desk, o, o.repair_max_shift_px);
   ASSERT_TRUE(rep.has_value());
   EXPECT_EQ(rep->view, 0);
   for (int k = 0; k < 4; ++k) {
@@ -83,7 +90,7 @@ TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
   // No edge where the side would go, but the wrong side lies where the front face's bottom
   // would be below it: the top's border has no contrast against its face in this view (a spine
   // of the cover's colour in daylight), and the box model is the evidence. Repaired all the same.
-  const auto unbacked = repairOneSide(bad, R, rv, rv, calib, F, desk, o);
+  const auto unbacked = repairOneSide(bad, R, rv, rv, calib, F, desk, o, o.repair_max_shift_px);
   ASSERT_TRUE(unbacked.has_value());
   for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(unbacked->ideal_left[k] - L[k]), 0.3) << k;
   // A wrong side anywhere else (half as far again below the top's edge) needs the edges.
@@ -92,11 +99,11 @@ TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
   Quad worse = L;
   worse[2] = meet(lower, lineThrough(L[1], L[2]));
   worse[3] = meet(lower, lineThrough(L[3], L[0]));
-  EXPECT_FALSE(repairOneSide(worse, R, rv, rv, calib, F, desk, o).has_value());
-  EXPECT_TRUE(repairOneSide(worse, R, lv, rv, calib, F, desk, o).has_value());
+  EXPECT_FALSE(repairOneSide(worse, R, rv, rv, calib, F, desk, o, o.repair_max_shift_px).has_value());
+  EXPECT_TRUE(repairOneSide(worse, R, lv, rv, calib, F, desk, o, o.repair_max_shift_px).has_value());
   // Switched off.
   o.repair_max_shift_px = 0;
-  EXPECT_FALSE(repairOneSide(bad, R, lv, rv, calib, F, desk, o).has_value());
+  EXPECT_FALSE(repairOneSide(bad, R, lv, rv, calib, F, desk, o, o.repair_max_shift_px).has_value());
 }
 
 // Scenes 24, 40 and 75: a book's left and right outlines fit a rectangle in 3D, but one side a
@@ -104,14 +111,11 @@ TEST(RepairOneSide, TakesTheWrongSideFromTheOtherView) {
 // corner below the desk's book height or tilts the top past max_tilt_deg. The match was dropped
 // and the book lost; the one-side repair of misshapen pairs now repairs it too.
 TEST(MatchOutlines, APairThatCannotLieOnTheDeskIsRepairedLikeAMisshapenOne) {
-  const sim::RigOptions rig;
-  const auto calib = sim::rigCalibration(rig);
   ChainOptions with, without;
   without.repair_implausible_max_shift_px = 0;
   for (const uint64_t seed : {24u, 40u, 75u}) {
-    const auto r = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
-    const auto a = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, with).books);
-    const auto b = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, without).books);
+    const auto a = chainScore(seed, with);
+    const auto b = chainScore(seed, without);
     EXPECT_EQ(a.found, b.found + 1) << seed;
     EXPECT_LE(a.false_detections, b.false_detections) << seed;
   }
@@ -128,16 +132,13 @@ TEST(MatchOutlines, APairThatCannotLieOnTheDeskIsRepairedLikeAMisshapenOne) {
 // near-tie rule the cover comes first. The heights, which now widen such an outline to the
 // cover's too (BandAtLevel below), are off in both runs: this is the rule alone.
 TEST(SelectBooks, TheCoverBeforeAnOutlineWithASideOnItsPrint) {
-  const sim::RigOptions rig;
-  const auto calib = sim::rigCalibration(rig);
   ChainOptions with, without;
   with.height_map.enabled = false;
   without.height_map.enabled = false;
   without.nested_tie_fraction = 0;
   for (const uint64_t seed : {34u, 49u}) {
-    const auto r = sim::renderStereo(sim::generateScene(seed), rig, {}, {}, seed);
-    const auto a = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, with).books);
-    const auto b = eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, without).books);
+    const auto a = chainScore(seed, with);
+    const auto b = chainScore(seed, without);
     EXPECT_EQ(a.found, b.found + 1) << seed;
     EXPECT_EQ(a.false_detections, b.false_detections - 1) << seed;
   }
