@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "control/hough_accumulator.h"
+#include "control/nested_canny.h"
 
 namespace rovis::control {
 
@@ -110,14 +111,17 @@ ColumnEvaluator::ColumnEvaluator(const SurfaceInput& in, const QualityOptions& o
 }
 
 void ColumnEvaluator::column(const cv::Mat& edges, const HoughAccumulator& acc, int thg_max,
-                             std::vector<double>* y, std::vector<int>* n_lines) {
+                             std::vector<double>* y, std::vector<int>* n_lines, const int* removed_begin,
+                             const int* removed_end) {
   // Every maximum that can be a line (more votes than min_line_px), strongest first.
   const std::vector<cv::Vec3f> maxima =
       acc.maxima(in_.boundary.min_line_px, static_cast<size_t>(in_.boundary.max_maxima));
   const int cap = o_.n_max;
   y->assign(thg_max + 1, 0.0);
   n_lines->assign(thg_max + 1, cap + 1);
-  if (explainer_)
+  if (explainer_ && removed_begin)
+    explainer_->resetRemoving(edges, removed_begin, removed_end);
+  else if (explainer_)
     explainer_->reset(edges, in_.dx, in_.dy);
   else
     explainer_.emplace(edges, in_.dx, in_.dy, in_.boundary);
@@ -221,8 +225,13 @@ QualitySurface fastSurface(const SurfaceInput& in, const SurfaceGrid& grid, cons
   QualitySurface s = emptySurface(grid);
   ColumnEvaluator eval(in, o);
   HoughAccumulator acc(in.dx.size());
+  // Every column's Canny edges at once (the same maps as surfaceEdges()): each column's are the
+  // previous column's minus the pixels that leave.
+  std::vector<int> highs;
+  for (int i = 0; i < grid.thCount(); ++i) highs.push_back(grid.th(i));
+  const NestedCanny canny(in.dx, in.dy, in.mask, in.boundary.low_ratio, highs);
   cv::Mat previous = cv::Mat::zeros(in.dx.size(), CV_8U);
-  // Two edge buffers in turn: the previous column's edges must survive the next Canny (the
+  // Two edge buffers in turn: the previous column's edges must survive the next column's (the
   // accumulator and the explainer update from them).
   cv::Mat buffers[2];
   std::vector<double> y;
@@ -230,14 +239,31 @@ QualitySurface fastSurface(const SurfaceInput& in, const SurfaceGrid& grid, cons
   int slot = 0;
   for (int i = 0; i < grid.thCount(); ++i) {
     cv::Mat& edges = buffers[slot];
-    surfaceEdges(in, grid.th(i), &edges);
     // Neighbouring T_H often give the very same edges (low T_H, where every gradient counts;
     // plateaus of the magnitude histogram): then the column is the previous one.
-    const bool same = i > 0 && cv::norm(edges, previous, cv::NORM_INF) == 0;
-    if (!same) {
+    bool same = false;
+    if (i == 0) {
+      canny.edges(0, &edges);
+    } else {
+      const size_t k = static_cast<size_t>(i - 1);
+      same = canny.leavingBegin(k) == canny.leavingEnd(k);
+      if (!same) {
+        previous.copyTo(edges);
+        uchar* e = edges.ptr<uchar>(0);  // continuous (copyTo allocates it whole)
+        for (const int* p = canny.leavingBegin(k); p != canny.leavingEnd(k); ++p) e[*p] = 0;
+      }
+    }
+    if (!same && i == 0) {
       acc.update(previous, edges);
-      previous = edges;
       eval.column(edges, acc, grid.thg_max, &y, &n);
+    } else if (!same) {
+      const size_t k = static_cast<size_t>(i - 1);
+      const int W = edges.cols;
+      for (const int* p = canny.leavingBegin(k); p != canny.leavingEnd(k); ++p) acc.vote(*p % W, *p / W, -1);
+      eval.column(edges, acc, grid.thg_max, &y, &n, canny.leavingBegin(k), canny.leavingEnd(k));
+    }
+    if (!same) {
+      previous = edges;
       slot ^= 1;
     }
     for (int j = 0; j < grid.thgCount(); ++j) {

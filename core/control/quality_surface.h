@@ -75,8 +75,11 @@ class ColumnEvaluator {
   ColumnEvaluator(const SurfaceInput& in, const QualityOptions& options);
   // y[t] for t = 0..thg_max, N in lines[t] (up to N_max + 1: where it is more, the walk stops
   // and lines[t] says N_max + 1).
+  // removed_begin, removed_end (optional): `edges` are the last column's minus these pixels
+  // (offsets y * cols + x); the explainer then updates only them.
   void column(const cv::Mat& edges, const class HoughAccumulator& acc, int thg_max,
-              std::vector<double>* y, std::vector<int>* lines);
+              std::vector<double>* y, std::vector<int>* lines, const int* removed_begin = nullptr,
+              const int* removed_end = nullptr);
 
  private:
   const SurfaceInput& in_;

@@ -156,8 +156,8 @@ cv::Mat cannyEdges(const cv::Mat& dx, const cv::Mat& dy, const ImageRoi& roi, do
 }
 
 LineExplainer::LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
-                             const BoundaryOptions& o)
-    : o_(o) {
+                             const BoundaryOptions& o, bool pruning)
+    : o_(o), pruning_(pruning) {
   reset(edges, dx, dy);
 }
 
@@ -204,20 +204,13 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
   // accumulator that lets each edge pixel vote only for the angles its gradient is aligned
   // with (1 px, 1 degree cells, cv::HoughLines' arithmetic). Most maxima at low T_H run
   // through texture and are dismissed without a walk; the result is the same as walking.
-  bound_ready_ = o_.rho_step_px == 1.0 && o_.theta_step_deg == 1.0;
+  bound_ready_ = pruning_ && o_.rho_step_px == 1.0 && o_.theta_step_deg == 1.0;
   const bool incremental = !edges_.empty() && edges_.size() == edges.size() && dx.data == dx_.data &&
                            dy.data == dy_.data;
-  claimers_.clear();
-  claimer_spans_.clear();
-  bucket_width_ = std::max(o_.merge_angle_deg, 1.0) * CV_PI / 180.0;
-  const size_t buckets = static_cast<size_t>(std::ceil(CV_PI / bucket_width_));
-  claimer_buckets_.resize(buckets);
-  for (auto& b : claimer_buckets_) b.clear();
   if (incremental) {
     // Same derivatives, other edges (the next T_H of a surface): undo the last claims, then
     // update only the pixels whose edge state changed.
-    for (const auto& p : claimed_list_) claimed_.at<float>(p) = nan;
-    claimed_list_.clear();
+    startOver();
     for (int y = 0; y < edges.rows; ++y) {
       const uchar* o = edges_.ptr<uchar>(y);
       const uchar* e = edges.ptr<uchar>(y);
@@ -241,6 +234,7 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
     dx_ = dx;
     dy_ = dy;
     claimed_list_.clear();
+    startOver();
     // Buffers are reused from one reset to the next (allocating large images is slow).
     // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
     claimed_.create(edges.size(), CV_32F);
@@ -284,6 +278,48 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
   // right (walks along rows): one look-up skips a step without edges, as most steps are.
   cv::dilate(edges, near_v_, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
   cv::dilate(edges, near_h_, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
+}
+
+void LineExplainer::startOver() {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const auto& p : claimed_list_) claimed_.at<float>(p) = nan;
+  claimed_list_.clear();
+  claimers_.clear();
+  claimer_spans_.clear();
+  bucket_width_ = std::max(o_.merge_angle_deg, 1.0) * CV_PI / 180.0;
+  const size_t buckets = static_cast<size_t>(std::ceil(CV_PI / bucket_width_));
+  claimer_buckets_.resize(buckets);
+  for (auto& b : claimer_buckets_) b.clear();
+}
+
+void LineExplainer::resetRemoving(const cv::Mat& edges, const int* begin, const int* end) {
+  if (edges_.empty() || edges.size() != edges_.size() || edges.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadArgument, "line explainer: removing pixels needs edges of the last map's size");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  startOver();
+  const int W = edges.cols, H = edges.rows;
+  for (const int* q = begin; q != end; ++q) {
+    const int x = *q % W, y = *q / W;
+    float& a = gang_.ptr<float>(y)[x];
+    if (a == a) {
+      if (bound_ready_) voteAligned(x, y, a, -1);
+      a = nan;
+    }
+  }
+  edges_ = edges;
+  if (bound_ready_) bound_ = aligned_;
+  // The dilated maps where a removed pixel was in reach: recomputed from the new edges (the
+  // dilation's border adds nothing).
+  auto edgeAt = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && edges.ptr<uchar>(y)[x] != 0; };
+  for (const int* q = begin; q != end; ++q) {
+    const int x = *q % W, y = *q / W;
+    for (int d = -1; d <= 1; ++d) {
+      if (y + d >= 0 && y + d < H)
+        near_v_.ptr<uchar>(y + d)[x] = (edgeAt(x, y + d - 1) || edgeAt(x, y + d) || edgeAt(x, y + d + 1)) ? 255 : 0;
+      if (x + d >= 0 && x + d < W)
+        near_h_.ptr<uchar>(y)[x + d] = (edgeAt(x + d - 1, y) || edgeAt(x + d, y) || edgeAt(x + d + 1, y)) ? 255 : 0;
+    }
+  }
 }
 
 void LineExplainer::unvote(const cv::Point& p, float owner) {

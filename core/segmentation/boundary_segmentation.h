@@ -109,12 +109,19 @@ inline bool aligned(int gx, int gy, double c, double s, double cos_tol) {
 // merging nearby parallel borders. Nothing here depends on T_HG.
 class LineExplainer {
  public:
-  // edges, dx, dy: the ROI's Canny edges and derivatives (ROI coordinates).
+  // edges, dx, dy: the ROI's Canny edges and derivatives (ROI coordinates). pruning = false
+  // walks every maximum in full (no upper bound of its evidence): the same results, slower; for
+  // the test that the bound never cuts a walk short.
   LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
-                const BoundaryOptions& options);
+                const BoundaryOptions& options, bool pruning = true);
   // Starts over on other edges of the same ROI (keeps the buffers; with the same derivatives,
   // only the pixels whose edge state changed are updated).
   void reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy);
+  // The same as reset(edges, dx, dy) with the last derivatives, when `edges` are the last edges
+  // minus the pixels at offsets [begin, end) (y * cols + x, each an edge of the last map): only
+  // those pixels are visited. Throws rovis::Error(kBadArgument) before any reset or on another
+  // size.
+  void resetRemoving(const cv::Mat& edges, const int* begin, const int* end);
   // Own evidence of the next maximum (rho, theta, votes) in ROI coordinates; maxima must come
   // strongest first, in cv::HoughLines' order.
   int explain(const cv::Vec3f& maximum);
@@ -133,6 +140,7 @@ class LineExplainer {
   int bucketOf(double theta) const;
   std::vector<cv::Point> own_;
   // Aligned-vote accumulator bounding the own evidence (see reset()).
+  bool pruning_ = true;
   bool bound_ready_ = false;
   int num_angle_ = 0, num_rho_ = 0;
   std::vector<float> tab_sin_, tab_cos_, tab_theta_;
@@ -145,6 +153,7 @@ class LineExplainer {
   std::vector<cv::Point> claimed_list_;   // pixels claimed since the last reset
   void unvote(const cv::Point& p, float owner);
   void voteAligned(int x, int y, float ga, int sign);
+  void startOver();  // forgets the claims and claimers
 };
 
 // Standard Hough transform (cv::HoughLines, threshold T_HG) on the ROI's edges, then the maxima

@@ -1,0 +1,48 @@
+// The explain-away's pruning bound (aligned votes minus claims) only saves walks: with it and
+// without it every maximum gets the same own evidence, on fresh and on incrementally reset edges.
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "control/quality_surface.h"
+#include "pipeline/recognition_chain.h"
+#include "segmentation/boundary_segmentation.h"
+#include "sim/desk_scene.h"
+
+using namespace rovis;
+using namespace rovis::control;
+
+TEST(LineExplainer, ThePruningBoundNeverChangesAMaximumsEvidence) {
+  for (const auto& [seed, lux] : {std::make_pair(1, 500.0), std::make_pair(5, 40.0), std::make_pair(12, 1200.0)}) {
+    sim::Illumination light;
+    light.lux = lux;
+    const auto r = sim::renderStereo(sim::generateScene(seed), {}, light, {}, seed);
+    pipeline::ChainOptions o;
+    std::optional<roi::MarkerDetection> marker;
+    const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(r.left), std::nullopt, o, &marker);
+    const SurfaceInput in = surfaceInput(r.left, roi, o.boundary);
+    std::optional<segmentation::LineExplainer> pruned, full;
+    int lines = 0, maxima = 0;
+    // Low T_H first (texture everywhere, most claims), then the next columns incrementally.
+    for (const int th : {12, 13, 40, 70}) {
+      const cv::Mat edges = surfaceEdges(in, th);
+      if (pruned) {
+        pruned->reset(edges, in.dx, in.dy);
+        full->reset(edges, in.dx, in.dy);
+      } else {
+        pruned.emplace(edges, in.dx, in.dy, in.boundary, true);
+        full.emplace(edges, in.dx, in.dy, in.boundary, false);
+      }
+      std::vector<cv::Vec3f> raw;
+      cv::HoughLines(edges, raw, 1, CV_PI / 180, in.boundary.min_line_px);
+      if (raw.size() > static_cast<size_t>(in.boundary.max_maxima)) raw.resize(static_cast<size_t>(in.boundary.max_maxima));
+      for (const auto& m : raw) {
+        const int a = pruned->explain(m), b = full->explain(m);
+        ASSERT_EQ(a, b) << "scene " << seed << " T_H " << th << " maximum (" << m[0] << ", " << m[1] << ", " << m[2] << ")";
+        lines += a > 0;
+      }
+      maxima += static_cast<int>(raw.size());
+    }
+    EXPECT_GT(lines, 20) << "scene " << seed;  // the comparison covers claims, not only dismissals
+    EXPECT_GT(maxima, 1000) << "scene " << seed;
+  }
+}
