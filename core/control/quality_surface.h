@@ -5,8 +5,9 @@
 //   of the maxima (segmentation::LineExplainer: the lines the chain would use, uncapped), then
 //   qualityOf(); the reference, and what a straightforward implementation costs;
 // - fastSurface(): the same numbers using the structure of the problem: the gradients do not
-//   depend on the thresholds (computed once), one Canny per T_H column, the Hough votes are kept
-//   and only the pixels that differ from the previous column's edge map vote again, the votes
+//   depend on the thresholds (computed once), the Canny edges of every T_H column come from one
+//   pass (nested_canny.h: the edge sets are nested as T_H grows), the Hough votes are kept and
+//   only the pixels that leave the previous column's edge map vote again, the votes
 //   do not depend on T_HG (one accumulator scan per column gives the maxima of every T_HG as a
 //   prefix of the sorted list), the explain-away claims pixels independently of T_HG (one walk
 //   per column, stopped once more than N_max lines are reached: a line is a line for every T_HG

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "common/error.h"
 #include "control/quality_surface.h"
 #include "pipeline/recognition_chain.h"
 #include "segmentation/boundary_segmentation.h"
@@ -45,4 +46,13 @@ TEST(LineExplainer, ThePruningBoundNeverChangesAMaximumsEvidence) {
     EXPECT_GT(lines, 20) << "scene " << seed;  // the comparison covers claims, not only dismissals
     EXPECT_GT(maxima, 1000) << "scene " << seed;
   }
+}
+
+TEST(LineExplainer, RemovingPixelsNeedsEdgesOfTheSameSize) {
+  const cv::Mat d = cv::Mat::zeros(20, 30, CV_16S), edges = cv::Mat::zeros(20, 30, CV_8U);
+  segmentation::LineExplainer ex(edges, d, d, segmentation::BoundaryOptions{});
+  const int none = 0;
+  EXPECT_THROW(ex.resetRemoving(cv::Mat::zeros(21, 30, CV_8U), &none, &none), Error);
+  EXPECT_THROW(ex.resetRemoving(cv::Mat::zeros(20, 30, CV_16S), &none, &none), Error);
+  EXPECT_NO_THROW(ex.resetRemoving(edges, &none, &none));
 }
