@@ -1,5 +1,6 @@
-// The explain-away's pruning bound (aligned votes minus claims) only saves walks: with it and
-// without it every maximum gets the same own evidence, on fresh and on incrementally reset edges.
+// The explain-away's pruning (the bound of aligned votes minus claims, the cells known to be no
+// line) only saves walks: with it and without it every maximum gets the same own evidence, on
+// fresh edges and on edges reached by removing pixels.
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -23,12 +24,20 @@ TEST(LineExplainer, ThePruningBoundNeverChangesAMaximumsEvidence) {
     const SurfaceInput in = surfaceInput(r.left, roi, o.boundary);
     std::optional<segmentation::LineExplainer> pruned, full;
     int lines = 0, maxima = 0;
-    // Low T_H first (texture everywhere, most claims), then the next columns incrementally.
+    cv::Mat previous;
+    // Low T_H first (texture everywhere, most claims), then the next columns incrementally: the
+    // pruned explainer by the pixels that leave (what the fast surface does; it keeps the cells
+    // known to be no line), the other afresh.
     for (const int th : {12, 13, 40, 70}) {
       const cv::Mat edges = surfaceEdges(in, th);
       if (pruned) {
-        pruned->reset(edges, in.dx, in.dy);
-        full->reset(edges, in.dx, in.dy);
+        std::vector<int> leaving;
+        for (int y = 0; y < edges.rows; ++y)
+          for (int x = 0; x < edges.cols; ++x)
+            if (previous.at<uchar>(y, x) && !edges.at<uchar>(y, x)) leaving.push_back(y * edges.cols + x);
+        ASSERT_EQ(cv::countNonZero(edges & ~previous), 0) << "the edge maps must be nested";
+        pruned->resetRemoving(edges, leaving.data(), leaving.data() + leaving.size());
+        full.emplace(edges, in.dx, in.dy, in.boundary, false);
       } else {
         pruned.emplace(edges, in.dx, in.dy, in.boundary, true);
         full.emplace(edges, in.dx, in.dy, in.boundary, false);
@@ -42,6 +51,7 @@ TEST(LineExplainer, ThePruningBoundNeverChangesAMaximumsEvidence) {
         lines += a > 0;
       }
       maxima += static_cast<int>(raw.size());
+      previous = edges;
     }
     EXPECT_GT(lines, 20) << "scene " << seed;  // the comparison covers claims, not only dismissals
     EXPECT_GT(maxima, 1000) << "scene " << seed;
