@@ -146,8 +146,16 @@ class LineExplainer {
   std::vector<float> tab_sin_, tab_cos_, tab_theta_;
   // int16: a cell counts pixels of one line through the ROI (< 32768), and half the memory
   // keeps the random access of claims in cache.
+  // Per cell two counts side by side: the pixels before and from the middle of the walk (the
+  // ROI's middle column for walks along rows, its middle row for steep lines), so that a walk
+  // that reaches the middle knows how many countable pixels the rest of it can still have.
   std::vector<int16_t> aligned_;          // votes of the current edges
   std::vector<int16_t> bound_;            // aligned_ minus the votes claims took away
+  std::vector<uint8_t> steep_;            // per angle cell: its walks step in y
+  int mid_x_ = 0, mid_y_ = 0;
+  int half(int n, int x, int y) const {
+    return steep_[static_cast<size_t>(n)] ? (y >= mid_y_) : (x >= mid_x_);
+  }
 
   cv::Mat dx_, dy_;                       // what the angles were computed from
   std::vector<cv::Point> claimed_list_;   // pixels claimed since the last reset
