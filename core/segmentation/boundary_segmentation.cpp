@@ -183,7 +183,7 @@ void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
       if (std::min(d, pi - d) > tol) continue;
     }
     const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
-    aligned_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * 2 + half(n, x, y)] += static_cast<int16_t>(sign);
+    aligned_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * kParts + part(n, x, y)] += static_cast<int16_t>(sign);
   }
 }
 
@@ -272,9 +272,11 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
         const double theta = static_cast<double>(static_cast<float>(n) * step);
         steep_[static_cast<size_t>(n)] = std::abs(std::sin(theta)) < std::abs(std::cos(theta));
       }
-      mid_x_ = edges.cols / 2;
-      mid_y_ = edges.rows / 2;
-      aligned_.assign(static_cast<size_t>(num_angle_) * (num_rho_ + 2) * 2, 0);
+      part_x_.resize(static_cast<size_t>(edges.cols));
+      part_y_.resize(static_cast<size_t>(edges.rows));
+      for (int x = 0; x < edges.cols; ++x) part_x_[static_cast<size_t>(x)] = static_cast<uint8_t>(x * kParts / edges.cols);
+      for (int y = 0; y < edges.rows; ++y) part_y_[static_cast<size_t>(y)] = static_cast<uint8_t>(y * kParts / edges.rows);
+      aligned_.assign(static_cast<size_t>(num_angle_) * (num_rho_ + 2) * kParts, 0);
       for (int y = 0; y < edges.rows; ++y) {
         const float* a = gang_.ptr<float>(y);
         for (int x = 0; x < edges.cols; ++x)
@@ -360,7 +362,7 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
     if (a > tol) continue;    // it did not vote there
     if (a < limit) continue;  // it may still count there
     const int r = cvRound(fx * tab_cos_[n] + fy * tab_sin_[n]) + offset;
-    --bound_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * 2 + half(n, p.x, p.y)];
+    --bound_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * kParts + part(n, p.x, p.y)];
   }
 }
 
@@ -385,17 +387,22 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   // Upper bound of the pixels the walk can count (every one of them voted in these cells and
   // kept its vote); the walk stops once the rest of it cannot lift the run above `need`.
   int bound = std::numeric_limits<int>::max();
-  // The countable pixels in the walk's second half (steps from `mid` on), where known.
-  int bound_hi = std::numeric_limits<int>::max(), mid = std::numeric_limits<int>::max();
+  // rest[k]: the countable pixels of the walk's parts k and later, where known.
+  std::array<int, kParts> rest;
+  rest.fill(std::numeric_limits<int>::max());
   int cell_n = -1;
   if (bound_ready_) {
     const int n = cvRound(maximum[1] / static_cast<float>(CV_PI / 180.0));
     const int r = cvRound(maximum[0]) + (num_rho_ - 1) / 2;
     if (n >= 0 && n < num_angle_ && r >= 0 && r < num_rho_) {
-      const int16_t* a = &bound_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * 2];
-      bound = a[-2] + a[-1] + a[0] + a[1] + a[2] + a[3];
+      const int16_t* a = &bound_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * kParts];
+      int sum = 0;
+      for (int k = kParts - 1; k >= 0; --k) {
+        sum += a[k - kParts] + a[k] + a[k + kParts];
+        rest[static_cast<size_t>(k)] = sum;
+      }
+      bound = sum;
       if (bound <= need) return 0;
-      bound_hi = a[-1] + a[1] + a[3];
       cell_n = n;
     }
   }
@@ -425,8 +432,10 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   // Steps where the longest run starts and ends (its span, for the near-duplicate test).
   int fresh = 0, run = 0, last = -1000000, run_start = 0, best_a = 0, best_b = 0;
   const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
-  // The halves split where the cell's votes do (the same direction; else no split).
-  if (cell_n >= 0 && (steep_[static_cast<size_t>(cell_n)] != 0) == steep) mid = steep ? mid_y_ : mid_x_;
+  // The parts split where the cell's votes do (the same direction; else no split).
+  const bool split = cell_n >= 0 && (steep_[static_cast<size_t>(cell_n)] != 0) == steep;
+  const std::vector<uint8_t>& part_of = steep ? part_y_ : part_x_;
+  int in_part = 0;  // the part whose start the walk has passed
   const int n = steep ? edges.rows : edges.cols, m = steep ? edges.cols : edges.rows;
   // Minor coordinate along the walk: minor(i) = m0 + i * dm. Each step visits its own row (or
   // column), so no pixel is seen twice by one line.
@@ -442,10 +451,10 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     i_hi = 0;
   }
   for (int i = i_lo; i < i_hi; ++i) {
-    // From the middle on only the second half's pixels are left to count.
-    if (i >= mid) {
-      bound = std::min(bound, bound_hi);
-      mid = std::numeric_limits<int>::max();
+    // In a later part only its pixels and those of the parts after it are left to count.
+    if (split && part_of[static_cast<size_t>(i)] != in_part) {
+      in_part = part_of[static_cast<size_t>(i)];
+      bound = std::min(bound, rest[static_cast<size_t>(in_part)]);
     }
     // Cannot become a line any more: neither the steps left nor the countable pixels left
     // (bound minus those counted) can lift the current run above `need`.

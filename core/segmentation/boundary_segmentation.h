@@ -146,15 +146,16 @@ class LineExplainer {
   std::vector<float> tab_sin_, tab_cos_, tab_theta_;
   // int16: a cell counts pixels of one line through the ROI (< 32768), and half the memory
   // keeps the random access of claims in cache.
-  // Per cell two counts side by side: the pixels before and from the middle of the walk (the
-  // ROI's middle column for walks along rows, its middle row for steep lines), so that a walk
-  // that reaches the middle knows how many countable pixels the rest of it can still have.
+  // Per cell kParts counts side by side: the pixels in each part of the walk (the ROI cut into
+  // kParts bands of columns for walks along rows, of rows for steep lines), so that a walk that
+  // reaches a part knows how many countable pixels the rest of it can still have.
   std::vector<int16_t> aligned_;          // votes of the current edges
   std::vector<int16_t> bound_;            // aligned_ minus the votes claims took away
+  static constexpr int kParts = 2;  // 4: as fast, 8: 10 % slower (fourteenth session)
   std::vector<uint8_t> steep_;            // per angle cell: its walks step in y
-  int mid_x_ = 0, mid_y_ = 0;
-  int half(int n, int x, int y) const {
-    return steep_[static_cast<size_t>(n)] ? (y >= mid_y_) : (x >= mid_x_);
+  std::vector<uint8_t> part_x_, part_y_;  // the part of each column and of each row
+  int part(int n, int x, int y) const {
+    return steep_[static_cast<size_t>(n)] ? part_y_[static_cast<size_t>(y)] : part_x_[static_cast<size_t>(x)];
   }
 
   cv::Mat dx_, dy_;                       // what the angles were computed from
