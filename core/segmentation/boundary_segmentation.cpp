@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <opencv2/imgproc.hpp>
 
@@ -277,6 +280,25 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
       for (int x = 0; x < edges.cols; ++x) part_x_[static_cast<size_t>(x)] = static_cast<uint8_t>(x * kParts / edges.cols);
       for (int y = 0; y < edges.rows; ++y) part_y_[static_cast<size_t>(y)] = static_cast<uint8_t>(y * kParts / edges.rows);
       aligned_.assign(static_cast<size_t>(num_angle_) * (num_rho_ + 2) * kParts, 0);
+      // The tables again, wrapped around: entry ext_offset_ + n for any n within the vote span
+      // of a cell (unvote() then runs over contiguous entries).
+      const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
+      ext_offset_ = static_cast<int>(std::ceil(tol / step)) + 2;
+      const size_t ext = static_cast<size_t>(num_angle_ + 2 * ext_offset_);
+      ext_theta_.resize(ext);
+      ext_cos_.resize(ext);
+      ext_sin_.resize(ext);
+      ext_row_.resize(ext);
+      ext_steep_.resize(ext);
+      for (size_t j = 0; j < ext; ++j) {
+        const int n = ((static_cast<int>(j) - ext_offset_) % num_angle_ + num_angle_) % num_angle_;
+        const size_t u = static_cast<size_t>(n);
+        ext_theta_[j] = tab_theta_[u];
+        ext_cos_[j] = tab_cos_[u];
+        ext_sin_[j] = tab_sin_[u];
+        ext_row_[j] = n * (num_rho_ + 2) + 1;
+        ext_steep_[j] = steep_[u];
+      }
       for (int y = 0; y < edges.rows; ++y) {
         const float* a = gang_.ptr<float>(y);
         for (int x = 0; x < edges.cols; ++x)
@@ -354,15 +376,41 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
   const int centre = static_cast<int>(std::lround(ga / step));
   const int span = static_cast<int>(std::ceil(tol / step)) + 1;
   const float fx = static_cast<float>(p.x), fy = static_cast<float>(p.y);
-  for (int dn = -span; dn <= span; ++dn) {
-    int n = centre + dn;  // |dn| < num_angle_: one wrap at most
-    if (n < 0) n += num_angle_;
-    if (n >= num_angle_) n -= num_angle_;
-    const float a = apart(ga, tab_theta_[n]);
+  const int part_x = part_x_[static_cast<size_t>(p.x)], part_y = part_y_[static_cast<size_t>(p.y)];
+  // The cells centre - span .. centre + span through the wrapped tables (ext_*: no wrap test).
+  const int j0 = centre - span + ext_offset_, count = 2 * span + 1;
+  auto drop = [&](int j, int r) {
+    const size_t cell = static_cast<size_t>(ext_row_[static_cast<size_t>(j)] + r + offset);
+    --bound_[cell * kParts + static_cast<size_t>(ext_steep_[static_cast<size_t>(j)] ? part_y : part_x)];
+  };
+  int k = 0;
+#if defined(__SSE2__)
+  // Four cells at a time: the same single-precision operations (cvRound is round-to-nearest as
+  // _mm_cvtps_epi32), the decrements one by one.
+  const __m128 v_ga = _mm_set1_ps(ga), v_pi = _mm_set1_ps(pi), v_tol = _mm_set1_ps(tol),
+               v_limit = _mm_set1_ps(limit), v_fx = _mm_set1_ps(fx), v_fy = _mm_set1_ps(fy),
+               v_sign = _mm_set1_ps(-0.0f);
+  alignas(16) int r4[4];
+  for (; k + 4 <= count; k += 4) {
+    const int j = j0 + k;
+    const __m128 d = _mm_andnot_ps(v_sign, _mm_sub_ps(v_ga, _mm_loadu_ps(&ext_theta_[static_cast<size_t>(j)])));
+    const __m128 a = _mm_min_ps(d, _mm_sub_ps(v_pi, d));
+    // Not voted (a > tol) or still countable (a < limit): kept.
+    const int kept = _mm_movemask_ps(_mm_or_ps(_mm_cmpgt_ps(a, v_tol), _mm_cmplt_ps(a, v_limit)));
+    if (kept == 0xF) continue;
+    const __m128 v = _mm_add_ps(_mm_mul_ps(v_fx, _mm_loadu_ps(&ext_cos_[static_cast<size_t>(j)])),
+                                _mm_mul_ps(v_fy, _mm_loadu_ps(&ext_sin_[static_cast<size_t>(j)])));
+    _mm_store_si128(reinterpret_cast<__m128i*>(r4), _mm_cvtps_epi32(v));
+    for (int q = 0; q < 4; ++q)
+      if (!(kept >> q & 1)) drop(j + q, r4[q]);
+  }
+#endif
+  for (; k < count; ++k) {
+    const int j = j0 + k;
+    const float a = apart(ga, ext_theta_[static_cast<size_t>(j)]);
     if (a > tol) continue;    // it did not vote there
     if (a < limit) continue;  // it may still count there
-    const int r = cvRound(fx * tab_cos_[n] + fy * tab_sin_[n]) + offset;
-    --bound_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * kParts + part(n, p.x, p.y)];
+    drop(j, cvRound(fx * ext_cos_[static_cast<size_t>(j)] + fy * ext_sin_[static_cast<size_t>(j)]));
   }
 }
 

@@ -154,6 +154,10 @@ class LineExplainer {
   static constexpr int kParts = 2;  // 4: as fast, 8: 10 % slower (fourteenth session)
   std::vector<uint8_t> steep_;            // per angle cell: its walks step in y
   std::vector<uint8_t> part_x_, part_y_;  // the part of each column and of each row
+  int ext_offset_ = 0;                    // wrapped copies of the tables (see unvote())
+  std::vector<float> ext_theta_, ext_cos_, ext_sin_;
+  std::vector<int> ext_row_;
+  std::vector<uint8_t> ext_steep_;
   int part(int n, int x, int y) const {
     return steep_[static_cast<size_t>(n)] ? part_y_[static_cast<size_t>(y)] : part_x_[static_cast<size_t>(x)];
   }
