@@ -205,8 +205,9 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
   const float nan = std::numeric_limits<float>::quiet_NaN();
   // Upper bound of a maximum's own evidence: its aligned pixels within 1 px, counted by an
   // accumulator that lets each edge pixel vote only for the angles its gradient is aligned
-  // with (1 px, 1 degree cells, cv::HoughLines' arithmetic). Most maxima at low T_H run
-  // through texture and are dismissed without a walk; the result is the same as walking.
+  // with (1 px, 1 degree cells, cv::HoughLines' arithmetic), counted per part of the walk
+  // (see part()). Most maxima at low T_H run through texture and are dismissed without a walk
+  // or part-way through it; the result is the same as walking.
   bound_ready_ = pruning_ && o_.rho_step_px == 1.0 && o_.theta_step_deg == 1.0;
   const bool incremental = !edges_.empty() && edges_.size() == edges.size() && dx.data == dx_.data &&
                            dy.data == dy_.data;
@@ -268,8 +269,8 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
         tab_theta_.push_back(ang);
       }
       // The walk's direction per cell (steep: steps in y), as explain() decides it from the
-      // maximum's angle (cell times step in float, as cv::HoughLines gives it), and the middle
-      // row or column that splits the walk in two.
+      // maximum's angle (cell times step in float, as cv::HoughLines gives it), and the bands
+      // of columns (walks along rows) or rows (steep walks) that cut a walk into kParts parts.
       steep_.assign(static_cast<size_t>(num_angle_), 0);
       for (int n = 0; n < num_angle_; ++n) {
         const double theta = static_cast<double>(static_cast<float>(n) * step);
