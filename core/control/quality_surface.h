@@ -22,6 +22,7 @@
 #include "common/image_roi.h"
 #include "control/quality_measure.h"
 #include "segmentation/boundary_segmentation.h"
+#include "segmentation/line_explainer.h"
 
 namespace rovis::control {
 

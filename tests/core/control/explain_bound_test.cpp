@@ -6,22 +6,16 @@
 
 #include "common/error.h"
 #include "control/quality_surface.h"
-#include "pipeline/recognition_chain.h"
 #include "segmentation/boundary_segmentation.h"
-#include "sim/desk_scene.h"
+#include "segmentation/line_explainer.h"
+#include "../../support/surface_scenes.h"
 
 using namespace rovis;
 using namespace rovis::control;
 
 TEST(LineExplainer, ThePruningBoundNeverChangesAMaximumsEvidence) {
   for (const auto& [seed, lux] : {std::make_pair(1, 500.0), std::make_pair(5, 40.0), std::make_pair(12, 1200.0)}) {
-    sim::Illumination light;
-    light.lux = lux;
-    const auto r = sim::renderStereo(sim::generateScene(seed), {}, light, {}, seed);
-    pipeline::ChainOptions o;
-    std::optional<roi::MarkerDetection> marker;
-    const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(r.left), std::nullopt, o, &marker);
-    const SurfaceInput in = surfaceInput(r.left, roi, o.boundary);
+    const SurfaceInput in = test::deskSurfaceInput(seed, lux);
     std::optional<segmentation::LineExplainer> pruned, full;
     int lines = 0, maxima = 0;
     cv::Mat previous;

@@ -8,8 +8,7 @@
 #include "common/error.h"
 #include "control/nested_canny.h"
 #include "control/quality_surface.h"
-#include "pipeline/recognition_chain.h"
-#include "sim/desk_scene.h"
+#include "../../support/surface_scenes.h"
 
 using namespace rovis;
 using namespace rovis::control;
@@ -59,15 +58,9 @@ std::vector<int> everyThreshold() {
 
 TEST(NestedCanny, EqualsCvCannyOnSimulatedDesksAtEveryThreshold) {
   for (const auto& [seed, lux] : {std::make_pair(1, 500.0), std::make_pair(5, 20.0), std::make_pair(12, 1200.0)}) {
-    sim::Illumination light;
-    light.lux = lux;
-    const auto r = sim::renderStereo(sim::generateScene(seed), {}, light, {}, seed);
-    pipeline::ChainOptions o;
-    std::optional<roi::MarkerDetection> marker;
-    const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(r.left), std::nullopt, o, &marker);
-    const SurfaceInput in = surfaceInput(r.left, roi, o.boundary);
+    const SurfaceInput in = test::deskSurfaceInput(seed, lux);
     ASSERT_FALSE(in.mask.empty());
-    expectEqualsCanny(in.dx, in.dy, in.mask, o.boundary.low_ratio, everyThreshold(),
+    expectEqualsCanny(in.dx, in.dy, in.mask, in.boundary.low_ratio, everyThreshold(),
                       "scene " + std::to_string(seed));
   }
 }

@@ -6,11 +6,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
-#include "pipeline/recognition_chain.h"
 #include "control/hough_accumulator.h"
 #include "control/quality_measure.h"
 #include "control/quality_surface.h"
-#include "sim/desk_scene.h"
+#include "../../support/surface_scenes.h"
 
 using namespace rovis;
 using namespace rovis::control;
@@ -121,14 +120,7 @@ class SceneSurface : public ::testing::TestWithParam<std::pair<int, double>> {};
 // simulated desks at several illuminations; a coarse grid keeps the naive loop short.
 TEST_P(SceneSurface, FastEqualsNaivePointForPoint) {
   const auto [seed, lux] = GetParam();
-  sim::RigOptions rig;
-  sim::Illumination light;
-  light.lux = lux;
-  const auto r = sim::renderStereo(sim::generateScene(seed), rig, light, {}, seed);
-  pipeline::ChainOptions o;
-  std::optional<roi::MarkerDetection> marker;
-  const ImageRoi roi = pipeline::findRoi(segmentation::toGrey(r.left), std::nullopt, o, &marker);
-  const SurfaceInput in = surfaceInput(r.left, roi, o.boundary);
+  const SurfaceInput in = test::deskSurfaceInput(seed, lux);
   SurfaceGrid g;
   g.th_min = 9;
   g.th_step = 17;

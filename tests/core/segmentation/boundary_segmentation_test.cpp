@@ -3,6 +3,7 @@
 #include "../../support/synthetic.h"
 #include "common/error.h"
 #include "segmentation/boundary_segmentation.h"
+#include "segmentation/line_explainer.h"
 #include "segmentation/line_refinement.h"
 
 #include <opencv2/imgproc.hpp>

@@ -1,0 +1,437 @@
+#include "segmentation/line_explainer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace rovis::segmentation {
+namespace {
+
+// Angle between two lines' directions, in [0, pi/2] (theta and theta - pi are one line).
+double angleApart(const Line& a, const Line& b) {
+  const double dt = std::abs(a.theta - b.theta);
+  return dt > CV_PI / 2 ? CV_PI - dt : dt;
+}
+
+}  // namespace
+
+LineExplainer::LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
+                             const BoundaryOptions& o, bool pruning)
+    : o_(o), pruning_(pruning) {
+  reset(edges, dx, dy);
+}
+
+void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
+  const float step = static_cast<float>(CV_PI / 180.0);
+  // A little wider than the walk's test: the cells' angles are accumulated in float like
+  // OpenCV's table, the maxima's are products; the bound must never be below the walk.
+  const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
+  const float pi = static_cast<float>(CV_PI);
+  const int offset = (num_rho_ - 1) / 2;
+  // Angle cells within tol of the gradient direction (either side, wrapping at pi).
+  const int centre = static_cast<int>(std::lround(ga / step));
+  const int span = static_cast<int>(std::ceil(tol / step)) + 1;
+  // Cells at most span - 3 from the centre are within (span - 2.5) steps < tol of ga: only the
+  // outer ones need the test.
+  const int sure = span - 3;
+  for (int dn = -span; dn <= span; ++dn) {
+    int n = centre + dn;  // |dn| < num_angle_: one wrap at most
+    if (n < 0) n += num_angle_;
+    if (n >= num_angle_) n -= num_angle_;
+    if (std::abs(dn) > sure) {
+      const float d = std::abs(ga - tab_theta_[n]);
+      if (std::min(d, pi - d) > tol) continue;
+    }
+    const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
+    aligned_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * kParts + part(n, x, y)] += static_cast<int16_t>(sign);
+  }
+}
+
+namespace {
+
+float gradientAngle(short gx, short gy) {
+  float t = std::atan2(static_cast<float>(gy), static_cast<float>(gx));
+  if (t < 0) t += static_cast<float>(CV_PI);
+  if (t >= static_cast<float>(CV_PI)) t -= static_cast<float>(CV_PI);
+  return t;
+}
+
+}  // namespace
+
+void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Upper bound of a maximum's own evidence: its aligned pixels within 1 px, counted by an
+  // accumulator that lets each edge pixel vote only for the angles its gradient is aligned
+  // with (1 px, 1 degree cells, cv::HoughLines' arithmetic), counted per part of the walk
+  // (see part()). Most maxima at low T_H run through texture and are dismissed without a walk
+  // or part-way through it; the result is the same as walking.
+  bound_ready_ = pruning_ && o_.rho_step_px == 1.0 && o_.theta_step_deg == 1.0;
+  const bool incremental = !edges_.empty() && edges_.size() == edges.size() && dx.data == dx_.data &&
+                           dy.data == dy_.data;
+  if (incremental) {
+    // Same derivatives, other edges (the next T_H of a surface): undo the last claims, then
+    // update only the pixels whose edge state changed.
+    startOver();
+    for (int y = 0; y < edges.rows; ++y) {
+      const uchar* o = edges_.ptr<uchar>(y);
+      const uchar* e = edges.ptr<uchar>(y);
+      float* a = gang_.ptr<float>(y);
+      for (int x = 0; x < edges.cols; ++x) {
+        if ((o[x] != 0) == (e[x] != 0)) continue;
+        if (e[x]) {
+          const short gx = dx.ptr<short>(y)[x], gy = dy.ptr<short>(y)[x];
+          if (gx == 0 && gy == 0) continue;
+          a[x] = gradientAngle(gx, gy);
+          if (bound_ready_) voteAligned(x, y, a[x], 1);
+        } else if (a[x] == a[x]) {
+          if (bound_ready_) voteAligned(x, y, a[x], -1);
+          a[x] = nan;
+        }
+      }
+    }
+    edges_ = edges;
+  } else {
+    edges_ = edges;
+    dx_ = dx;
+    dy_ = dy;
+    claimed_list_.clear();
+    startOver();
+    // Buffers are reused from one reset to the next (allocating large images is slow).
+    // Direction (theta) of the strongest line that claimed each pixel, NaN for none.
+    claimed_.create(edges.size(), CV_32F);
+    claimed_.setTo(cv::Scalar(nan));
+    // Gradient direction of every edge pixel, in [0, pi): the alignment and ownership tests
+    // below are then angle comparisons.
+    gang_.create(edges.size(), CV_32F);
+    gang_.setTo(cv::Scalar(nan));
+    for (int y = 0; y < edges.rows; ++y) {
+      const uchar* e = edges.ptr<uchar>(y);
+      const short* gx = dx.ptr<short>(y);
+      const short* gy = dy.ptr<short>(y);
+      float* a = gang_.ptr<float>(y);
+      for (int x = 0; x < edges.cols; ++x)
+        if (e[x] && (gx[x] != 0 || gy[x] != 0)) a[x] = gradientAngle(gx[x], gy[x]);
+    }
+    if (bound_ready_) {
+      const float step = static_cast<float>(CV_PI / 180.0);
+      num_angle_ = cvRound(CV_PI / step);
+      num_rho_ = cvRound(((edges.cols + edges.rows) * 2 + 1) / 1.0f);
+      tab_sin_.clear();
+      tab_cos_.clear();
+      tab_theta_.clear();
+      float ang = 0.0f;
+      for (int n = 0; n < num_angle_; ang += step, ++n) {
+        tab_sin_.push_back(static_cast<float>(std::sin(static_cast<double>(ang))));
+        tab_cos_.push_back(static_cast<float>(std::cos(static_cast<double>(ang))));
+        tab_theta_.push_back(ang);
+      }
+      // The walk's direction per cell (steep: steps in y), as explain() decides it from the
+      // maximum's angle (cell times step in float, as cv::HoughLines gives it), and the bands
+      // of columns (walks along rows) or rows (steep walks) that cut a walk into kParts parts.
+      steep_.assign(static_cast<size_t>(num_angle_), 0);
+      for (int n = 0; n < num_angle_; ++n) {
+        const double theta = static_cast<double>(static_cast<float>(n) * step);
+        steep_[static_cast<size_t>(n)] = std::abs(std::sin(theta)) < std::abs(std::cos(theta));
+      }
+      part_x_.resize(static_cast<size_t>(edges.cols));
+      part_y_.resize(static_cast<size_t>(edges.rows));
+      for (int x = 0; x < edges.cols; ++x) part_x_[static_cast<size_t>(x)] = static_cast<uint8_t>(x * kParts / edges.cols);
+      for (int y = 0; y < edges.rows; ++y) part_y_[static_cast<size_t>(y)] = static_cast<uint8_t>(y * kParts / edges.rows);
+      aligned_.assign(static_cast<size_t>(num_angle_) * (num_rho_ + 2) * kParts, 0);
+      // The tables again, wrapped around: entry ext_offset_ + n for any n within the vote span
+      // of a cell (unvote() then runs over contiguous entries).
+      const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
+      ext_offset_ = static_cast<int>(std::ceil(tol / step)) + 2;
+      const size_t ext = static_cast<size_t>(num_angle_ + 2 * ext_offset_);
+      ext_theta_.resize(ext);
+      ext_cos_.resize(ext);
+      ext_sin_.resize(ext);
+      ext_row_.resize(ext);
+      ext_steep_.resize(ext);
+      for (size_t j = 0; j < ext; ++j) {
+        const int n = ((static_cast<int>(j) - ext_offset_) % num_angle_ + num_angle_) % num_angle_;
+        const size_t u = static_cast<size_t>(n);
+        ext_theta_[j] = tab_theta_[u];
+        ext_cos_[j] = tab_cos_[u];
+        ext_sin_[j] = tab_sin_[u];
+        ext_row_[j] = n * (num_rho_ + 2) + 1;
+        ext_steep_[j] = steep_[u];
+      }
+      for (int y = 0; y < edges.rows; ++y) {
+        const float* a = gang_.ptr<float>(y);
+        for (int x = 0; x < edges.cols; ++x)
+          if (a[x] == a[x]) voteAligned(x, y, a[x], 1);
+      }
+    }
+  }
+  // Claims only lower the working copy; the edges' own votes stay for the next reset.
+  if (bound_ready_) bound_ = aligned_;
+  // Edge pixel within one row above or below (for walks along columns) or one column left or
+  // right (walks along rows): one look-up skips a step without edges, as most steps are.
+  cv::dilate(edges, near_v_, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
+  cv::dilate(edges, near_h_, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
+}
+
+void LineExplainer::startOver() {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const auto& p : claimed_list_) claimed_.at<float>(p) = nan;
+  claimed_list_.clear();
+  claimers_.clear();
+  claimer_spans_.clear();
+  bucket_width_ = std::max(o_.merge_angle_deg, 1.0) * CV_PI / 180.0;
+  const size_t buckets = static_cast<size_t>(std::ceil(CV_PI / bucket_width_));
+  claimer_buckets_.resize(buckets);
+  for (auto& b : claimer_buckets_) b.clear();
+}
+
+void LineExplainer::resetRemoving(const cv::Mat& edges, const int* begin, const int* end) {
+  if (edges_.empty() || edges.size() != edges_.size() || edges.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadArgument, "line explainer: removing pixels needs edges of the last map's size");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  startOver();
+  const int W = edges.cols, H = edges.rows;
+  for (const int* q = begin; q != end; ++q) {
+    const int x = *q % W, y = *q / W;
+    float& a = gang_.ptr<float>(y)[x];
+    if (a == a) {
+      if (bound_ready_) voteAligned(x, y, a, -1);
+      a = nan;
+    }
+  }
+  edges_ = edges;
+  if (bound_ready_) bound_ = aligned_;
+  // The dilated maps where a removed pixel was in reach: recomputed from the new edges (the
+  // dilation's border adds nothing).
+  auto edgeAt = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && edges.ptr<uchar>(y)[x] != 0; };
+  for (const int* q = begin; q != end; ++q) {
+    const int x = *q % W, y = *q / W;
+    for (int d = -1; d <= 1; ++d) {
+      if (y + d >= 0 && y + d < H)
+        near_v_.ptr<uchar>(y + d)[x] = (edgeAt(x, y + d - 1) || edgeAt(x, y + d) || edgeAt(x, y + d + 1)) ? 255 : 0;
+      if (x + d >= 0 && x + d < W)
+        near_h_.ptr<uchar>(y)[x + d] = (edgeAt(x + d - 1, y) || edgeAt(x + d, y) || edgeAt(x + d + 1, y)) ? 255 : 0;
+    }
+  }
+}
+
+void LineExplainer::unvote(const cv::Point& p, float owner) {
+  // The walk counts a claimed pixel for a line only if the line explains its gradient better
+  // than the owner by merge_angle_deg: apart(ga, theta) + max_dt < apart(ga, owner). Every cell
+  // the pixel voted for that cannot pass this (with a margin for float angles) loses its vote.
+  // Float angles, as in voteAligned() (the same cells), with margins of 1e-5 rad against the
+  // walk's double arithmetic.
+  const float step = static_cast<float>(CV_PI / 180.0);
+  const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
+  const double max_dt = o_.merge_angle_deg * CV_PI / 180.0;
+  const float ga = gang_.at<float>(p);
+  const float pi = static_cast<float>(CV_PI);
+  auto apart = [pi](float a, float b) {
+    const float d = std::abs(a - b);
+    return std::min(d, pi - d);
+  };
+  const float limit = static_cast<float>(apart(ga, owner) - max_dt + 1e-5);
+  const int offset = (num_rho_ - 1) / 2;
+  const int centre = static_cast<int>(std::lround(ga / step));
+  const int span = static_cast<int>(std::ceil(tol / step)) + 1;
+  const float fx = static_cast<float>(p.x), fy = static_cast<float>(p.y);
+  const int part_x = part_x_[static_cast<size_t>(p.x)], part_y = part_y_[static_cast<size_t>(p.y)];
+  // The cells centre - span .. centre + span through the wrapped tables (ext_*: no wrap test).
+  const int j0 = centre - span + ext_offset_, count = 2 * span + 1;
+  auto drop = [&](int j, int r) {
+    const size_t cell = static_cast<size_t>(ext_row_[static_cast<size_t>(j)] + r + offset);
+    --bound_[cell * kParts + static_cast<size_t>(ext_steep_[static_cast<size_t>(j)] ? part_y : part_x)];
+  };
+  int k = 0;
+#if defined(__SSE2__)
+  // Four cells at a time: the same single-precision operations (cvRound is round-to-nearest as
+  // _mm_cvtps_epi32), the decrements one by one.
+  const __m128 v_ga = _mm_set1_ps(ga), v_pi = _mm_set1_ps(pi), v_tol = _mm_set1_ps(tol),
+               v_limit = _mm_set1_ps(limit), v_fx = _mm_set1_ps(fx), v_fy = _mm_set1_ps(fy),
+               v_sign = _mm_set1_ps(-0.0f);
+  alignas(16) int r4[4];
+  for (; k + 4 <= count; k += 4) {
+    const int j = j0 + k;
+    const __m128 d = _mm_andnot_ps(v_sign, _mm_sub_ps(v_ga, _mm_loadu_ps(&ext_theta_[static_cast<size_t>(j)])));
+    const __m128 a = _mm_min_ps(d, _mm_sub_ps(v_pi, d));
+    // Not voted (a > tol) or still countable (a < limit): kept.
+    const int kept = _mm_movemask_ps(_mm_or_ps(_mm_cmpgt_ps(a, v_tol), _mm_cmplt_ps(a, v_limit)));
+    if (kept == 0xF) continue;
+    const __m128 v = _mm_add_ps(_mm_mul_ps(v_fx, _mm_loadu_ps(&ext_cos_[static_cast<size_t>(j)])),
+                                _mm_mul_ps(v_fy, _mm_loadu_ps(&ext_sin_[static_cast<size_t>(j)])));
+    _mm_store_si128(reinterpret_cast<__m128i*>(r4), _mm_cvtps_epi32(v));
+    for (int q = 0; q < 4; ++q)
+      if (!(kept >> q & 1)) drop(j + q, r4[q]);
+  }
+#endif
+  for (; k < count; ++k) {
+    const int j = j0 + k;
+    const float a = apart(ga, ext_theta_[static_cast<size_t>(j)]);
+    if (a > tol) continue;    // it did not vote there
+    if (a < limit) continue;  // it may still count there
+    drop(j, cvRound(fx * ext_cos_[static_cast<size_t>(j)] + fy * ext_sin_[static_cast<size_t>(j)]));
+  }
+}
+
+int LineExplainer::bucketOf(double theta) const {
+  const int nb = static_cast<int>(claimer_buckets_.size());
+  return std::clamp(static_cast<int>(std::floor(theta / bucket_width_)), 0, nb - 1);
+}
+
+int LineExplainer::explain(const cv::Vec3f& maximum) {
+  const BoundaryOptions& o = o_;
+  const cv::Mat& edges = edges_;
+  const double tol = o.alignment_tol_deg * CV_PI / 180.0;
+  const double bridge_tol = o.bridge_tol_deg * CV_PI / 180.0;
+  auto apart = [](double a, double b) {  // undirected angle between two directions in [0, pi)
+    const double d = std::abs(a - b);
+    return std::min(d, CV_PI - d);
+  };
+  const double max_dt = o.merge_angle_deg * CV_PI / 180.0;
+  const int need = o.min_line_px;
+  // Too few votes to be a line at all: no walk, no claim (so any walk may stop here).
+  if (maximum[2] <= need) return 0;
+  // Upper bound of the pixels the walk can count (every one of them voted in these cells and
+  // kept its vote); the walk stops once the rest of it cannot lift the run above `need`.
+  int bound = std::numeric_limits<int>::max();
+  // rest[k]: the countable pixels of the walk's parts k and later, where known.
+  std::array<int, kParts> rest;
+  rest.fill(std::numeric_limits<int>::max());
+  int cell_n = -1;
+  if (bound_ready_) {
+    const int n = cvRound(maximum[1] / static_cast<float>(CV_PI / 180.0));
+    const int r = cvRound(maximum[0]) + (num_rho_ - 1) / 2;
+    if (n >= 0 && n < num_angle_ && r >= 0 && r < num_rho_) {
+      const int16_t* a = &bound_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * kParts];
+      int sum = 0;
+      for (int k = kParts - 1; k >= 0; --k) {
+        sum += a[k - kParts] + a[k] + a[k + kParts];
+        rest[static_cast<size_t>(k)] = sum;
+      }
+      bound = sum;
+      if (bound <= need) return 0;
+      cell_n = n;
+    }
+  }
+  const double rho = maximum[0], theta = maximum[1];
+  // A near-duplicate of a stronger line is not walked (it would be dropped after the walk): within
+  // merge_angle_deg of it and within merge_distance_px of both ends of its evidence. Judged where
+  // the stronger line has its pixels, not by (rho, theta): 500 px from the ROI's origin two
+  // lines 1 degree and 1 px apart in (rho, theta) are 8 px apart, a border and its side face.
+  Line l;
+  l.theta = theta;
+  l.rho = rho;
+  const int nb = static_cast<int>(claimer_buckets_.size());
+  const int b0 = bucketOf(theta);
+  for (int db = -1; db <= 1; ++db)
+    for (int k : claimer_buckets_[static_cast<size_t>(((b0 + db) % nb + nb) % nb)]) {
+      if (angleApart(l, claimers_[static_cast<size_t>(k)]) > max_dt) continue;
+      const auto& span = claimer_spans_[static_cast<size_t>(k)];
+      if (std::abs(l.distance(span[0])) <= o.merge_distance_px &&
+          std::abs(l.distance(span[1])) <= o.merge_distance_px)
+        return 0;
+    }
+  const double c = std::cos(theta), s = std::sin(theta);
+  own_.clear();
+  // Fresh evidence counts in runs: pixels more than max_gap_px apart (along the walk) start a
+  // new run, and the line's evidence is its longest run. A long line through texture or wood
+  // grain collects scattered votes across the whole ROI; a border's are contiguous.
+  // Steps where the longest run starts and ends (its span, for the near-duplicate test).
+  int fresh = 0, run = 0, last = -1000000, run_start = 0, best_a = 0, best_b = 0;
+  const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
+  // The parts split where the cell's votes do (the same direction; else no split).
+  const bool split = cell_n >= 0 && (steep_[static_cast<size_t>(cell_n)] != 0) == steep;
+  const std::vector<uint8_t>& part_of = steep ? part_y_ : part_x_;
+  int in_part = 0;  // the part whose start the walk has passed
+  const int n = steep ? edges.rows : edges.cols, m = steep ? edges.cols : edges.rows;
+  // Minor coordinate along the walk: minor(i) = m0 + i * dm. Each step visits its own row (or
+  // column), so no pixel is seen twice by one line.
+  const double m0 = steep ? rho / c : rho / s, dm = steep ? -s / c : -c / s;
+  // Steps where the line is within the image (minor in [-1.5, m + 0.5)).
+  int i_lo = 0, i_hi = n;
+  if (std::abs(dm) > 1e-12) {
+    double a = (-1.5 - m0) / dm, b = (m + 0.5 - m0) / dm;
+    if (a > b) std::swap(a, b);
+    i_lo = static_cast<int>(std::clamp(std::floor(a), 0.0, static_cast<double>(n)));
+    i_hi = static_cast<int>(std::clamp(std::ceil(b) + 1, 0.0, static_cast<double>(n)));
+  } else if (m0 < -1.5 || m0 >= m + 0.5) {
+    i_hi = 0;
+  }
+  for (int i = i_lo; i < i_hi; ++i) {
+    // In a later part only its pixels and those of the parts after it are left to count.
+    if (split && part_of[static_cast<size_t>(i)] != in_part) {
+      in_part = part_of[static_cast<size_t>(i)];
+      bound = std::min(bound, rest[static_cast<size_t>(in_part)]);
+    }
+    // Cannot become a line any more: neither the steps left nor the countable pixels left
+    // (bound minus those counted) can lift the current run above `need`.
+    if (std::max(fresh, run + std::min(i_hi - i, bound)) <= need) break;
+    const int mc = cvRound(m0 + i * dm);
+    if (mc >= 0 && mc < m) {
+      const uchar any = steep ? near_h_.ptr<uchar>(i)[mc] : near_v_.ptr<uchar>(mc)[i];
+      if (!any) continue;
+    }
+    bool hit = false, bridge = false;
+    for (int k = -1; k <= 1; ++k) {
+      const int x = steep ? mc + k : i;
+      const int y = steep ? i : mc + k;
+      if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
+      const float ga = gang_.ptr<float>(y)[x];
+      if (!(ga == ga)) continue;  // not an edge pixel (NaN)
+      if (std::abs(x * c + y * s - rho) > 1.0) continue;
+      const double a_this = apart(ga, theta);
+      if (a_this > tol) {  // gradient not across the line
+        bridge = bridge || a_this <= bridge_tol;
+        continue;
+      }
+      // Claimed by a stronger line that explains this pixel's gradient at least as well: not
+      // evidence for this one (an accumulator side lobe). A border crossing a strong line
+      // keeps the shared pixels whose gradient is its own.
+      // "At least as well" with a margin of merge_angle_deg against gradient noise.
+      const float owner = claimed_.ptr<float>(y)[x];
+      if (!(owner == owner)) own_.emplace_back(x, y);  // a claimed pixel keeps its owner
+      if (owner == owner && a_this + max_dt >= apart(ga, owner)) continue;
+      hit = true;
+      --bound;
+    }
+    // One vote per row or column, so that a blob of edge pixels does not count thrice.
+    if (!hit) {
+      // The border goes on with its gradient tilted: the run is not broken here.
+      if (bridge && i - last <= o.max_gap_px) last = i;
+      continue;
+    }
+    if (i - last > o.max_gap_px) run = 0;
+    if (run == 0) run_start = i;
+    last = i;
+    if (++run > fresh) {
+      fresh = run;
+      best_a = run_start;
+      best_b = i;
+    }
+  }
+  if (fresh <= need) return 0;
+  // own_ holds only pixels that were unclaimed (each once: one row or column per step).
+  for (const auto& p : own_) {
+    float& owner = claimed_.at<float>(p);
+    owner = static_cast<float>(theta);
+    claimed_list_.push_back(p);
+    // A claimed pixel leaves the bound of the lines it can no longer count for.
+    if (bound_ready_) unvote(p, owner);
+  }
+  claimer_buckets_[static_cast<size_t>(bucketOf(l.theta))].push_back(static_cast<int>(claimers_.size()));
+  claimers_.push_back(l);
+  auto at = [&](int i) {
+    const double mc = m0 + i * dm;
+    return steep ? cv::Point2d(mc, i) : cv::Point2d(i, mc);
+  };
+  claimer_spans_.push_back({at(best_a), at(best_b)});
+  return fresh;
+}
+
+}  // namespace rovis::segmentation
