@@ -338,7 +338,10 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
         return 0;
     }
   const double c = std::cos(theta), s = std::sin(theta);
-  own_.clear();
+  // Room for three pixels per step plus the one the branch-free store writes past the count.
+  const size_t own_room = 3 * static_cast<size_t>(std::max(edges.rows, edges.cols)) + 1;
+  if (own_.size() < own_room) own_.resize(own_room);
+  size_t own_count = 0;
   // Fresh evidence counts in runs: pixels more than max_gap_px apart (along the walk) start a
   // new run, and the line's evidence is its longest run. A long line through texture or wood
   // grain collects scattered votes across the whole ROI; a border's are contiguous.
@@ -377,39 +380,42 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       const uchar any = steep ? near_h_.ptr<uchar>(i)[mc] : near_v_.ptr<uchar>(mc)[i];
       if (!any) continue;
     }
-    bool hit = false, bridge = false;
+    // The three pixels across the line, without branches on the data (edge or not, aligned or
+    // not, claimed or not: in texture each is a coin toss, and mispredicted branches cost more
+    // than the arithmetic). NaN angles (no edge) fail every comparison.
+    int hits = 0;
+    bool bridge = false;
     for (int k = -1; k <= 1; ++k) {
       const int x = steep ? mc + k : i;
       const int y = steep ? i : mc + k;
       if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
       const float ga = gang_.ptr<float>(y)[x];
-      if (!(ga == ga)) continue;  // not an edge pixel (NaN)
-      if (std::abs(x * c + y * s - rho) > 1.0) continue;
-      const double a_this = apart(ga, theta);
-      if (a_this > tol) {  // gradient not across the line
-        bridge = bridge || a_this <= bridge_tol;
-        continue;
-      }
-      // Claimed by a stronger line that explains this pixel's gradient at least as well: not
-      // evidence for this one (an accumulator side lobe). A border crossing a strong line
-      // keeps the shared pixels whose gradient is its own.
-      // "At least as well" with a margin of merge_angle_deg against gradient noise.
       const float owner = claimed_.ptr<float>(y)[x];
-      if (!(owner == owner)) own_.emplace_back(x, y);  // a claimed pixel keeps its owner
-      if (owner == owner && a_this + max_dt >= apart(ga, owner)) continue;
-      hit = true;
-      --bound;
+      const bool near = std::abs(x * c + y * s - rho) <= 1.0;
+      const double a_this = apart(ga, theta);
+      const bool aligned = near & (a_this <= tol);
+      // Tilted but not across it: bridges a gap without counting.
+      bridge |= near & (a_this > tol) & (a_this <= bridge_tol);
+      // Claimed by a stronger line that explains this pixel's gradient at least as well (with a
+      // margin of merge_angle_deg against gradient noise): not evidence for this one (an
+      // accumulator side lobe). A border crossing a strong line keeps the shared pixels whose
+      // gradient is its own. A claimed pixel keeps its owner: only unclaimed ones are taken.
+      const bool unclaimed = !(owner == owner);
+      const bool countable = aligned & (unclaimed | (a_this + max_dt < apart(ga, owner)));
+      own_[own_count] = cv::Point(x, y);
+      own_count += static_cast<size_t>(aligned & unclaimed);
+      hits += countable;
     }
-    // One vote per row or column, so that a blob of edge pixels does not count thrice.
-    if (!hit) {
-      // The border goes on with its gradient tilted: the run is not broken here.
-      if (bridge && i - last <= o.max_gap_px) last = i;
-      continue;
-    }
-    if (i - last > o.max_gap_px) run = 0;
-    if (run == 0) run_start = i;
-    last = i;
-    if (++run > fresh) {
+    bound -= hits;
+    // One vote per row or column, so that a blob of edge pixels does not count thrice. A step
+    // without a hit where the border goes on with its gradient tilted does not break the run.
+    // Before the first hit `last` is far back, so a run starts exactly where the gap is too long.
+    const bool hit = hits > 0;
+    const bool gap_ok = i - last <= o.max_gap_px;
+    last = (hit | (bridge & gap_ok)) ? i : last;
+    run = hit ? (gap_ok ? run + 1 : 1) : run;
+    run_start = (hit & !gap_ok) ? i : run_start;
+    if (run > fresh) {
       fresh = run;
       best_a = run_start;
       best_b = i;
@@ -417,7 +423,8 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   }
   if (fresh <= need) return 0;
   // own_ holds only pixels that were unclaimed (each once: one row or column per step).
-  for (const auto& p : own_) {
+  for (size_t q = 0; q < own_count; ++q) {
+    const cv::Point p = own_[q];
     float& owner = claimed_.at<float>(p);
     owner = static_cast<float>(theta);
     claimed_list_.push_back(p);
