@@ -56,12 +56,13 @@ std::array<bool, 4> sidesOnDesk(const stereo::StereoBook& book, const camera::St
 }
 
 // The top the side-face steps reason about: the match's corners, or, when their heights above
-// the desk lie more than `max_spread_m` apart (a flat top with a corner off in one view), the
-// left corners on the level plane that carries the cover best onto the right view.
-
+// the desk lie more than `max_spread_m` apart (a flat top with a corner off in one view; below
+// 0: always), the left corners on the level plane that carries the cover best onto the right
+// view (levelCoverHeight over grid x grid samples, between the lowest and the highest corner 1 cm
+// either way, no lower than the desk). The corners where it finds no such plane.
 Corners3 sideFaceTop(const StereoMatch& m, const camera::StereoCalibration& calib,
                      const cv::Mat& grey_L, const cv::Mat& grey_R, const stereo::Plane& desk,
-                     double max_spread_m) {
+                     double max_spread_m, int grid = stereo::LevelCoverOptions{}.grid) {
   const Corners3& P = m.book.corners_world;
   double lo = desk.signedDistance(P[0]), hi = lo;
   for (const cv::Vec3d& X : P) {
@@ -69,14 +70,16 @@ Corners3 sideFaceTop(const StereoMatch& m, const camera::StereoCalibration& cali
     hi = std::max(hi, desk.signedDistance(X));
   }
   if (hi - lo <= max_spread_m) return P;
-  // Between the lowest and the highest corner, 1 cm either way (no lower than the desk).
+  stereo::LevelCoverOptions lco;
+  lco.grid = grid;
   const auto h = stereo::levelCoverHeight(calib, grey_L, grey_R, m.book.left, desk,
-                                          std::max(0.0, lo - 0.01), hi + 0.01);
+                                          std::max(0.0, lo - 0.01), hi + 0.01, lco);
   if (!h) return P;
   const stereo::Plane level{desk.n, desk.d + *h};
+  const stereo::RayCaster rays(calib.P_L);
   Corners3 on;
   for (int i = 0; i < 4; ++i) {
-    const auto X = stereo::backProject(calib.P_L, m.book.left[i], level);
+    const auto X = rays.onPlane(m.book.left[i], level);
     if (!X) return P;
     on[i] = *X;
   }
@@ -440,15 +443,26 @@ bool sideFaceFacesCamera(const Corners3& top, int k, const cv::Vec3d& C) {
 
 std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult& lv,
                              const ViewResult& rv, const camera::StereoCalibration& calib,
-                             const std::optional<stereo::Plane>& desk, const ChainOptions& o) {
+                             const std::optional<stereo::Plane>& desk, const ChainOptions& o,
+                             const cv::Mat& grey_L, const cv::Mat& grey_R) {
   const auto& PL = lv.positives;
   const size_t n = m.size();
   std::vector<bool> dropped(n, false);
   // sideFaceEvidence() of each match's top (1 without a desk plane), computed when first asked:
   // most matches are never compared by it.
   std::vector<double> side(n, -1.0);
+  // The top each match's side faces are predicted from (ChainOptions::selection_level_grid),
+  // computed when first asked.
+  std::vector<std::optional<Corners3>> tops(n);
+  auto topOf = [&](size_t i) -> const Corners3& {
+    if (!tops[i])
+      tops[i] = desk && o.selection_level_grid > 0
+                    ? sideFaceTop(m[i], calib, grey_L, grey_R, *desk, -1.0, o.selection_level_grid)
+                    : m[i].book.corners_world;
+    return *tops[i];
+  };
   auto sideEvidence = [&](size_t i) {
-    if (side[i] < 0) side[i] = desk ? sideFaceEvidence(m[i].book.corners_world, lv, calib, *desk, o.side_faces) : 1.0;
+    if (side[i] < 0) side[i] = desk ? sideFaceEvidence(topOf(i), lv, calib, *desk, o.side_faces) : 1.0;
     return side[i];
   };
   // An outline that the box of another outline's top face explains as "top + side face(s)" is
@@ -470,7 +484,14 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   for (size_t b = 0; b < n; ++b) centre[b] = cornerMean(PL[m[b].left].corners);
   if (desk)
     for (size_t a = 0; a < n; ++a) {
-      const auto outlines = sideFaceOutlines(m[a].book.corners_world, m[a].leftCorners(lv), calib, *desk, o.side_faces);
+      // A "top + side face" outline contains its top (its corners within side_face_match_px of
+      // the predicted ones): without such an outline around a, nothing to compare.
+      bool around = false;
+      for (size_t b = 0; b < n && !around; ++b)
+        around = b != a && !dropped[b] &&
+                 quadInside(PL[m[a].left].corners, PL[m[b].left].corners, o.side_face_match_px + 1.0);
+      if (!around) continue;
+      const auto outlines = sideFaceOutlines(topOf(a), m[a].leftCorners(lv), calib, *desk, o.side_faces);
       std::vector<cv::Point2d> oc;
       for (const Quad& q : outlines) oc.push_back(cornerMean(q));
       for (size_t b = 0; b < n; ++b) {

@@ -79,10 +79,12 @@ std::optional<RepairedPair> repairOneSide(const Quad& ideal_left, const Quad& id
 // Indices of the matches that are books: outlines that run down a book's visible side face to
 // the desk are replaced by the top face they contain; then largest first, an outline is dropped
 // when it mostly overlaps a kept one in the same plane (inner cover frames) or reuses its right
-// outline.
+// outline. grey_L, grey_R: the pair (delivered pixels, 8-bit grey), for the level tops the side
+// faces are predicted from (ChainOptions::selection_level_grid).
 std::vector<int> selectBooks(const std::vector<StereoMatch>& matches, const ViewResult& left,
                              const ViewResult& right, const camera::StereoCalibration& calib,
-                             const std::optional<stereo::Plane>& desk, const ChainOptions& o);
+                             const std::optional<stereo::Plane>& desk, const ChainOptions& o,
+                             const cv::Mat& grey_L, const cv::Mat& grey_R);
 
 // Nested near-ties: in `order` (a permutation of 0 .. n - 1, most edge evidence first by
 // `rank`), an outline b that

@@ -84,7 +84,7 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   const std::vector<StereoMatch> matches = matchOutlines(l2, r2, grey_L, grey_R, calib, desk, o, res->desk_source);
   std::vector<StereoMatch> found;
   std::vector<bool> replaced(kept->size(), false);
-  for (const int k : selectBooks(matches, l2, r2, calib, desk, o)) {
+  for (const int k : selectBooks(matches, l2, r2, calib, desk, o, grey_L, grey_R)) {
     const StereoMatch& m = matches[k];
     if (!m.height) continue;
     const Quad& q = m.leftCorners(l2);

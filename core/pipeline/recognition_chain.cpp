@@ -38,6 +38,8 @@ void ChainOptions::check() const {
       !(repair_implausible_max_tilt_deg >= 0) ||
       !(level_cover_spread_m > 0))
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
+  if (selection_level_grid != 0 && !(selection_level_grid >= 4 && selection_level_grid <= 100))
+    throw Error(ErrorCode::kBadArgument, "selection_level_grid must be 0 (off) or in [4, 100]");
   if (!(flat_cover_max_tilt_deg >= 0 && flat_cover_max_tilt_deg <= 90))
     throw Error(ErrorCode::kBadArgument, "flat_cover_max_tilt_deg must be in [0, 90] (90: never)");
   if (!(correlate_marker_clipped >= 0))
@@ -421,7 +423,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
   for (int round = 0;; ++round) {
     kept_matches.clear();
     heights.reset();  // only this round's dense heights go on to the stack test
-    for (int k : selectBooks(matches, res.left, res.right, calib, res.desk_plane, o))
+    for (int k : selectBooks(matches, res.left, res.right, calib, res.desk_plane, o, grey_L, grey_R))
       kept_matches.push_back(matches[k]);
     kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
     addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);

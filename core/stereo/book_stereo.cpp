@@ -20,11 +20,17 @@ void StereoOptions::check() const {
 }
 
 std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const Plane& plane) {
-  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(P);
-  const cv::Vec3d dir = P.get_minor<3, 3>(0, 0).inv() * cv::Vec3d(x.x, x.y, 1.0);
+  return RayCaster(P).onPlane(x, plane);
+}
+
+RayCaster::RayCaster(const cv::Matx34d& P)
+    : C_(camera::StereoCalibration::cameraCentre(P)), M_inv_(P.get_minor<3, 3>(0, 0).inv()) {}
+
+std::optional<cv::Vec3d> RayCaster::onPlane(const cv::Point2d& x, const Plane& plane) const {
+  const cv::Vec3d dir = M_inv_ * cv::Vec3d(x.x, x.y, 1.0);
   const double den = plane.n.dot(dir);
   if (std::abs(den) < 1e-12) return std::nullopt;
-  return C + dir * ((plane.d - plane.n.dot(C)) / den);
+  return C_ + dir * ((plane.d - plane.n.dot(C_)) / den);
 }
 
 std::optional<Plane> fitPlane(const std::vector<cv::Vec3d>& pts, const cv::Vec3d& viewpoint) {

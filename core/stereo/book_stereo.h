@@ -41,6 +41,18 @@ inline double meanHeight(const Plane& plane, const Corners3& X) {
 // Where the ray of ideal pixel x of camera P meets `plane`; nullopt when it runs parallel to it.
 std::optional<cv::Vec3d> backProject(const cv::Matx34d& P, const cv::Point2d& x, const Plane& plane);
 
+// backProject() for many pixels of one camera: its centre and the inverse of P's left 3x3
+// computed once (the same arithmetic, the same results).
+class RayCaster {
+ public:
+  explicit RayCaster(const cv::Matx34d& P);
+  std::optional<cv::Vec3d> onPlane(const cv::Point2d& x, const Plane& plane) const;
+
+ private:
+  cv::Vec3d C_;
+  cv::Matx33d M_inv_;
+};
+
 // Least-squares plane through points (>= 3), its normal turned towards `viewpoint`.
 std::optional<Plane> fitPlane(const std::vector<cv::Vec3d>& pts, const cv::Vec3d& viewpoint);
 

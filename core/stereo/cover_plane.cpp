@@ -344,12 +344,13 @@ std::optional<double> levelCoverHeight(const camera::StereoCalibration& calib,
   mean /= n;
   if (std::sqrt(std::max(0.0, var / n - mean * mean)) < o.min_contrast) return std::nullopt;
   // Correlation with the right view for the plane at height h (left rays met on it, projected).
+  const RayCaster rays(calib.P_L);
   auto ncc = [&](double h) {
     const Plane top{desk.n, desk.d + h};
     std::vector<cv::Point2d> right;
     right.reserve(grid.size());
     for (const cv::Point2d& x : grid) {
-      const auto X = backProject(calib.P_L, x, top);
+      const auto X = rays.onPlane(x, top);
       right.push_back(X ? camera::StereoCalibration::project(calib.P_R, *X) : cv::Point2d(-1e9, -1e9));
     }
     const std::vector<cv::Point2d> at_right = calib.distortRight(right);

@@ -272,24 +272,30 @@ TEST(BandAtLevel, TheChainTakesTheOutlineOutToTheBorder) {
 // across the desk between them (and one from book 2's side to book 0) won the selection. The
 // dense heights see the desk inside them: 53 and 27 % of their interiors lie far below their tops,
 // against none of a book's. The default (more than 30 %) drops the first, and the selection then
-// runs again without it, which no longer chooses the second; a stricter 20 % drops both in the
-// first round (it also dropped books of low-light pairs, whose dark covers' heights run down in
-// streaks). Book 2 itself stays lost (the selection chooses against it in both rounds).
+// runs again without it; a stricter 20 % drops both in the first round (it also dropped books of
+// low-light pairs, whose dark covers' heights run down in streaks). With the corners' heights for
+// the selection's side faces the second round no longer chose the second outline, and book 2
+// stayed lost; with the tops' level heights (ChainOptions::selection_level_grid, fifteenth
+// session) the second round finds book 2 and keeps the second outline.
 TEST(SurfaceBeyond, AnOutlineWithTheDeskInsideIsNoBook) {
   const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
   const sim::StereoRender r = test::renderDesk(13);
-  ChainOptions off, strict;
-  off.max_interior_below = 1;
-  strict.max_interior_below = 0.2;
   auto score = [&](const ChainOptions& o) {
     return eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, o).books);
   };
-  const eval::SceneScore with = score(ChainOptions()), without = score(off), stricter = score(strict);
-  EXPECT_EQ(with.found, without.found);
-  EXPECT_EQ(stricter.found, without.found);
-  EXPECT_EQ(without.false_detections, 2);
-  EXPECT_EQ(with.false_detections, 0);  // 1 before the second selection round
-  EXPECT_EQ(stricter.false_detections, 0);
+  for (const int grid : {0, ChainOptions().selection_level_grid}) {
+    ChainOptions d, off, strict;
+    d.selection_level_grid = off.selection_level_grid = strict.selection_level_grid = grid;
+    off.max_interior_below = 1;
+    strict.max_interior_below = 0.2;
+    const eval::SceneScore with = score(d), without = score(off), stricter = score(strict);
+    EXPECT_EQ(without.found, 2) << grid;
+    EXPECT_EQ(without.false_detections, 2) << grid;
+    EXPECT_EQ(with.found, grid == 0 ? 2 : 3) << grid;
+    EXPECT_EQ(with.false_detections, grid == 0 ? 0 : 1) << grid;  // grid 0: 1 before the second round
+    EXPECT_EQ(stricter.found, with.found) << grid;
+    EXPECT_EQ(stricter.false_detections, 0) << grid;
+  }
   ChainOptions bad;
   bad.max_interior_below = 0;
   EXPECT_THROW(bad.check(), Error);
@@ -357,9 +363,12 @@ TEST(SelectBooks, ABookMatchedAtTwoHeightsIsNoStack) {
   for (int seed : {22, 61, 63}) {
     const sim::StereoRender r = test::renderDesk(seed);
     // Without the repair of tilted flat covers (levelFlatCover), which takes scene 63's book
-    // back from the pair under the rule before as well: this rule alone.
+    // back from the pair under the rule before as well, and with the corners' heights for the
+    // selection's side faces (ChainOptions::selection_level_grid, whose level tops avoid one of
+    // the three pairs under the rule before): this rule alone.
     ChainOptions strict;
     strict.flat_cover_max_tilt_deg = 90;
+    strict.selection_level_grid = 0;
     ChainOptions loose = strict;
     loose.max_stack_overlap = 0.9;  // the rule before
     const eval::SceneScore a =
@@ -379,6 +388,37 @@ TEST(SelectBooks, ABookMatchedAtTwoHeightsIsNoStack) {
   EXPECT_THROW(bad.check(), Error);
   bad.max_stack_overlap = 1.5;
   EXPECT_THROW(bad.check(), Error);
+}
+
+// Scenes 118, 133 and 150: one book's top lies a pixel or two off in one view along a side
+// face's outer edge, its corners triangulate too low, and its box then explains its side faces
+// worse than the "top + side face" outline around it does, which was reported (a book's outline
+// with a side off). From the height of the level plane that carries the cover onto the right view
+// (ChainOptions::selection_level_grid) the top wins and is reported.
+TEST(SelectBooks, SideFacesFromTheTopsLevelHeight) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  for (const int seed : {118, 133, 150}) {
+    const sim::StereoRender r = test::renderDesk(seed);
+    ChainOptions corners;
+    corners.selection_level_grid = 0;
+    const auto from_corners = recognizeStereo(r.left, r.right, calib, std::nullopt, corners).books;
+    const eval::SceneScore a = eval::scoreScene(r.truth, from_corners);
+    const eval::SceneScore level =
+        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+    EXPECT_EQ(level.found, a.found + 1) << seed;
+    EXPECT_EQ(level.false_detections, 0) << seed;
+    ASSERT_EQ(a.false_detections, 1) << seed;
+    const auto kinds = eval::diagnoseFalseDetections(r.truth, from_corners);
+    ASSERT_EQ(kinds.size(), 1u) << seed;
+    EXPECT_EQ(kinds[0].kind, eval::FalseKind::kOffBorder) << seed;
+  }
+  ChainOptions bad;
+  for (const int grid : {-1, 1, 3, 101}) {
+    bad.selection_level_grid = grid;
+    EXPECT_THROW(bad.check(), Error) << grid;
+  }
+  bad.selection_level_grid = 0;
+  EXPECT_NO_THROW(bad.check());
 }
 
 }  // namespace

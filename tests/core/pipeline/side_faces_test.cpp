@@ -215,15 +215,23 @@ namespace {
 // Scene 143, book 0 (2.3 cm thick): the chosen outline runs down its near side face to the
 // desk, and the lift to the top's edge is judged on the box's vertical edges at the lifted
 // corners, 9-10 px long here. Judged only from 10 px on, the outline is reported 11 px off.
+// Since the selection predicts side faces from the tops' level heights
+// (ChainOptions::selection_level_grid), the top itself wins there and the book is found either
+// way; with the corners' heights in both runs, this is the lift's rule alone.
 TEST(SideFaces, AThinBooksShortVerticalEdgesLiftItsTop) {
   const sim::RigOptions rig;
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
   const sim::StereoRender r = sim::renderStereo(sim::generateScene(143), rig, {}, {}, 143);
   const sim::BookTruth& book = r.truth.books.at(0);
-  EXPECT_LT(nearestReported(r, calib, book, ChainOptions{}), 6.0);
-  ChainOptions long_edges;
+  ChainOptions corners;
+  corners.selection_level_grid = 0;
+  EXPECT_LT(nearestReported(r, calib, book, corners), 6.0);
+  ChainOptions long_edges = corners;
   long_edges.side_faces.min_vertical_px = 10;
   EXPECT_GT(nearestReported(r, calib, book, long_edges), 8.0);
+  long_edges.selection_level_grid = ChainOptions{}.selection_level_grid;
+  EXPECT_LT(nearestReported(r, calib, book, long_edges), 6.0);
+  EXPECT_LT(nearestReported(r, calib, book, ChainOptions{}), 6.0);
 }
 
 // Scene 95, book 2: its right outline runs down a side face, so two of the match's corners
@@ -237,10 +245,12 @@ TEST(SideFaces, ATopWhoseCornersDisagreeInHeightTakesTheCoversLevel) {
   const sim::StereoRender r = sim::renderStereo(sim::generateScene(95), rig, {}, {}, 95);
   const sim::BookTruth& book = r.truth.books.at(2);
   auto nearest = [&](const ChainOptions& o) { return nearestReported(r, calib, book, o); };
-  // The lift judged on short vertical edges (AThinBooksShortVerticalEdgesLiftItsTop) also finds
-  // this book without the level height: judged from 10 px on, to see this rule alone.
+  // The lift judged on short vertical edges (AThinBooksShortVerticalEdgesLiftItsTop) and the
+  // selection's level tops (ChainOptions::selection_level_grid) also find this book without the
+  // level height: judged from 10 px on and with the corners' heights, to see this rule alone.
   ChainOptions level;
   level.side_faces.min_vertical_px = 10;
+  level.selection_level_grid = 0;
   EXPECT_LT(nearest(level), 5.0);
   EXPECT_LT(nearest(ChainOptions{}), 5.0);
   ChainOptions corners_only = level;
