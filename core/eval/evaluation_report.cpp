@@ -156,6 +156,8 @@ std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summarie
     t.met = t.evaluated && measured <= bound;
     if (t.evaluated)
       t.measured = fmt(measured, 2) + " " + unit + " over " + std::to_string(n) + " books";
+    else
+      t.why_not = m ? "no book of method `" + method + "` was found" : "no method `" + method + "` in this run";
     out.push_back(t);
   };
   {
@@ -171,6 +173,8 @@ std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summarie
         t.measured += std::string(t.measured.empty() ? "" : ", ") + bands[i].name + " " +
                       pct(c.detectionRate()) + " of " + std::to_string(c.required);
       }
+    } else {
+      t.why_not = "no method `" + method + "` in this run";
     }
     out.push_back(t);
   }
@@ -187,6 +191,12 @@ std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summarie
     const MethodSummary* others[3] = {find(summaries, "open"), find(summaries, "median"),
                                       find(summaries, "otsu")};
     t.evaluated = m && m->bands[band].pairs > 0 && others[0] && others[1] && others[2];
+    if (!m)
+      t.why_not = "no method `" + method + "` in this run";
+    else if (!(m->bands[band].pairs > 0))
+      t.why_not = std::string("no pair in the ") + bands[band].name + " band";
+    else if (!t.evaluated)
+      t.why_not = "the run lacks one of open, median and otsu";
     if (t.evaluated) {
       t.met = true;
       t.measured = m->method + " " + pct(m->bands[band].detectionRate());
@@ -364,7 +374,7 @@ std::string reportMarkdown(const EvaluationRun& run, const std::vector<MethodSum
   for (const TargetCheck& t : checkTargets(summaries)) {
     md << "- " << t.target << ": ";
     if (!t.evaluated)
-      md << "**not evaluated** (no closed-loop method `" << kClosedLoopName << "` in this run)\n";
+      md << "**not evaluated** (" << t.why_not << ")\n";
     else
       md << (t.met ? "**met**" : "**not met**") << " (" << t.measured << ")\n";
   }

@@ -31,6 +31,7 @@ struct TargetCheck {
   std::string target;
   bool evaluated = false, met = false;
   std::string measured;
+  std::string why_not;  // when not evaluated: what the run lacks
 };
 std::vector<TargetCheck> checkTargets(const std::vector<MethodSummary>& summaries,
                                       const std::string& method = kClosedLoopName);

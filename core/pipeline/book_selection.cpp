@@ -55,35 +55,25 @@ std::array<bool, 4> sidesOnDesk(const stereo::StereoBook& book, const camera::St
   return on;
 }
 
-// The top the side-face steps reason about: the match's corners, or, when their heights above
-// the desk lie more than `max_spread_m` apart (a flat top with a corner off in one view; below
-// 0: always), the left corners on the level plane that carries the cover best onto the right
-// view (levelCoverHeight over grid x grid samples, between the lowest and the highest corner 1 cm
-// either way, no lower than the desk). The corners where it finds no such plane.
-Corners3 sideFaceTop(const StereoMatch& m, const camera::StereoCalibration& calib,
-                     const cv::Mat& grey_L, const cv::Mat& grey_R, const stereo::Plane& desk,
-                     double max_spread_m, int grid = stereo::LevelCoverOptions{}.grid) {
-  const Corners3& P = m.book.corners_world;
-  double lo = desk.signedDistance(P[0]), hi = lo;
-  for (const cv::Vec3d& X : P) {
+// The difference in height above `desk` between the match's highest and lowest corner.
+double heightSpread(const StereoMatch& m, const stereo::Plane& desk) {
+  double lo = desk.signedDistance(m.book.corners_world[0]), hi = lo;
+  for (const cv::Vec3d& X : m.book.corners_world) {
     lo = std::min(lo, desk.signedDistance(X));
     hi = std::max(hi, desk.signedDistance(X));
   }
-  if (hi - lo <= max_spread_m) return P;
-  stereo::LevelCoverOptions lco;
-  lco.grid = grid;
-  const auto h = stereo::levelCoverHeight(calib, grey_L, grey_R, m.book.left, desk,
-                                          std::max(0.0, lo - 0.01), hi + 0.01, lco);
-  if (!h) return P;
-  const stereo::Plane level{desk.n, desk.d + *h};
-  const stereo::RayCaster rays(calib.P_L);
-  Corners3 on;
-  for (int i = 0; i < 4; ++i) {
-    const auto X = rays.onPlane(m.book.left[i], level);
-    if (!X) return P;
-    on[i] = *X;
-  }
-  return on;
+  return hi - lo;
+}
+
+// The top the side-face steps of matchOutlines reason about: the match's corners, or, when
+// their heights above the desk lie more than `max_spread_m` apart (a flat top with a corner off
+// in one view), its levelTop() where there is one.
+Corners3 sideFaceTop(const StereoMatch& m, const camera::StereoCalibration& calib,
+                     const cv::Mat& grey_L, const cv::Mat& grey_R, const stereo::Plane& desk,
+                     double max_spread_m) {
+  const Corners3& P = m.book.corners_world;
+  if (heightSpread(m, desk) <= max_spread_m) return P;
+  return levelTop(m, calib, grey_L, grey_R, desk, stereo::LevelCoverOptions{}.grid).value_or(P);
 }
 
 // Side k of `q` (ideal pixels of the view with projection P) lies where the bottom edge of the
@@ -111,6 +101,32 @@ bool isFaceBottom(const Quad& q, int k, const cv::Vec3d& A, const cv::Vec3d& B,
 }
 
 }  // namespace
+
+std::optional<Corners3> levelTop(const StereoMatch& m, const camera::StereoCalibration& calib,
+                                 const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                 const stereo::Plane& desk, int grid) {
+  const Corners3& P = m.book.corners_world;
+  double lo = desk.signedDistance(P[0]), hi = lo;
+  for (const cv::Vec3d& X : P) {
+    lo = std::min(lo, desk.signedDistance(X));
+    hi = std::max(hi, desk.signedDistance(X));
+  }
+  stereo::LevelCoverOptions lco;
+  lco.grid = grid;
+  const auto h = stereo::levelCoverHeight(calib, grey_L, grey_R, m.book.left, desk,
+                                          std::max(0.0, lo - 0.01), hi + 0.01, lco);
+  if (!h) return std::nullopt;
+  const stereo::Plane level{desk.n, desk.d + *h};
+  const stereo::RayCaster rays(calib.P_L);
+  Corners3 on;
+  for (int i = 0; i < 4; ++i) {
+    const auto X = rays.onPlane(m.book.left[i], level);
+    if (!X) return std::nullopt;
+    on[i] = *X;
+  }
+  return on;
+}
+
 
 std::optional<RepairedPair> repairOneSide(const Quad& il, const Quad& ir, const ViewResult& lv,
                                           const ViewResult& rv, const camera::StereoCalibration& calib,
@@ -448,22 +464,40 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   const auto& PL = lv.positives;
   const size_t n = m.size();
   std::vector<bool> dropped(n, false);
-  // sideFaceEvidence() of each match's top (1 without a desk plane), computed when first asked:
-  // most matches are never compared by it.
-  std::vector<double> side(n, -1.0);
-  // The top each match's side faces are predicted from (ChainOptions::selection_level_grid),
-  // computed when first asked.
-  std::vector<std::optional<Corners3>> tops(n);
-  auto topOf = [&](size_t i) -> const Corners3& {
-    if (!tops[i])
-      tops[i] = desk && o.selection_level_grid > 0
-                    ? sideFaceTop(m[i], calib, grey_L, grey_R, *desk, -1.0, o.selection_level_grid)
-                    : m[i].book.corners_world;
-    return *tops[i];
+  // Side-face evidence (sideFaceEvidence, 1 without a desk plane) of each match's top, computed
+  // when first asked (most matches are never compared by it), on two tops: its corners, and the
+  // left corners at the height of the level plane that carries its cover best onto the right view
+  // (ChainOptions::selection_level_grid; where that correlation finds a height). Two matches are
+  // compared on their level tops where both have one, else on their corners: evidence from
+  // different kinds of top does not compare (a dark cover without a level height of its own
+  // lost to a part of it whose badly matched corners the level height had put right).
+  std::vector<double> side(n, -1.0), side_level(n, -1.0);
+  std::vector<int> has_level(n, -1);  // -1 not computed, 0 no, 1 yes
+  std::vector<Corners3> level_top(n);
+  auto hasLevel = [&](size_t i) {
+    if (has_level[i] < 0) {
+      has_level[i] = 0;
+      // Only for a top whose corners agree on a flat top (within level_cover_spread_m): corners
+      // further apart come from a right outline on other lines, whose level top would flatter
+      // the match while its reported depth stays its corners' (evaluation sweep pair 20, 23.5 lx:
+      // such a part of a dark cover, its corners 3.0-6.7 cm above the desk, won and was
+      // reported 39 mm off).
+      if (desk && o.selection_level_grid > 0 && heightSpread(m[i], *desk) <= o.level_cover_spread_m)
+        if (const auto t = levelTop(m[i], calib, grey_L, grey_R, *desk, o.selection_level_grid)) {
+          level_top[i] = *t;
+          has_level[i] = 1;
+        }
+    }
+    return has_level[i] == 1;
   };
-  auto sideEvidence = [&](size_t i) {
-    if (side[i] < 0) side[i] = desk ? sideFaceEvidence(topOf(i), lv, calib, *desk, o.side_faces) : 1.0;
-    return side[i];
+  auto onLevel = [&](size_t a, size_t b) { return hasLevel(a) && hasLevel(b); };
+  auto topOf = [&](size_t i, bool level) -> const Corners3& {
+    return level ? level_top[i] : m[i].book.corners_world;
+  };
+  auto sideEvidence = [&](size_t i, bool level) {
+    std::vector<double>& e = level ? side_level : side;
+    if (e[i] < 0) e[i] = desk ? sideFaceEvidence(topOf(i, level), lv, calib, *desk, o.side_faces) : 1.0;
+    return e[i];
   };
   // An outline that the box of another outline's top face explains as "top + side face(s)" is
   // replaced by that top face when that box's side faces are clearly better seen than those
@@ -486,20 +520,26 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
     for (size_t a = 0; a < n; ++a) {
       // A "top + side face" outline contains its top (its corners within side_face_match_px of
       // the predicted ones): without such an outline around a, nothing to compare.
+      const Quad& qa = m[a].leftCorners(lv);
       bool around = false;
       for (size_t b = 0; b < n && !around; ++b)
-        around = b != a && !dropped[b] &&
-                 quadInside(PL[m[a].left].corners, PL[m[b].left].corners, o.side_face_match_px + 1.0);
+        around = b != a && !dropped[b] && quadInside(qa, PL[m[b].left].corners, o.side_face_match_px + 1.0);
       if (!around) continue;
-      const auto outlines = sideFaceOutlines(topOf(a), m[a].leftCorners(lv), calib, *desk, o.side_faces);
-      std::vector<cv::Point2d> oc;
-      for (const Quad& q : outlines) oc.push_back(cornerMean(q));
+      // The outlines a's box predicts, from either top (computed when first needed).
+      std::array<std::optional<std::vector<Quad>>, 2> outlines;
+      std::array<std::vector<cv::Point2d>, 2> oc;
       for (size_t b = 0; b < n; ++b) {
         if (a == b || dropped[b]) continue;
-        for (size_t k = 0; k < outlines.size(); ++k)
-          if (cv::norm(centre[b] - oc[k]) < o.side_face_match_px &&
-              maxCornerDistance(PL[m[b].left].corners, outlines[k]) < o.side_face_match_px &&
-              (sideEvidence(a) >= sideEvidence(b) + o.side_face_margin || onDeskSide(b)))
+        const bool level = onLevel(a, b);
+        auto& out = outlines[level];
+        if (!out) {
+          out = sideFaceOutlines(topOf(a, level), qa, calib, *desk, o.side_faces);
+          for (const Quad& q : *out) oc[level].push_back(cornerMean(q));
+        }
+        for (size_t k = 0; k < out->size(); ++k)
+          if (cv::norm(centre[b] - oc[level][k]) < o.side_face_match_px &&
+              maxCornerDistance(PL[m[b].left].corners, (*out)[k]) < o.side_face_match_px &&
+              (sideEvidence(a, level) >= sideEvidence(b, level) + o.side_face_margin || onDeskSide(b)))
             dropped[b] = true;
       }
     }
@@ -534,7 +574,9 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
     const int b = order[l];
     if (rank(a) - rank(b) <= o.rank_tie_fraction * std::abs(rank(a)) &&
         smallerOverlap(m[a].leftCorners(lv), m[b].leftCorners(lv)) > o.max_overlap &&
-        (sideEvidence(static_cast<size_t>(b)) > sideEvidence(static_cast<size_t>(a)) + o.rank_tie_side_margin ||
+        (sideEvidence(static_cast<size_t>(b), onLevel(static_cast<size_t>(a), static_cast<size_t>(b))) >
+             sideEvidence(static_cast<size_t>(a), onLevel(static_cast<size_t>(a), static_cast<size_t>(b))) +
+                 o.rank_tie_side_margin ||
          (desk && onDeskSide(static_cast<size_t>(a)) && !onDeskSide(static_cast<size_t>(b)))))
       std::swap(order[k], order[l]);
   }
@@ -554,7 +596,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
       return false;
     const int side = oneSideMovedOut(qa, qb);  // cheap; the side-face evidence is not
     if (side < 0 ||
-        sideEvidence(static_cast<size_t>(b)) < sideEvidence(static_cast<size_t>(a)) - 0.05)
+        sideEvidence(static_cast<size_t>(b), onLevel(static_cast<size_t>(a), static_cast<size_t>(b))) <
+            sideEvidence(static_cast<size_t>(a), onLevel(static_cast<size_t>(a), static_cast<size_t>(b))) - 0.05)
       return false;
     // Beyond a side whose face the camera sees, the outer line can be that face's bottom
     // ("top + side face"; a book lying on a book shows it ending on the lower one, where the

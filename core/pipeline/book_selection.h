@@ -35,6 +35,14 @@ struct StereoMatch {
   }
 };
 
+// The match's left corners at the height of the level plane (parallel to `desk`) that carries
+// its cover best onto the right view (stereo::levelCoverHeight over grid x grid samples, between
+// its lowest and its highest corner 1 cm either way, no lower than the desk); nullopt where that
+// correlation finds none (a flat or dark cover). grey_L, grey_R: the pair, 8-bit grey.
+std::optional<Corners3> levelTop(const StereoMatch& m, const camera::StereoCalibration& calib,
+                                 const cv::Mat& grey_L, const cv::Mat& grey_R,
+                                 const stereo::Plane& desk, int grid);
+
 // Angle between a book's top (its frame's z axis) and the desk plane, degrees.
 double tiltDeg(const stereo::StereoBook& book, const stereo::Plane& desk);
 

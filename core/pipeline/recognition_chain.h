@@ -143,12 +143,13 @@ struct ChainOptions {
   // levelCoverHeight). 1 px of disparity is about 1 cm of depth at the desk.
   double level_cover_spread_m = 0.015;
   // The selection (selectBooks) compares side-face evidence and predicts "top + side face"
-  // outlines on every top at that level height (levelCoverHeight over a grid of this many
-  // samples per side, the corners' heights 1 cm either way; the corners where it finds none),
-  // not at its corners' heights: a top whose border lies a pixel or two off in one view (its
-  // side face's outer edge) triangulates a centimetre low and then explains its own side faces
-  // worse than "top + side face" does. 0: the corners' heights. 8 against 20 and 12 samples:
-  // docs/paper-notes.md (fifteenth session).
+  // outlines on two matches' level tops where both have one (levelTop: the height of the level
+  // plane that carries the cover onto the right view, levelCoverHeight over a grid of this many
+  // samples per side), else on their corners' heights: a top whose border lies a pixel or two
+  // off in one view (its side face's outer edge) triangulates a centimetre low and then explains
+  // its own side faces worse than "top + side face" does. Matches whose corners spread by more
+  // than level_cover_spread_m get no level top. 0: the corners' heights always. 8 against 20 and
+  // 12 samples, and the rules' history: docs/paper-notes.md (fifteenth session).
   int selection_level_grid = 8;
   // Outlines of one book whose edge evidence (both views) is within this fraction are ordered by
   // their side-face evidence when it differs by more than rank_tie_side_margin

@@ -257,8 +257,18 @@ TEST(EvaluationTargets, MetOnlyWithTheNumbers) {
   EXPECT_FALSE(open[0].met);  // 90 % found
   EXPECT_TRUE(open[1].met);   // 3 mm mean
   EXPECT_TRUE(open[2].met);   // 9 mm max
+  // A closed-loop-only run (evaluate --methods closed): the limits are checked, the comparisons
+  // say what the run lacks.
+  const std::vector<TargetCheck> alone = checkTargets({s[0]});
+  ASSERT_EQ(alone.size(), 7u);
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(alone[static_cast<size_t>(k)].evaluated) << alone[static_cast<size_t>(k)].target;
+  EXPECT_FALSE(alone[5].evaluated);
+  EXPECT_EQ(alone[5].why_not, "the run lacks one of open, median and otsu");
   s.erase(s.begin());
-  for (const auto& c : checkTargets(s)) EXPECT_FALSE(c.evaluated) << c.target;
+  for (const auto& c : checkTargets(s)) {
+    EXPECT_FALSE(c.evaluated) << c.target;
+    EXPECT_EQ(c.why_not, std::string("no method `") + kClosedLoopName + "` in this run") << c.target;
+  }
 }
 
 // Splits one CSV line (RFC 4180 quotes).

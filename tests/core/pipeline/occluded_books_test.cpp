@@ -18,11 +18,9 @@ ChainRun run(int seed, bool find_occluded, double max_surface_beyond = ChainOpti
              double max_covered = ChainOptions().max_covered,
              double side_line_min_sin = ChainOptions().side_line_min_sin,
              double max_interior_below = ChainOptions().max_interior_below,
-             double max_stack_overlap = ChainOptions().max_stack_overlap,
-             int selection_level_grid = ChainOptions().selection_level_grid) {
+             double max_stack_overlap = ChainOptions().max_stack_overlap) {
   const sim::RigOptions rig;
   ChainOptions o;
-  o.selection_level_grid = selection_level_grid;
   o.max_stack_overlap = max_stack_overlap;
   o.side_line_min_sin = side_line_min_sin;
   o.max_interior_below = max_interior_below;
@@ -141,13 +139,12 @@ TEST(ImpossibleStacks, AnOutlineAcrossABookIsNoBookLyingOnIt) {
 // (ChainOptions::side_line_drop) that outline no longer reaches the stack rule (2 false detections
 // either way), nor since the selection takes outlines overlapping by more than 70 % for one book
 // (ChainOptions::max_stack_overlap): this is the stack rule alone, with the side lines not
-// measured, the selection's old 90 % bound and the corners' heights for its side faces
-// (ChainOptions::selection_level_grid = 0) in both runs.
+// measured and the selection's old 90 % bound in both runs.
 TEST(ImpossibleStacks, APartOfABookTakenForOneBelowIsDropped) {
   const double interior = ChainOptions().max_interior_below;
-  const ChainRun off = run(169, true, ChainOptions().max_surface_beyond, 1.0, 2.0, interior, 0.9, 0);
+  const ChainRun off = run(169, true, ChainOptions().max_surface_beyond, 1.0, 2.0, interior, 0.9);
   const ChainRun on = run(169, true, ChainOptions().max_surface_beyond, ChainOptions().max_covered,
-                          2.0, interior, 0.9, 0);
+                          2.0, interior, 0.9);
   const auto score_off = eval::scoreScene(off.render.truth, off.result.books);
   const auto score_on = eval::scoreScene(on.render.truth, on.result.books);
   EXPECT_EQ(score_on.found, score_off.found);
