@@ -443,6 +443,31 @@ int oneSideMovedOut(const Quad& inner, const Quad& outer) {
   return sin_angle < std::sin(3.0 * CV_PI / 180.0) && quadInside(inner, outer, 2.0) ? moved : -1;
 }
 
+int twoSidesMovedOut(const Quad& inner, const Quad& outer) {
+  int shift = 0;
+  maxCornerDistance(inner, outer, &shift);
+  auto at = [&](int i) { return outer[(i + shift) % 4]; };
+  // Distance of p from the line through a and b.
+  auto off = [](const cv::Point2d& p, const cv::Point2d& a, const cv::Point2d& b) {
+    const cv::Point2d d = b - a;
+    return std::abs(d.x * (p.y - a.y) - d.y * (p.x - a.x)) / cv::norm(d);
+  };
+  auto parallel = [](const cv::Point2d& da, const cv::Point2d& db) {
+    return std::abs(da.x * db.y - da.y * db.x) / (cv::norm(da) * cv::norm(db)) < std::sin(3.0 * CV_PI / 180.0);
+  };
+  for (int k = 0; k < 4; ++k) {
+    const int c0 = k, c1 = (k + 1) % 4, c2 = (k + 2) % 4, c3 = (k + 3) % 4;
+    // c3 stays; c0 slides along inner's side c3 -> c0, c2 along side c2 -> c3; c1 moves out.
+    if (!(cv::norm(inner[c3] - at(c3)) < 2.0)) continue;
+    if (cv::norm(inner[c0] - at(c0)) < 2.0 || cv::norm(inner[c2] - at(c2)) < 2.0) continue;
+    if (!(off(at(c0), inner[c3], inner[c0]) < 1.5 && off(at(c2), inner[c2], inner[c3]) < 1.5)) continue;
+    if (!parallel(inner[c1] - inner[c0], at(c1) - at(c0)) || !parallel(inner[c2] - inner[c1], at(c2) - at(c1)))
+      continue;
+    if (quadInside(inner, outer, 2.0)) return k;
+  }
+  return -1;
+}
+
 namespace {
 
 // Whether the camera at C sees the face below side k of the top `top` (world): C lies outside

@@ -107,4 +107,10 @@ void promoteNestedTies(std::vector<int>* order, const std::function<double(int)>
 // side of inner (from corner i to i + 1), or -1.
 int oneSideMovedOut(const Quad& inner, const Quad& outer);
 
+// `outer` is `inner` with two adjacent sides k and k + 1 moved outwards: the corner between
+// the other two within 2 px of inner's, the two corners beside it on inner's lines through that
+// corner (within 1.5 px), the moved sides parallel (within 3 degrees) to inner's, and inner
+// inside outer. Returns k (the first of the two sides, from corner k), or -1.
+int twoSidesMovedOut(const Quad& inner, const Quad& outer);
+
 }  // namespace rovis::pipeline

@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "pipeline/book_selection.h"
 #include "pipeline/level_surfaces.h"
+#include "pipeline/side_faces.h"
 #include "stereo/height_map.h"
 
 namespace rovis::pipeline {
@@ -30,7 +31,9 @@ namespace {
 // left ones); seeds 101-200 252 / 36 -> 253 / 35 -> 255 / 33; --noise-seed 1000 257 / 33 ->
 // 262 / 29 -> 263 / 28; 40 scenes at 60 lx 69 / 25 -> 70 / 24 -> 73 / 22; without the marker
 // 255 / 35 -> 260 / 32 -> 261 / 32. The other way round (a chosen outline whose band inside it
-// lies below its level taken in by one side) lost books: 261 / 27.
+// lies below its level taken in by one side) lost books: 261 / 27. Two adjacent sides moved out
+// at once (ChainOptions::widen_two_sides): a frame printed a few pixels inside a cover's
+// low-contrast border, whose outer edge two of the outline's sides took (VTK scenes 68, 69).
 void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoMatch>& all,
                        const ViewResult& left, const stereo::HeightMap& heights,
                        const cv::Mat& grey_L, const cv::Mat& grey_R,
@@ -50,15 +53,33 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     if (!top || !m.height) continue;
     // The band's width when `outer` is `q` with one side moved out over a band at its level,
     // wider than `than` and clear of the other chosen books; else 0.
+    std::optional<std::vector<Quad>> faces;
     auto levelBand = [&](const Quad& outer, double than) {
-      const int side = oneSideMovedOut(q, outer);
-      if (side < 0) return 0.0;
-      const LevelBand band = bandAtLevel(heights, q, outer, side, *top, o.same_plane_m);
-      if (band.width_px < min_band_px || band.width_px <= than || !(band.level > o.max_surface_beyond))
+      // One side moved out, or two adjacent ones (a printed frame inside the cover, whose outer
+      // edge two of the outline's sides took): every band at the outline's level.
+      std::vector<int> sides;
+      if (const int side = oneSideMovedOut(q, outer); side >= 0) {
+        sides = {side};
+      } else if (const int k = o.widen_two_sides ? twoSidesMovedOut(q, outer) : -1; k >= 0) {
+        // Not where the outline's own box puts "top + side faces": two moved sides may be a thin
+        // book's faces, whose heights stay within same_plane_m of its top.
+        if (!faces) faces = sideFaceOutlines(m.book.corners_world, q, calib, desk, o.side_faces);
+        for (const Quad& f : *faces)
+          if (maxCornerDistance(outer, f) < o.side_face_match_px) return 0.0;
+        sides = {k, (k + 1) % 4};
+      } else {
         return 0.0;
+      }
+      double width = 1e300;
+      for (const int side : sides) {
+        const LevelBand band = bandAtLevel(heights, q, outer, side, *top, o.same_plane_m);
+        if (band.width_px < min_band_px || !(band.level > o.max_surface_beyond)) return 0.0;
+        width = std::min(width, band.width_px);
+      }
+      if (width <= than) return 0.0;
       for (const StereoMatch& k : *kept)
         if (&k != &m && smallerOverlap(k.leftCorners(left), outer) > o.max_overlap) return 0.0;
-      return band.width_px;
+      return width;
     };
     const StereoMatch* widest = nullptr;
     double widest_px = 0;

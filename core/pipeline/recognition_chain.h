@@ -218,6 +218,12 @@ struct ChainOptions {
   // a book (level_surfaces.h, surfaceBeyond; same_plane_m is the tolerance). 1 = off.
   stereo::HeightMapOptions height_map;
   double max_surface_beyond = 0.85;
+  // A chosen outline is widened to the border over bands at its level (cover_parts.h) where one
+  // of its sides moved out reaches it, and with this also where two adjacent ones do (a frame
+  // printed inside the cover whose outer edge two sides took), unless the outline's own box puts
+  // "top + side faces" there (a thin book's faces lie within same_plane_m of its top). VTK
+  // renders 1-100: 266 / 14 -> 268 / 12 found / false (docs/paper-notes.md, fifteenth session).
+  bool widen_two_sides = true;
   // ... and an outline whose interior lies lower than its top (by half the top's height, at least
   // 9 mm) over more than this fraction is no book (level_surfaces.h, interiorBelow; cover_parts.h,
   // dropCoverParts). 1 = off. Not 0.2: in low light the dense heights of a dark cover run down

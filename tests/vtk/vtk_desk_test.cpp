@@ -94,6 +94,26 @@ TEST(VtkDesk, AnOutlineAcrossTheDeskDoesNotTakeTwoBooksPlaces) {
   EXPECT_EQ(eval::scoreScene(r.truth, res.books).false_detections, 0);
 }
 
+// Scenes 68 and 69: a frame printed a few pixels inside the cover, whose low-contrast border
+// (a blue-grey cover on a grey desk) lost to the frame's outer edge on two adjacent sides; the
+// outline with a side off was reported. The band between lies at the top's level over both
+// sides, and the outline is widened to the border (ChainOptions::widen_two_sides).
+TEST(VtkDesk, ACoversPrintedFrameOnTwoSidesIsWidenedToTheBorder) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions{});
+  pipeline::ChainOptions one_side;
+  one_side.widen_two_sides = false;
+  for (const int s : {68, 69}) {
+    const VtkStereoRender r =
+        renderer().render(sim::generateScene(s), sim::RigOptions{}, VtkRenderOptions{}, s);
+    const eval::SceneScore with = eval::scoreScene(
+        r.truth, pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, pipeline::ChainOptions{}).books);
+    const eval::SceneScore without =
+        eval::scoreScene(r.truth, pipeline::recognizeStereo(r.left, r.right, calib, std::nullopt, one_side).books);
+    EXPECT_EQ(with.found, without.found + 1) << s;
+    EXPECT_EQ(with.false_detections + 1, without.false_detections) << s;
+  }
+}
+
 TEST(VtkDesk, BadOptionsAreRefused) {
   VtkRenderOptions o;
   o.lux = -1;

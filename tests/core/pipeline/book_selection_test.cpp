@@ -413,5 +413,35 @@ TEST(SelectBooks, SideFacesFromTheTopsLevelHeight) {
   EXPECT_NO_THROW(bad.check());
 }
 
+// The outline with two adjacent sides moved out (a printed frame's outer edge inside the cover):
+// which sides, and not one side, inward moves or a shifted copy.
+TEST(TwoSidesMovedOut, TheSidesBetweenTheCornersThatSlide) {
+  const Quad inner = {cv::Point2d(100, 100), cv::Point2d(200, 104), cv::Point2d(197, 164), cv::Point2d(97, 160)};
+  // Right (1) and bottom (2) out by about 6 px: corner 0 stays, 1 slides along the top, 3 along
+  // the left side, 2 moves out across.
+  auto along = [](cv::Point2d a, cv::Point2d b, double t) { return a + (b - a) * t; };
+  Quad outer = {inner[0], along(inner[0], inner[1], 1.06), cv::Point2d(0, 0), along(inner[0], inner[3], 1.1)};
+  // Corner 2 where the moved right and bottom sides meet (each parallel to inner's).
+  auto meet = [](cv::Point2d p, cv::Point2d d, cv::Point2d q, cv::Point2d e) {
+    const double t = ((q - p).x * e.y - (q - p).y * e.x) / (d.x * e.y - d.y * e.x);
+    return p + d * t;
+  };
+  outer[2] = meet(outer[1], inner[2] - inner[1], outer[3], inner[2] - inner[3]);
+  EXPECT_EQ(twoSidesMovedOut(inner, outer), 1);
+  EXPECT_EQ(oneSideMovedOut(inner, outer), -1);
+  // The same outline with its corners numbered from another one: the sides follow the inner's.
+  const Quad rotated = {outer[2], outer[3], outer[0], outer[1]};
+  EXPECT_EQ(twoSidesMovedOut(inner, rotated), 1);
+  // Moved in, not out; one side only; the whole outline shifted.
+  EXPECT_EQ(twoSidesMovedOut(outer, inner), -1);
+  Quad one = inner;
+  one[1] = along(inner[0], inner[1], 1.06);
+  one[2] = along(inner[3], inner[2], 1.06);
+  EXPECT_EQ(twoSidesMovedOut(inner, one), -1);
+  Quad shifted = inner;
+  for (auto& p : shifted) p += cv::Point2d(6, 6);
+  EXPECT_EQ(twoSidesMovedOut(inner, shifted), -1);
+}
+
 }  // namespace
 }  // namespace rovis::pipeline
