@@ -1,7 +1,10 @@
 #pragma once
 // From classified outlines in both views to the books: stereo correspondence, physical checks
-// against the desk plane, and suppression of outlines that describe the same book.
+// against the desk plane (book_matching.cpp), and suppression of outlines that describe the same
+// book (book_selection.cpp).
+#include <array>
 #include <optional>
+#include <utility>
 #include <functional>
 #include <vector>
 
@@ -34,6 +37,16 @@ struct StereoMatch {
     return this->right >= 0 ? l + right.positives[this->right].candidate.evidence() : 2 * l;
   }
 };
+
+// The lowest and the highest of the corners' heights above `desk`.
+std::pair<double, double> heightRange(const Corners3& X, const stereo::Plane& desk);
+
+// The sides of a match's outline that lie on the desk in 3D rather than at its top's height:
+// lower than (1 - side_line_drop) times the height of its corners (sideLineHeight, measured
+// where a side crosses the epipolar lines by asin(side_line_min_sin) at least). F is the pair's
+// fundamental matrix.
+std::array<bool, 4> sidesOnDesk(const stereo::StereoBook& book, const camera::StereoCalibration& calib,
+                                const cv::Matx33d& F, const stereo::Plane& desk, const ChainOptions& o);
 
 // The match's left corners at the height of the level plane (parallel to `desk`) that carries
 // its cover best onto the right view (stereo::levelCoverHeight over grid x grid samples, between
