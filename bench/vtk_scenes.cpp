@@ -3,7 +3,7 @@
 // not a benchmark: the measurement behind README's "scenes rendered by VTK" figures.
 //
 //   tests/ui/run_under_x.sh build/bench/rovis_vtk_scenes --scenes 100 [--seed 1] [--lux 500]
-//       [--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] [--diagnose]
+//       [--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--no-jpeg-chroma] [--out DIR] [--diagnose]
 //       [--method open|closed|median|otsu]   (the evaluation's threshold methods; default open)
 //       [--left-only]   the 2D recognition of the left image alone, as `detect --left` runs it
 //       [--correlate-marker] [--marker-corners]   the desk plane from the marker as `demo` takes them
@@ -34,7 +34,7 @@ namespace {
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "rovis_vtk_scenes: %s\nusage: rovis_vtk_scenes [--seed N] [--scenes K] [--lux L] "
-               "[--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--out DIR] "
+               "[--daylight F] [--no-shadows] [--no-bayer] [--jpeg-quality Q] [--no-jpeg-chroma] [--out DIR] "
                "[--diagnose] [--method open|closed|median|otsu]\n  [--canny-high T_H] [--hough-threshold T_HG] [--left-only]\n  [--chain-blur SIGMA] [--correlate-marker] [--marker-corners] [--no-left-lift] [--no-implausible-repair]\n",
                why.c_str());
   std::exit(2);
@@ -53,7 +53,7 @@ double number(const std::string& flag, const char* text, double lo, double hi) {
 int main(int argc, char** argv) {
   int first = 1, n = 10;
   std::string out;
-  bool diagnose = false, left_only = false;
+  bool diagnose = false, left_only = false, no_jpeg_chroma = false;
   std::string method_name = "open";
   pipeline::ChainOptions options;
   testing::VtkRenderOptions ro;
@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
     else if (f == "--lux") ro.lux = number(f, value(), 1, 5000);
     else if (f == "--daylight") ro.daylight_fraction = number(f, value(), 0, 1);
     else if (f == "--jpeg-quality") ro.jpeg_quality = static_cast<int>(number(f, value(), 1, 100));
+    else if (f == "--no-jpeg-chroma") no_jpeg_chroma = true;
     else if (f == "--no-shadows") ro.shadows = false;
     else if (f == "--no-bayer") ro.bayer = false;
     else if (f == "--out") out = value();
@@ -83,6 +84,8 @@ int main(int argc, char** argv) {
     else if (f == "--hough-threshold") options.boundary.hough_threshold = static_cast<int>(number(f, value(), 1, 1000));
     else usage("unknown option " + f);
   }
+  // Images decoded from JPEG get their chroma sharpened, as rovis-cli does for JPEG files.
+  options.boundary.jpeg_chroma = ro.jpeg_quality > 0 && !no_jpeg_chroma;
   try {
     testing::VtkDeskRenderer renderer;
     const sim::RigOptions rig;

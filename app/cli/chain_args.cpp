@@ -23,6 +23,8 @@ std::set<std::string> chainFlags(std::set<std::string> own) {
   own.insert("any-side-face");
   own.insert("correlate-marker");
   own.insert("marker-corners");
+  own.insert("jpeg-chroma");
+  own.insert("no-jpeg-chroma");
   return own;
 }
 
@@ -52,6 +54,10 @@ std::string chainUsage() {
          "                         into a top that cannot lie on the desk, instead of trying to\n"
          "                         repair one side moved by at most 8 px (ChainOptions::\n"
          "                         repair_implausible_max_shift_px = 0)\n"
+         "  --jpeg-chroma          sharpen the images' chroma before the edges, as for images\n"
+         "                         decoded from JPEG (BoundaryOptions::jpeg_chroma); detect and\n"
+         "                         surface do so for JPEG files of about the working width\n"
+         "                         by themselves, demo with --jpeg-quality; --no-jpeg-chroma never\n"
          "  --no-height-map        keep chosen outlines whose surface runs on beyond a side (parts\n"
          "                         of a cover), and do not widen outlines over a band at their\n"
          "                         level (dense stereo, ChainOptions::height_map)\n"
@@ -80,6 +86,13 @@ std::string defaultClassifierPath() {
   return std::string(ROVIS_RESOURCES_DIR) + "/book_classifier.yml";
 }
 
+void autoJpegChroma(const Args& a, const cv::Mat& image, bool decoded_from_jpeg, pipeline::ChainOptions* o) {
+  if (!decoded_from_jpeg || a.has("no-jpeg-chroma") || image.empty()) return;
+  // Resampled to a working width well below its own, the image's chroma is sharp again.
+  o->boundary.jpeg_chroma = pipeline::chainWorkingWidth(image, *o) >= 0.75 * image.cols ||
+                            pipeline::chainWorkingWidth(image, *o) == 0;
+}
+
 pipeline::ChainOptions chainOptions(const Args& a) {
   pipeline::ChainOptions o;
   o.boundary.canny_high = a.number("canny-high", o.boundary.canny_high, 0, 255);
@@ -93,6 +106,7 @@ pipeline::ChainOptions chainOptions(const Args& a) {
   if (a.has("no-implausible-repair")) o.repair_implausible_max_shift_px = 0;
   o.stereo_desk.enabled = !a.has("no-stereo-desk");
   o.height_map.enabled = !a.has("no-height-map");
+  o.boundary.jpeg_chroma = a.has("jpeg-chroma") && !a.has("no-jpeg-chroma");
   o.view_side_face.enabled = !a.has("no-side-face-test");
   if (a.has("any-side-face")) o.view_side_face.min_facing = -1;
   o.correlate_marker_plane = a.has("correlate-marker");

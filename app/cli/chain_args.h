@@ -14,6 +14,11 @@ const std::set<std::string>& chainKeys();
 std::set<std::string> chainFlags(std::set<std::string> own = {});
 std::string chainUsage();
 pipeline::ChainOptions chainOptions(const Args& args);
+// Sets BoundaryOptions::jpeg_chroma for an image decoded from JPEG (unless --no-jpeg-chroma),
+// when the chain works on it at 0.75 of its width or more (resampled further, its chroma is
+// sharp again). --jpeg-chroma sets it for any image (chainOptions).
+void autoJpegChroma(const Args& args, const cv::Mat& image, bool decoded_from_jpeg,
+                    pipeline::ChainOptions* o);
 
 // The trained class means shipped in resources/ (see docs/paper-notes.md), or the paper's.
 std::string defaultClassifierPath();

@@ -103,6 +103,7 @@ int runDetect(const std::vector<std::string>& argv) {
     calib = camera::loadCalibration(a.str("calib"));
     right = loadImage(a.str("right"), "right");
   }
+  autoJpegChroma(a, left, isJpegFile(a.str("left")) || (a.has("right") && isJpegFile(a.str("right"))), &o);
   if (a.has("n-max") && !a.has("closed-loop")) throw Error(ErrorCode::kBadArgument, "--n-max needs --closed-loop");
   if (a.has("closed-loop")) {
     control::QualityOptions qo;

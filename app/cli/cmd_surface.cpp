@@ -39,12 +39,13 @@ int runSurface(const std::vector<std::string>& argv) {
   const Args a(argv, keys, chainFlags({"naive"}));
   if (!a.has("csv") && !a.has("png"))
     throw Error(ErrorCode::kBadArgument, "give --csv OUT.csv and/or --png OUT.png");
-  const pipeline::ChainOptions o = chainOptions(a);
+  pipeline::ChainOptions o = chainOptions(a);
   control::QualityOptions qo;
   qo.n_max = a.integer("n-max", qo.n_max, 1, 100000);
   control::SurfaceGrid grid;
   grid.th_step = grid.thg_step = a.integer("step", 1, 1, 100);
   const cv::Mat left = loadImage(a.str("left"), "left");
+  autoJpegChroma(a, left, isJpegFile(a.str("left")), &o);
   if (a.has("calib")) {
     const camera::StereoCalibration calib = camera::loadCalibration(a.str("calib"));
     if (calib.image_size != left.size())

@@ -1,6 +1,8 @@
 // rovis: the operator application on the simulated rig. Parses options, wires the rig session
 // to the main window, runs the event loop.
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include <QApplication>
@@ -69,6 +71,16 @@ int main(int argc, char** argv) {
       return 2;
     }
     o.camera_interval_ms = ms;
+    // A recording of JPEG files: their chroma is sharpened for the edges (as rovis-cli does).
+    std::error_code ec;
+    for (const auto& dir : {std::filesystem::path(o.replay_dir), std::filesystem::path(o.replay_dir) / "left"})
+      for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+        std::string ext = e.path().extension().string();
+        for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        const std::string name = e.path().filename().string();
+        if ((ext == ".jpg" || ext == ".jpeg") && (dir.filename() == "left" || name.rfind("left", 0) == 0))
+          o.chain.boundary.jpeg_chroma = true;
+      }
   }
   if (p.isSet(cam) && p.isSet(replay)) {
     std::fprintf(stderr, "rovis: --camera and --replay exclude each other\n");
@@ -97,6 +109,10 @@ int main(int argc, char** argv) {
       }
     }
     o.capture = c;
+    // A camera that sends JPEG frames (MJPG) halves their chroma's resolution: sharpened for the
+    // edges as rovis-cli does for JPEG files (segmentation::BoundaryOptions::jpeg_chroma).
+    QString fourcc = QString::fromStdString(c.fourcc).toUpper();
+    o.chain.boundary.jpeg_chroma = fourcc == "MJPG" || fourcc == "JPEG";
     o.capture_calibration = p.value(cam_calib).toStdString();
   }
   rovis::ui::applyTheme(app, false);

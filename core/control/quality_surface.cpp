@@ -38,7 +38,7 @@ SurfaceInput surfaceInput(const cv::Mat& image, const ImageRoi& roi,
   if ((roi.rect & cv::Rect(0, 0, work.cols, work.rows)) != roi.rect || roi.rect.empty())
     throw Error(ErrorCode::kBadArgument, "ROI lies outside the image");
   SurfaceInput in;
-  const cv::Mat smoothed = segmentation::smoothRoi(work, roi, o.blur_sigma_px);
+  const cv::Mat smoothed = segmentation::smoothRoi(segmentation::edgeImage(work, roi, o), roi, o.blur_sigma_px);
   segmentation::gradients(smoothed, &in.dx, &in.dy);
   in.mask = roi.mask;
   if (!in.mask.empty()) in.outside = in.mask == 0;

@@ -31,6 +31,9 @@ void BoundaryOptions::check() const {
   if (max_gap_px < 1) bad("max gap must be at least 1 px");
   if (!(bridge_tol_deg >= 0 && bridge_tol_deg <= 90)) bad("bridge tolerance must be in [0, 90] degrees");
   if (min_line_px < 1) bad("minimum line evidence must be at least 1 px");
+  if (!(chroma_sharpen_amount >= 0 && chroma_sharpen_amount <= 10) ||
+      !(chroma_sharpen_sigma_px > 0 && chroma_sharpen_sigma_px <= 10))
+    bad("the chroma sharpening's amount must be in [0, 10] and its sigma in (0, 10] px");
   if (max_maxima < 1) bad("max_maxima must be at least 1");
 }
 
@@ -69,6 +72,31 @@ cv::Mat toWorking(const cv::Mat& image) {
     return bgr;
   }
   throw Error(ErrorCode::kBadImage, "image must have 1, 3 or 4 channels");
+}
+
+cv::Mat edgeImage(const cv::Mat& image, const ImageRoi& roi, const BoundaryOptions& o) {
+  if (!o.jpeg_chroma || image.channels() != 3 || !(o.chroma_sharpen_amount > 0)) return image;
+  const cv::Rect inside = roi.rect & cv::Rect(0, 0, image.cols, image.rows);
+  // Over the ROI and what the smoothing and the sharpening reach beyond it.
+  const int pad = static_cast<int>(std::ceil(3 * o.blur_sigma_px + 3 * o.chroma_sharpen_sigma_px)) + 4;
+  const cv::Rect window =
+      (inside + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, image.cols, image.rows);
+  cv::Mat ycc;
+  cv::cvtColor(image(window), ycc, cv::COLOR_BGR2YCrCb);
+  std::array<cv::Mat, 3> ch;
+  cv::split(ycc, ch.data());
+  for (int c = 1; c < 3; ++c) {
+    cv::Mat f, blurred;
+    ch[c].convertTo(f, CV_32F);
+    cv::GaussianBlur(f, blurred, cv::Size(), o.chroma_sharpen_sigma_px, o.chroma_sharpen_sigma_px,
+                     cv::BORDER_REPLICATE);
+    cv::Mat sharp = f + o.chroma_sharpen_amount * (f - blurred);
+    sharp.convertTo(ch[c], CV_8U);  // rounded and saturated
+  }
+  cv::merge(ch.data(), 3, ycc);
+  cv::Mat out = image.clone();
+  cv::cvtColor(ycc, out(window), cv::COLOR_YCrCb2BGR);
+  return out;
 }
 
 cv::Mat smoothRoi(const cv::Mat& grey, const ImageRoi& roi, double sigma) {
@@ -203,7 +231,7 @@ Segmentation segment(const cv::Mat& image, const ImageRoi& roi, const BoundaryOp
     throw Error(ErrorCode::kBadArgument, "ROI mask must be CV_8U and the size of the ROI");
   Segmentation s;
   s.roi = roi;
-  s.smoothed = smoothRoi(work, roi, o.blur_sigma_px);
+  s.smoothed = smoothRoi(edgeImage(work, roi, o), roi, o.blur_sigma_px);
   gradients(s.smoothed, &s.dx, &s.dy);
   s.edges = cannyEdges(s.dx, s.dy, roi, o.canny_high, o.low_ratio);
   s.lines = houghLines(s.edges, s.dx, s.dy, roi.rect.tl(), o, &s.raw_line_count);

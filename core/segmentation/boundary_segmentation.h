@@ -52,9 +52,28 @@ struct BoundaryOptions {
   // 2,000 maxima above T_HG.
   int max_maxima = 4000;
   bool refine_lines = true;     // sub-pixel line fit (line_refinement.h); off = raw Hough lines
+  // JPEG keeps the colour (chroma) at half the resolution in each direction (4:2:0, what cameras
+  // and OpenCV write): a border whose contrast is colour, a light strip against grey page edges,
+  // turns into a ramp twice as wide and loses its Canny edge. With jpeg_chroma (set by whoever
+  // decoded the image from JPEG: rovis-cli for JPEG files, demo --jpeg-quality) the chroma is
+  // sharpened before the gradients, an unsharp mask of chroma_sharpen_amount at
+  // chroma_sharpen_sigma_px (YCrCb, over the ROI); the grey level is left as it is. Scenes 1-100
+  // at JPEG quality 90: 269 / 20 -> 279 / 8 found / false, quality 75 263 / 21 -> 266 / 19; the
+  // VTK renders 246 / 27 -> 257 / 21 and 239 / 32 -> 250 / 33. On images never JPEG-coded it
+  // costs books (scenes 1-40 107 / 2 -> 102 / 7): off by default (docs/paper-notes.md, sixteenth
+  // session).
+  bool jpeg_chroma = false;
+  double chroma_sharpen_amount = 1.0;
+  double chroma_sharpen_sigma_px = 2.0;
 
   void check() const;  // throws rovis::Error(kBadArgument)
 };
+
+// The image the gradients are taken of: `image` (toWorking's) with its chroma sharpened over the
+// ROI and a margin when it is a colour image decoded from JPEG (BoundaryOptions::jpeg_chroma);
+// otherwise `image` itself. What segment() and the quality surface (control/quality_surface.h)
+// smooth.
+cv::Mat edgeImage(const cv::Mat& image, const ImageRoi& roi, const BoundaryOptions& options);
 
 // A Hough line in full-image coordinates, Hesse normal form x cos(theta) + y sin(theta) = rho.
 struct Line {

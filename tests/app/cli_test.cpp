@@ -265,6 +265,46 @@ TEST_F(Cli, DetectStereoWritesTheDocumentedJson) {
   EXPECT_LT(best, 0.01);
 }
 
+// A pair decoded from JPEG (quality 90): simulated scene 39's book 0 has a light strip along its
+// border whose contrast is colour, which JPEG's half-resolution chroma blurs, and its outline
+// takes the strip's inner edge 8 px inside. detect sharpens the chroma of JPEG files (by their
+// content, whatever their names say), and the book is found; --no-jpeg-chroma, or the same
+// images as PNG, keep the side off; --jpeg-chroma asks for it on any image.
+TEST_F(Cli, JpegFilesGetTheirChromaSharpened) {
+  ASSERT_EQ(run("simulate --seed 39 --out " + tmp("j39")).code, 0);
+  const fs::path d = tmp("j39");
+  for (const std::string v : {"left", "right"}) {
+    const cv::Mat img = cv::imread((d / (v + ".png")).string());
+    ASSERT_TRUE(cv::imwrite((d / (v + ".jpg")).string(), img, {cv::IMWRITE_JPEG_QUALITY, 90}));
+    // The decoded JPEG written as PNG: the same pixels, not a JPEG file.
+    ASSERT_TRUE(cv::imwrite((d / (v + "_decoded.png")).string(), cv::imread((d / (v + ".jpg")).string())));
+  }
+  const auto truth = nlohmann::json::parse(slurp((d / "truth.json").string()));
+  // Whether a reported book's left corners lie within 3 px of the truth book 0's (any start).
+  auto found = [&](const std::string& extra) {
+    const CliRun r = run("detect --calib " + (d / "calib.yml").string() + " " + extra + " --json " + tmp("j39.json"));
+    EXPECT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(tmp("j39.json")));
+    const auto& t = truth["books"][0]["corners_left"];
+    for (const auto& b : j["books"])
+      for (int s = 0; s < 4; ++s) {
+        double worst = 0;
+        for (int k = 0; k < 4; ++k)
+          worst = std::max(worst, std::hypot(b["corners_left"][k][0].get<double>() - t[(k + s) % 4][0].get<double>(),
+                                             b["corners_left"][k][1].get<double>() - t[(k + s) % 4][1].get<double>()));
+        if (worst < 3.0) return true;
+      }
+    return false;
+  };
+  const std::string jpeg = "--left " + (d / "left.jpg").string() + " --right " + (d / "right.jpg").string();
+  const std::string decoded =
+      "--left " + (d / "left_decoded.png").string() + " --right " + (d / "right_decoded.png").string();
+  EXPECT_TRUE(found(jpeg));
+  EXPECT_FALSE(found(jpeg + " --no-jpeg-chroma"));
+  EXPECT_FALSE(found(decoded));
+  EXPECT_TRUE(found(decoded + " --jpeg-chroma"));
+}
+
 TEST_F(Cli, ThresholdOptionsReachTheChain) {
   const CliRun r = run("detect " + stereoArgs() + " --canny-high 120 --hough-threshold 60 --json " + tmp("t.json"));
   ASSERT_EQ(r.code, 0) << r.err;

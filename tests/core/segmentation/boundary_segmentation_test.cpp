@@ -236,6 +236,46 @@ TEST(Line, IntersectionOfPerpendicularLines) {
   EXPECT_FALSE(intersect(a, Line{30, 0, 0}, &p));
 }
 
+// JPEG halves the chroma's resolution: an isoluminant colour border becomes a ramp twice as wide.
+// For an image decoded from JPEG the chroma is sharpened before the gradients (over the ROI and
+// its margin); the grey level stays, and nothing changes for an image not marked so.
+TEST(BoundarySegmentation, JpegChromaIsSharpenedOnlyWhenAsked) {
+  cv::Mat img(240, 320, CV_8UC3, cv::Scalar(60, 150, 200));
+  cv::rectangle(img, cv::Rect(83, 61, 157, 117), cv::Scalar(231, 120, 160), cv::FILLED);
+  cv::GaussianBlur(img, img, cv::Size(), 2.0);  // what the chroma's subsampling does
+  const ImageRoi roi{cv::Rect(40, 30, 240, 180), {}, {}, {}};
+  BoundaryOptions o;
+  EXPECT_EQ(edgeImage(img, roi, o).data, img.data);  // not decoded from JPEG: untouched
+  o.jpeg_chroma = true;
+  const cv::Mat grey_img(240, 320, CV_8U, cv::Scalar(100));
+  EXPECT_EQ(edgeImage(grey_img, roi, o).data, grey_img.data);  // no chroma to sharpen
+  const cv::Mat sharp = edgeImage(img, roi, o);
+  ASSERT_EQ(sharp.size(), img.size());
+  ASSERT_EQ(sharp.type(), img.type());
+  cv::Mat ga, gb;
+  cv::cvtColor(img, ga, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(sharp, gb, cv::COLOR_BGR2GRAY);
+  double grey_change = 0;
+  cv::minMaxLoc(cv::abs(cv::Mat_<int>(ga) - cv::Mat_<int>(gb)), nullptr, &grey_change);
+  EXPECT_LE(grey_change, 3.0);  // the grey level is left as it was (rounding in YCrCb)
+  // The steepest colour step across the rectangle's left border (row 120), in any channel.
+  auto steepest = [](const cv::Mat& m) {
+    int best = 0;
+    for (int x = 70; x < 96; ++x)
+      for (int c = 0; c < 3; ++c)
+        best = std::max(best, std::abs(m.at<cv::Vec3b>(120, x + 1)[c] - m.at<cv::Vec3b>(120, x)[c]));
+    return best;
+  };
+  EXPECT_GT(steepest(sharp), steepest(img) + 5);
+  // Far outside the ROI and its margin the image is as it was.
+  EXPECT_EQ(sharp.at<cv::Vec3b>(0, 0), img.at<cv::Vec3b>(0, 0));
+  o.chroma_sharpen_sigma_px = 0;
+  EXPECT_THROW(o.check(), Error);
+  o = {};
+  o.chroma_sharpen_amount = 11;
+  EXPECT_THROW(o.check(), Error);
+}
+
 }  // namespace
 }  // namespace rovis::segmentation
 
