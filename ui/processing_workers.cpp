@@ -55,6 +55,9 @@ void ChainWorker::processNewest() {
   pipeline::ChainOptions o = options_;
   try {
     if (closed_loop_) {
+      // As decoded: the closed loop finds the thresholds for JPEG's soft colour borders itself
+      // (segmentation::BoundaryOptions::jpeg_chroma, eval/closed_loop_method.cpp).
+      o.boundary.jpeg_chroma = false;
       // The marker in the left view gives the controller its ROI; without it, the desk
       // measured in the stereo pair does (as the chain below finds it).
       const pipeline::WorkingView w = [&] {
@@ -73,7 +76,8 @@ void ChainWorker::processNewest() {
       last_y_ = c.y;
       o.boundary.canny_high = c.canny_high;
       o.boundary.hough_threshold = c.hough;
-      options_.boundary = o.boundary;  // the manual values follow the controller
+      options_.boundary.canny_high = o.boundary.canny_high;  // the manual values follow the controller
+      options_.boundary.hough_threshold = o.boundary.hough_threshold;
       warm_start_ = cv::Point(c.canny_high, c.hough);
       out.controller = {true, c.y, c.evaluations, c.converged, c.path};
     }

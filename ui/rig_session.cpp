@@ -174,6 +174,7 @@ void RigSession::maybeRequestSurface() {
   r.roi = latest_.result->left.roi;
   r.working_width_px = latest_.result->working_width_px;  // as the chain ran
   r.boundary = o_.chain.boundary;
+  r.boundary.jpeg_chroma = false;  // the surface is the closed loop's, on the image as decoded
   r.grid = o_.surface_grid;
   r.sequence = ++surface_sequence_;
   surface_busy_ = true;

@@ -55,9 +55,10 @@ std::string chainUsage() {
          "                         repair one side moved by at most 8 px (ChainOptions::\n"
          "                         repair_implausible_max_shift_px = 0)\n"
          "  --jpeg-chroma          sharpen the images' chroma before the edges, as for images\n"
-         "                         decoded from JPEG (BoundaryOptions::jpeg_chroma); detect and\n"
-         "                         surface do so for JPEG files of about the working width\n"
-         "                         by themselves, demo with --jpeg-quality; --no-jpeg-chroma never\n"
+         "                         decoded from JPEG (BoundaryOptions::jpeg_chroma); detect does\n"
+         "                         so for JPEG files of about the working width by itself (not\n"
+         "                         with --closed-loop), demo with --jpeg-quality; --no-jpeg-chroma\n"
+         "                         never\n"
          "  --no-height-map        keep chosen outlines whose surface runs on beyond a side (parts\n"
          "                         of a cover), and do not widen outlines over a band at their\n"
          "                         level (dense stereo, ChainOptions::height_map)\n"
@@ -87,7 +88,9 @@ std::string defaultClassifierPath() {
 }
 
 void autoJpegChroma(const Args& a, const cv::Mat& image, bool decoded_from_jpeg, pipeline::ChainOptions* o) {
-  if (!decoded_from_jpeg || a.has("no-jpeg-chroma") || image.empty()) return;
+  // The closed loop and the quality surface work on the image as decoded (it finds the
+  // thresholds for the soft colour borders itself; eval/closed_loop_method.cpp).
+  if (!decoded_from_jpeg || a.has("no-jpeg-chroma") || a.has("closed-loop") || image.empty()) return;
   // Resampled to a working width well below its own, the image's chroma is sharp again.
   o->boundary.jpeg_chroma = pipeline::chainWorkingWidth(image, *o) >= 0.75 * image.cols ||
                             pipeline::chainWorkingWidth(image, *o) == 0;

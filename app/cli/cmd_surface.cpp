@@ -45,7 +45,6 @@ int runSurface(const std::vector<std::string>& argv) {
   control::SurfaceGrid grid;
   grid.th_step = grid.thg_step = a.integer("step", 1, 1, 100);
   const cv::Mat left = loadImage(a.str("left"), "left");
-  autoJpegChroma(a, left, isJpegFile(a.str("left")), &o);
   if (a.has("calib")) {
     const camera::StereoCalibration calib = camera::loadCalibration(a.str("calib"));
     if (calib.image_size != left.size())

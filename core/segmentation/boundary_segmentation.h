@@ -60,8 +60,10 @@ struct BoundaryOptions {
   // chroma_sharpen_sigma_px (YCrCb, over the ROI); the grey level is left as it is. Scenes 1-100
   // at JPEG quality 90: 269 / 20 -> 279 / 8 found / false, quality 75 263 / 21 -> 266 / 19; the
   // VTK renders 246 / 27 -> 257 / 21 and 239 / 32 -> 250 / 33. On images never JPEG-coded it
-  // costs books (scenes 1-40 107 / 2 -> 102 / 7): off by default (docs/paper-notes.md, sixteenth
-  // session).
+  // costs books (scenes 1-40 107 / 2 -> 102 / 7): off by default. The closed loop and the quality
+  // surface leave it off (they find the thresholds for soft colour borders themselves; the
+  // sharpened chroma's noise misled the controller: VTK at JPEG 90 259 / 21 -> 244 / 30).
+  // docs/paper-notes.md, sixteenth session.
   bool jpeg_chroma = false;
   double chroma_sharpen_amount = 1.0;
   double chroma_sharpen_sigma_px = 2.0;
