@@ -92,8 +92,8 @@ void autoJpegChroma(const Args& a, const cv::Mat& image, bool decoded_from_jpeg,
   // thresholds for the soft colour borders itself; eval/closed_loop_method.cpp).
   if (!decoded_from_jpeg || a.has("no-jpeg-chroma") || a.has("closed-loop") || image.empty()) return;
   // Resampled to a working width well below its own, the image's chroma is sharp again.
-  o->boundary.jpeg_chroma = pipeline::chainWorkingWidth(image, *o) >= 0.75 * image.cols ||
-                            pipeline::chainWorkingWidth(image, *o) == 0;
+  const int width = pipeline::chainWorkingWidth(image, *o);  // 0: the image's own
+  o->boundary.jpeg_chroma = width == 0 || width >= 0.75 * image.cols;
 }
 
 pipeline::ChainOptions chainOptions(const Args& a) {

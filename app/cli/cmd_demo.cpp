@@ -75,7 +75,7 @@ int runDemo(const std::vector<std::string>& argv) {
       std::printf("\n");
     }
   };
-  pipeline::ChainOptions o = chainOptions(a);
+  const pipeline::ChainOptions o = chainOptions(a);
   const int first = a.integer("seed", 1, 0, 2000000000);
   const int n = a.integer("scenes", 3, 1, 10000);
   const int noise_offset = a.integer("noise-seed", 0, 0, 1000000000);
@@ -91,11 +91,6 @@ int runDemo(const std::vector<std::string>& argv) {
   rig.head_position[0] = a.number("head-x", rig.head_position[0], -2, 2);
   rig.baseline_m = a.number("baseline", rig.baseline_m, 0.01, 2);
   rig.check();
-  // The images are decoded from JPEG with --jpeg-quality: as detect does for JPEG files.
-  if (a.has("jpeg-quality")) {
-    cv::Mat probe(rig.image_size, CV_8UC3, cv::Scalar::all(128));
-    autoJpegChroma(a, probe, true, &o);
-  }
   const camera::StereoCalibration calib = sim::rigCalibration(rig);
   // What the chain is given: the rig's calibration, or the same in the left camera's frame.
   cv::Matx44d world_from_left = cv::Matx44d::eye();
@@ -134,8 +129,11 @@ int runDemo(const std::vector<std::string>& argv) {
         scene, rig, light, {}, static_cast<uint64_t>(s) + static_cast<uint64_t>(noise_offset));
     degrade(&r.left);
     degrade(&r.right);
+    // Decoded from JPEG with --jpeg-quality: as detect does for JPEG files.
+    pipeline::ChainOptions os = o;
+    autoJpegChroma(a, r.left, a.has("jpeg-quality"), &os);
     if (a.has("left-only")) {
-      pipeline::ChainOptions o2 = o;
+      pipeline::ChainOptions o2 = os;
       o2.whole_image_without_marker = true;  // as detect --left
       const auto t0 = std::chrono::steady_clock::now();
       pipeline::ViewResult v;
@@ -165,7 +163,7 @@ int runDemo(const std::vector<std::string>& argv) {
     const auto t0 = std::chrono::steady_clock::now();
     pipeline::StereoResult res;
     try {
-      res = pipeline::recognizeStereo(r.left, r.right, chain_calib, std::nullopt, o);
+      res = pipeline::recognizeStereo(r.left, r.right, chain_calib, std::nullopt, os);
       if (camera_world) pipeline::transformWorld(&res, world_from_left);
     } catch (const Error& e) {
       // One scene the chain cannot take (the marker misread, say) is a result, not the end

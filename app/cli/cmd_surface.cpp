@@ -39,7 +39,7 @@ int runSurface(const std::vector<std::string>& argv) {
   const Args a(argv, keys, chainFlags({"naive"}));
   if (!a.has("csv") && !a.has("png"))
     throw Error(ErrorCode::kBadArgument, "give --csv OUT.csv and/or --png OUT.png");
-  pipeline::ChainOptions o = chainOptions(a);
+  const pipeline::ChainOptions o = chainOptions(a);
   control::QualityOptions qo;
   qo.n_max = a.integer("n-max", qo.n_max, 1, 100000);
   control::SurfaceGrid grid;

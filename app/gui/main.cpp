@@ -1,8 +1,6 @@
 // rovis: the operator application on the simulated rig. Parses options, wires the rig session
 // to the main window, runs the event loop.
-#include <cctype>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include <QApplication>
@@ -14,6 +12,8 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "common/error.h"
+#include "common/image_file.h"
+#include "common/image_pairs.h"
 #include "ui/book_selection.h"
 #include "ui/desk_view_3d.h"
 #include "ui/fps_probe.h"
@@ -71,16 +71,15 @@ int main(int argc, char** argv) {
       return 2;
     }
     o.camera_interval_ms = ms;
-    // A recording of JPEG files: their chroma is sharpened for the edges (as rovis-cli does).
-    std::error_code ec;
-    for (const auto& dir : {std::filesystem::path(o.replay_dir), std::filesystem::path(o.replay_dir) / "left"})
-      for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-        std::string ext = e.path().extension().string();
-        for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-        const std::string name = e.path().filename().string();
-        if ((ext == ".jpg" || ext == ".jpeg") && (dir.filename() == "left" || name.rfind("left", 0) == 0))
-          o.chain.boundary.jpeg_chroma = true;
-      }
+    // A recording of JPEG files (its first pair, listed as the replay lists them): their chroma
+    // is sharpened for the edges, as rovis-cli does. A folder the replay cannot use is reported
+    // when the session starts.
+    try {
+      const rovis::ImagePairListing l =
+          rovis::listImagePairs(o.replay_dir, o.replay.left_prefix, o.replay.right_prefix);
+      o.chain.boundary.jpeg_chroma = !l.pairs.empty() && rovis::isJpegFile(l.pairs.front().left);
+    } catch (const rovis::Error&) {
+    }
   }
   if (p.isSet(cam) && p.isSet(replay)) {
     std::fprintf(stderr, "rovis: --camera and --replay exclude each other\n");
