@@ -160,6 +160,18 @@ struct ChainOptions {
   // and the border beyond it), within this fraction of edge evidence: the larger one first
   // (book_selection.cpp; in the 2D result view_books.h, nestedTiesLargerFirst). 0 = off.
   double nested_tie_fraction = 0.05;
+  // ... also beyond a side whose face the camera sees, when stereo measures the outer outline's
+  // moved side at its top's height (sideLineHeight, within same_plane_m): a band printed along
+  // the cover, not the bottom of the face below the side, which lies on the desk or on the book
+  // below.
+  bool nested_tie_by_height = true;
+  // ... and only where a face below the side, down to the outer line, would be this many times
+  // as tall as the inner top lies above the desk.
+  double nested_tie_face_factor = 2.0;
+  // The inner outline's area against the outer's: above 0.8 of it for a side whose face the camera
+  // does not see; above this where stereo puts the outer line on the top (a wide printed band;
+  // at most 0.8).
+  double nested_tie_min_area = 0.6;
   // Two overlapping books on different planes are a stack only if the upper one's side faces are
   // seen ending on the lower one's top over at least this fraction (see book_selection.cpp)...
   double min_stack_evidence = 0.5;

@@ -357,9 +357,11 @@ TEST(SelectBooks, ABookMatchedAtTwoHeightsIsNoStack) {
   for (int seed : {22, 61, 63}) {
     const sim::StereoRender r = test::renderDesk(seed);
     // Without the repair of tilted flat covers (levelFlatCover), which takes scene 63's book
-    // back from the pair under the rule before as well: this rule alone.
+    // back from the pair under the rule before as well, and without the nested tie by the
+    // outer side's stereo height, which takes one of the loose rule's books back: this rule alone.
     ChainOptions strict;
     strict.flat_cover_max_tilt_deg = 90;
+    strict.nested_tie_by_height = false;
     ChainOptions loose = strict;
     loose.max_stack_overlap = 0.9;  // the rule before
     const eval::SceneScore a =
@@ -411,6 +413,29 @@ TEST(SelectBooks, SideFacesFromTheTopsLevelHeight) {
   }
   bad.selection_level_grid = 0;
   EXPECT_NO_THROW(bad.check());
+}
+
+// Scene 12, book 1: a blue spine band printed along the cover's left side, the side whose face
+// the camera sees. The outline without the band ranks a little above the cover's (the band's
+// inner edge is as strong as the border). Stereo puts the border beyond the band at the top's
+// height, and a face down to it would be far taller than the book: the band is cover, and the
+// whole top is reported.
+TEST(SelectBooks, ABandAlongASideFacingTheCameraIsPartOfTheTopWhereStereoSaysSo) {
+  ChainOptions without;
+  without.nested_tie_by_height = false;
+  const eval::SceneScore a = chainScore(12, without);
+  const eval::SceneScore b = chainScore(12, ChainOptions());
+  EXPECT_EQ(b.found, a.found + 1);
+  EXPECT_EQ(b.false_detections + 1, a.false_detections);
+  EXPECT_EQ(b.false_detections, 0);
+  ChainOptions bad;
+  bad.nested_tie_face_factor = 0;
+  EXPECT_THROW(bad.check(), Error);
+  bad = ChainOptions();
+  bad.nested_tie_min_area = 0.9;
+  EXPECT_THROW(bad.check(), Error);
+  bad.nested_tie_min_area = 0;
+  EXPECT_THROW(bad.check(), Error);
 }
 
 // The outline with two adjacent sides moved out (a printed frame's outer edge inside the cover):
