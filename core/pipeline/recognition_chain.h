@@ -215,8 +215,10 @@ struct ChainOptions {
   // After the books are chosen, look again for books they partly hide (pipeline/occluded_books.h).
   bool find_occluded = true;
   // ... where an outline found so replaces a chosen one inside it in its plane (a part of its
-  // cover) only when that is smaller than this fraction of its area.
-  double max_part_area = 0.6;
+  // cover) only when that is smaller than this fraction of its area. A book hidden by up to 30 %
+  // shows up to about 0.8 of its top as its seen part (0.6 until the seventeenth session lost
+  // those hidden by less than a third: docs/paper-notes.md).
+  double max_part_area = 0.8;
   // How far a chosen book's side faces are taken to hide what lies below it: down to the desk,
   // but at most this (a book lying on another shows them only down to that one).
   double occluder_max_drop_m = 0.03;

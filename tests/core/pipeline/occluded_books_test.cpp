@@ -2,6 +2,7 @@
 // with exact truth.
 #include <gtest/gtest.h>
 
+#include "common/error.h"
 #include "eval/scene_evaluation.h"
 #include "pipeline/occluded_books.h"
 #include "sim/desk_scene.h"
@@ -79,6 +80,44 @@ TEST(OccludedBooks, TheWholeBookReplacesItsSeenPart) {
   const ChainRun both = run(18, true);
   EXPECT_NE(detectionOf(both, 0), nullptr);
   EXPECT_TRUE(eval::diagnoseFalseDetections(both.render.truth, both.result.books).empty());
+}
+
+// Scene 263: book 0 lies under a thick book that hides 29 % of it. Its seen part, the cover
+// between the book on it and its near border, was reported (63 % of the whole top's area); the
+// search finds the whole top, which replaces the part only where a part may be that large
+// (ChainOptions::max_part_area 0.8; with 0.6 the part stayed).
+TEST(OccludedBooks, ASeenPartOfTwoThirdsIsReplacedByTheWholeBook) {
+  const sim::RigOptions rig;
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(263), rig, {}, {}, 263);
+  const sim::BookTruth& t = r.truth.books.at(0);
+  ASSERT_GT(t.occluded_left, 0.25);
+  ASSERT_LT(t.occluded_left, 0.3);
+  auto chain = [&](double max_part_area) {
+    ChainOptions o;
+    o.max_part_area = max_part_area;
+    ChainRun c{r, recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o)};
+    return c;
+  };
+  const ChainRun small = chain(0.6);
+  EXPECT_EQ(detectionOf(small, 0), nullptr);
+  const auto false_small = eval::diagnoseFalseDetections(small.render.truth, small.result.books);
+  ASSERT_EQ(false_small.size(), 1u);
+  EXPECT_EQ(false_small[0].kind, eval::FalseKind::kInsideBook);
+  EXPECT_EQ(false_small[0].truth_id, 0);
+  const ChainRun large = chain(ChainOptions().max_part_area);
+  const Book3D* b = detectionOf(large, 0);
+  ASSERT_NE(b, nullptr);
+  // 8.9 mm: the plane that correlates the seen part of the cover tilts it (its corners alone,
+  // --no-cover-plane, put it 1.7 mm off; docs/paper-notes.md, seventeenth session).
+  EXPECT_LT(cv::norm(b->frame.origin - t.centre), 0.010);
+  EXPECT_TRUE(b->under_another);
+  EXPECT_TRUE(eval::diagnoseFalseDetections(large.render.truth, large.result.books).empty());
+  EXPECT_EQ(large.result.books.size(), small.result.books.size());
+  ChainOptions bad;
+  for (const double v : {0.0, -0.1, 1.5}) {
+    bad.max_part_area = v;
+    EXPECT_THROW(bad.check(), Error) << v;
+  }
 }
 
 // The operator must know that a book lies under another before the arm fetches it.
