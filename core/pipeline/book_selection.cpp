@@ -223,44 +223,33 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // 246 / 52 -> 251 / 46; the same scenes with other noise (--noise-seed 1000, 2000)
   // 249 / 56 -> 254 / 48 and 246 / 56 -> 253 / 47 (docs/paper-notes.md).
   const cv::Vec3d camera_L = camera::StereoCalibration::cameraCentre(calib.P_L);
-  // Whether b's side parallel to and nearest a's side k (the one moved out) lies at b's top
-  // height in stereo (sideLineHeight within same_plane_m), and so far out that a face below side
-  // k reaching down to it would be nested_tie_face_factor times as tall as a's top lies above the
-  // desk: no face of that book ends there. A nearer line (a face's bottom, a cover board's lower
-  // edge) stays with the side-face rules: a few pixels of offset are a few millimetres of height,
-  // which the stereo height alone does not tell apart (a VTK render's board edge 1.6 mm off).
+  // Whether b's side k (a's side k moved out, oneSideMovedOut) lies at b's top height in stereo
+  // (sideLineHeight within same_plane_m), and so far out that a face below a's side k reaching
+  // down to it would be nested_tie_face_factor times as tall as a's top lies above the desk: no
+  // face of that book ends there. A nearer line (a face's bottom, a cover board's lower edge)
+  // stays with the side-face rules: a few pixels of offset are a few millimetres of height, which
+  // the stereo height alone does not tell apart (a VTK render's board edge 1.6 mm off).
   auto outerSideOnTop = [&](size_t a, size_t b, int k) {
     const Quad& qa = m[a].leftCorners(lv);
     const Quad& qb = m[b].leftCorners(lv);
-    const cv::Point2d mid = 0.5 * (qa[k] + qa[(k + 1) % 4]);
-    const cv::Point2d dir = qa[(k + 1) % 4] - qa[k];
-    int best = -1;
-    double best_d = 1e18;
-    for (int j = 0; j < 4; ++j) {
-      const cv::Point2d e = qb[(j + 1) % 4] - qb[j];
-      const double sin_apart = std::abs(dir.x * e.y - dir.y * e.x) / (cv::norm(dir) * cv::norm(e) + 1e-12);
-      if (sin_apart > std::sin(5.0 * CV_PI / 180.0)) continue;
-      const double d = cv::norm(0.5 * (qb[j] + qb[(j + 1) % 4]) - mid);
-      if (d < best_d) best_d = d, best = j;
-    }
-    if (best < 0) return false;
+    int shift = 0;
+    maxCornerDistance(qa, qb, &shift);  // the correspondence oneSideMovedOut used
+    const int kb = (k + shift) % 4;
     // How tall a face below side k would be with its bottom on b's side: the image offset of b's
     // side from a's against the image motion of a's side midpoint dropped by 1 cm.
+    const cv::Point2d mid = 0.5 * (qa[k] + qa[(k + 1) % 4]);
+    const cv::Point2d dir = qa[(k + 1) % 4] - qa[k];
     const cv::Point2d normal = cv::Point2d(-dir.y, dir.x) * (1.0 / (cv::norm(dir) + 1e-12));
-    const cv::Point2d bmid = 0.5 * (qb[best] + qb[(best + 1) % 4]);
-    const double offset = std::abs((bmid - mid).dot(normal));
+    const double offset = std::abs((0.5 * (qb[kb] + qb[(kb + 1) % 4]) - mid).dot(normal));
     const Corners3& X = m[a].book.corners_world;
     const cv::Vec3d M = 0.5 * (X[static_cast<size_t>(k)] + X[static_cast<size_t>((k + 1) % 4)]);
-    auto project = [&](const cv::Vec3d& P) {
-      const cv::Vec4d h(P[0], P[1], P[2], 1.0);
-      const cv::Vec3d q = calib.P_L * h;
-      return cv::Point2d(q[0] / q[2], q[1] / q[2]);
-    };
-    const double per_cm = std::abs((project(M - 0.01 * desk->n) - project(M)).dot(normal));
+    const double per_cm = std::abs((camera::StereoCalibration::project(calib.P_L, M - 0.01 * desk->n) -
+                                    camera::StereoCalibration::project(calib.P_L, M))
+                                       .dot(normal));
     const double h = stereo::meanHeight(*desk, X);
     if (!(per_cm > 1e-6) || !(h > 0) || offset / per_cm * 0.01 < o.nested_tie_face_factor * h) return false;
     if (!F) F = calib.fundamental();
-    const auto hk = sideLineHeight(m[b].book.left, m[b].book.right, best, calib, *F, *desk, o.side_line_min_sin);
+    const auto hk = sideLineHeight(m[b].book.left, m[b].book.right, kb, calib, *F, *desk, o.side_line_min_sin);
     // On the top: the outer side, the outer top and the inner top at one height.
     const double tol = 0.5 * o.same_plane_m;
     const double hb = stereo::meanHeight(*desk, m[b].book.corners_world);

@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 
 #include "common/error.h"
 #include "pipeline/book_refinement.h"
@@ -282,9 +279,7 @@ ViewResult recognizeIn(const cv::Mat& image, ImageRoi roi, std::optional<roi::Ma
   ViewResult v;
   v.roi = std::move(roi);
   v.marker = std::move(marker);
-  auto T0 = std::chrono::steady_clock::now();
   v.segmentation = segmentation::segment(image, v.roi, o.boundary);
-  if (getenv("STAGET")) fprintf(stderr, "T   segment %6.2f\n", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - T0).count());
   v.candidates = features::findCandidates(v.segmentation, o.features, &v.candidates_truncated,
                                           nullptr, nullptr, &v.line_support);
   appendPositives(&v, v.candidates, o);
@@ -407,15 +402,10 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
                               const std::optional<roi::MarkerDetection>* known_left,
                               const roi::StereoDesk* known_desk) {
   StereoResult res;
-  auto T0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* name) { if (!getenv("STAGET")) return; auto t = std::chrono::steady_clock::now(); fprintf(stderr, "T %-10s %6.2f\n", name, std::chrono::duration<double, std::milli>(t - T0).count()); T0 = t; };
   const cv::Mat grey_L = segmentation::toGrey(left), grey_R = segmentation::toGrey(right);
   StereoRois rois = stereoRois(grey_L, grey_R, calib, explicit_roi, o, known_left, known_desk);
-  lap("rois");
   res.left = recognizeIn(left, std::move(rois.left), std::move(rois.marker_left), o);
-  lap("left");
   res.right = recognizeIn(right, std::move(rois.right), std::move(rois.marker_right), o);
-  lap("right");
   res.desk_source = rois.source;
   res.stereo_desk = std::move(rois.stereo_desk);
   if (res.stereo_desk)
@@ -423,10 +413,8 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
   else
     res.desk_plane = markerDeskPlane(res.left, res.right, calib, grey_L, grey_R, o);
 
-  lap("deskplane");
   std::vector<StereoMatch> matches =
       matchOutlines(res.left, res.right, grey_L, grey_R, calib, res.desk_plane, o, res.desk_source);
-  lap("match");
   std::vector<StereoMatch> kept_matches;
   std::optional<stereo::HeightMap> heights;
   // An outline that the dense heights drop because the desk shows inside it (two books' borders
@@ -442,14 +430,10 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     heights.reset();  // only this round's dense heights go on to the stack test
     for (int k : selectBooks(matches, res.left, res.right, calib, res.desk_plane, o, grey_L, grey_R))
       kept_matches.push_back(matches[k]);
-    lap("select");
     kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
-    lap("merge");
     addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
-    lap("occluded");
     std::vector<Quad> seen_through;
     dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights, &seen_through);
-    lap("coverparts");
     if (seen_through.empty() || round == 2) break;
     const size_t n_before = matches.size();
     matches.erase(std::remove_if(matches.begin(), matches.end(),
@@ -467,9 +451,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     res.dropped_parts_left.resize(n_dropped);
   }
   if (o.fit_sides) fitBookSides(&kept_matches, res, calib, o);
-  lap("fitsides");
   if (o.cover_plane.enabled) refineDepths(&kept_matches, res, grey_L, grey_R, calib, o);
-  lap("refine");
   if (res.desk_plane)
     dropImpossibleStacks(&kept_matches, *res.desk_plane, heights ? &*heights : nullptr, calib,
                          o.same_plane_m, o.max_covered);
