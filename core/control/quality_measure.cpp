@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/cell_trig.h"
 #include "common/error.h"
 
 namespace rovis::control {
@@ -41,8 +42,7 @@ PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges, const cv::
   PreparedLine p;
   p.rho = line[0];
   p.theta = line[1];
-  p.c = std::cos(p.theta);
-  p.s = std::sin(p.theta);
+  cellCosSin(line[1], &p.c, &p.s);
   // x(t) = rho c - t s, y(t) = rho s + t c, clipped to [0, W-1] x [0, H-1].
   const double W = edges.cols - 1, H = edges.rows - 1;
   double lo = -1e18, hi = 1e18;

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/cell_trig.h"
 #include "common/error.h"
 
 namespace rovis::segmentation {
@@ -173,10 +175,59 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
   }
   // Claims only lower the working copy; the edges' own votes stay for the next reset.
   if (bound_ready_) bound_ = aligned_;
-  // Edge pixel within one row above or below (for walks along columns) or one column left or
-  // right (walks along rows): one look-up skips a step without edges, as most steps are.
-  cv::dilate(edges, near_v_, cv::getStructuringElement(cv::MORPH_RECT, {1, 3}));
-  cv::dilate(edges, near_h_, cv::getStructuringElement(cv::MORPH_RECT, {3, 1}));
+  // Which gradient directions lie within one row above or below (for walks along rows) or one
+  // column left or right (steep walks): one look-up skips a step with nothing a walk at that
+  // angle can count or bridge, as most steps are.
+  dir_bits_.create(edges.size(), CV_8U);
+  for (int y = 0; y < edges.rows; ++y) {
+    const float* a = gang_.ptr<float>(y);
+    uchar* b = dir_bits_.ptr<uchar>(y);
+    for (int x = 0; x < edges.cols; ++x) b[x] = directionBit(a[x]);
+  }
+  near_v_.create(edges.size(), CV_8U);
+  near_h_.create(edges.size(), CV_8U);
+  for (int y = 0; y < edges.rows; ++y) nearRow(y, 0, edges.cols);
+}
+
+uchar LineExplainer::directionBit(float ga) {
+  if (!(ga == ga)) return 0;  // no edge, or no gradient: nothing counts
+  const int bin = std::clamp(static_cast<int>(ga * static_cast<float>(kDirections / CV_PI)), 0, kDirections - 1);
+  return static_cast<uchar>(1u << bin);
+}
+
+uchar LineExplainer::directionMask(double theta) const {
+  // Bins holding a gradient within reach of theta (aligned or bridging), with a margin for the
+  // float bins.
+  const double reach = std::max(o_.alignment_tol_deg, o_.bridge_tol_deg) * CV_PI / 180.0 + 1e-3;
+  const double w = CV_PI / kDirections;
+  uchar mask = 0;
+  for (int b = 0; b < kDirections; ++b) {
+    // Distance on the half circle from theta to the bin [b w, (b + 1) w).
+    const double lo = b * w, hi = (b + 1) * w;
+    double d = 0;
+    if (theta < lo || theta > hi) {
+      auto apart = [](double u, double v) {
+        const double e = std::abs(u - v);
+        return std::min(e, CV_PI - e);
+      };
+      d = std::min(apart(theta, lo), apart(theta, hi));
+    }
+    if (d <= reach) mask = static_cast<uchar>(mask | (1u << b));
+  }
+  return mask;
+}
+
+void LineExplainer::nearRow(int y, int x_from, int x_to) {
+  const int W = dir_bits_.cols, H = dir_bits_.rows;
+  const uchar* up = y > 0 ? dir_bits_.ptr<uchar>(y - 1) : nullptr;
+  const uchar* mid = dir_bits_.ptr<uchar>(y);
+  const uchar* down = y + 1 < H ? dir_bits_.ptr<uchar>(y + 1) : nullptr;
+  uchar* v = near_v_.ptr<uchar>(y);
+  uchar* h = near_h_.ptr<uchar>(y);
+  for (int x = std::max(x_from, 0); x < std::min(x_to, W); ++x) {
+    v[x] = static_cast<uchar>(mid[x] | (up ? up[x] : 0) | (down ? down[x] : 0));
+    h[x] = static_cast<uchar>(mid[x] | (x > 0 ? mid[x - 1] : 0) | (x + 1 < W ? mid[x + 1] : 0));
+  }
 }
 
 void LineExplainer::startOver() {
@@ -207,17 +258,12 @@ void LineExplainer::resetRemoving(const cv::Mat& edges, const int* begin, const 
   }
   edges_ = edges;
   if (bound_ready_) bound_ = aligned_;
-  // The dilated maps where a removed pixel was in reach: recomputed from the new edges (the
-  // dilation's border adds nothing).
-  auto edgeAt = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && edges.ptr<uchar>(y)[x] != 0; };
+  // The direction maps where a removed pixel was in reach.
+  for (const int* q = begin; q != end; ++q) dir_bits_.ptr<uchar>(*q / W)[*q % W] = 0;
   for (const int* q = begin; q != end; ++q) {
     const int x = *q % W, y = *q / W;
-    for (int d = -1; d <= 1; ++d) {
-      if (y + d >= 0 && y + d < H)
-        near_v_.ptr<uchar>(y + d)[x] = (edgeAt(x, y + d - 1) || edgeAt(x, y + d) || edgeAt(x, y + d + 1)) ? 255 : 0;
-      if (x + d >= 0 && x + d < W)
-        near_h_.ptr<uchar>(y)[x + d] = (edgeAt(x + d - 1, y) || edgeAt(x + d, y) || edgeAt(x + d + 1, y)) ? 255 : 0;
-    }
+    for (int d = -1; d <= 1; ++d)
+      if (y + d >= 0 && y + d < H) nearRow(y + d, x - 1, x + 2);
   }
 }
 
@@ -337,7 +383,8 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
           std::abs(l.distance(span[1])) <= o.merge_distance_px)
         return 0;
     }
-  const double c = std::cos(theta), s = std::sin(theta);
+  double c, s;
+  cellCosSin(maximum[1], &c, &s);
   // Room for three pixels per step plus the one the branch-free store writes past the count.
   const size_t own_room = 3 * static_cast<size_t>(std::max(edges.rows, edges.cols)) + 1;
   if (own_.size() < own_room) own_.resize(own_room);
@@ -366,61 +413,105 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   } else if (m0 < -1.5 || m0 >= m + 0.5) {
     i_hi = 0;
   }
-  for (int i = i_lo; i < i_hi; ++i) {
-    // In a later part only its pixels and those of the parts after it are left to count.
-    if (split && part_of[static_cast<size_t>(i)] != in_part) {
-      in_part = part_of[static_cast<size_t>(i)];
-      bound = std::min(bound, rest[static_cast<size_t>(in_part)]);
+  // The walk, compiled once per direction (steep: step i is row i, the three pixels lie along
+  // it; else step i is column i, the pixels lie in three rows). Same arithmetic either way.
+  const auto walk = [&](auto steep_tag) {
+    constexpr bool kSteep = decltype(steep_tag)::value;
+    const float* const gang = gang_.ptr<float>(0);
+    const float* const claimed = claimed_.ptr<float>(0);
+    const size_t row = gang_.step1();  // floats per row (claimed_ has the same layout)
+    const cv::Mat& near_map = kSteep ? near_h_ : near_v_;
+    const uchar reach = directionMask(theta);
+    const int cols = edges.cols, rows = edges.rows;
+    // Blocks of steps: first which steps have an edge pixel within reach (the dilated map), as a
+    // bit mask without branches, then only those steps, one by one (a step without one changes
+    // nothing; a coin-toss branch per step cost more than the rest of an empty step).
+    constexpr int kBlock = 32;
+    int mcs[kBlock];
+    for (int i0 = i_lo; i0 < i_hi; i0 += kBlock) {
+      if (std::max(fresh, run + std::min(i_hi - i0, bound)) <= need) break;
+      const int i1 = std::min(i0 + kBlock, i_hi);
+      uint32_t mask = 0;
+      for (int i = i0; i < i1; ++i) {
+        const int mc = cvRound(m0 + i * dm);
+        mcs[i - i0] = mc;
+        const bool inside = mc >= 0 && mc < m;
+        const int mcc = inside ? mc : 0;
+        const uchar any = kSteep ? near_map.ptr<uchar>(i)[mcc] : near_map.ptr<uchar>(mcc)[i];
+        mask |= static_cast<uint32_t>(!inside | ((any & reach) != 0)) << (i - i0);
+      }
+      bool stop = false;
+      while (mask) {
+      const int i = i0 + __builtin_ctz(mask);
+      mask &= mask - 1;
+      const int mc = mcs[i - i0];
+      // In a later part only its pixels and those of the parts after it are left to count.
+      if (split && part_of[static_cast<size_t>(i)] != in_part) {
+        in_part = part_of[static_cast<size_t>(i)];
+        bound = std::min(bound, rest[static_cast<size_t>(in_part)]);
+      }
+      // Cannot become a line any more: neither the steps left nor the countable pixels left
+      // (bound minus those counted) can lift the current run above `need`.
+      if (std::max(fresh, run + std::min(i_hi - i, bound)) <= need) {
+        stop = true;
+        break;
+      }
+      // The three pixels across the line, without branches on the data (edge or not, aligned or
+      // not, claimed or not: in texture each is a coin toss, and mispredicted branches cost more
+      // than the arithmetic). NaN angles (no edge) fail every comparison.
+      int hits = 0;
+      bool bridge = false;
+      const auto pixel = [&](int x, int y) {
+        const size_t at = static_cast<size_t>(y) * row + static_cast<size_t>(x);
+        const float ga = gang[at];
+        const float owner = claimed[at];
+        const bool near = std::abs(x * c + y * s - rho) <= 1.0;
+        const double a_this = apart(ga, theta);
+        const bool aligned = near & (a_this <= tol);
+        // Tilted but not across it: bridges a gap without counting.
+        bridge |= near & (a_this > tol) & (a_this <= bridge_tol);
+        // Claimed by a stronger line that explains this pixel's gradient at least as well (with a
+        // margin of merge_angle_deg against gradient noise): not evidence for this one (an
+        // accumulator side lobe). A border crossing a strong line keeps the shared pixels whose
+        // gradient is its own. A claimed pixel keeps its owner: only unclaimed ones are taken.
+        const bool unclaimed = !(owner == owner);
+        const bool countable = aligned & (unclaimed | (a_this + max_dt < apart(ga, owner)));
+        own_[own_count] = cv::Point(x, y);
+        own_count += static_cast<size_t>(aligned & unclaimed);
+        hits += countable;
+      };
+      if (mc >= 1 && mc + 1 < m) {  // all three inside: no bounds tests
+        for (int k = -1; k <= 1; ++k) kSteep ? pixel(mc + k, i) : pixel(i, mc + k);
+      } else {
+        for (int k = -1; k <= 1; ++k) {
+          const int x = kSteep ? mc + k : i;
+          const int y = kSteep ? i : mc + k;
+          if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
+          pixel(x, y);
+        }
+      }
+      bound -= hits;
+      // One vote per row or column, so that a blob of edge pixels does not count thrice. A step
+      // without a hit where the border goes on with its gradient tilted does not break the run.
+      // Before the first hit `last` is far back, so a run starts exactly where the gap is too long.
+      const bool hit = hits > 0;
+      const bool gap_ok = i - last <= o.max_gap_px;
+      last = (hit | (bridge & gap_ok)) ? i : last;
+      run = hit ? (gap_ok ? run + 1 : 1) : run;
+      run_start = (hit & !gap_ok) ? i : run_start;
+      if (run > fresh) {
+        fresh = run;
+        best_a = run_start;
+        best_b = i;
+      }
+      }
+      if (stop) break;
     }
-    // Cannot become a line any more: neither the steps left nor the countable pixels left
-    // (bound minus those counted) can lift the current run above `need`.
-    if (std::max(fresh, run + std::min(i_hi - i, bound)) <= need) break;
-    const int mc = cvRound(m0 + i * dm);
-    if (mc >= 0 && mc < m) {
-      const uchar any = steep ? near_h_.ptr<uchar>(i)[mc] : near_v_.ptr<uchar>(mc)[i];
-      if (!any) continue;
-    }
-    // The three pixels across the line, without branches on the data (edge or not, aligned or
-    // not, claimed or not: in texture each is a coin toss, and mispredicted branches cost more
-    // than the arithmetic). NaN angles (no edge) fail every comparison.
-    int hits = 0;
-    bool bridge = false;
-    for (int k = -1; k <= 1; ++k) {
-      const int x = steep ? mc + k : i;
-      const int y = steep ? i : mc + k;
-      if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows) continue;
-      const float ga = gang_.ptr<float>(y)[x];
-      const float owner = claimed_.ptr<float>(y)[x];
-      const bool near = std::abs(x * c + y * s - rho) <= 1.0;
-      const double a_this = apart(ga, theta);
-      const bool aligned = near & (a_this <= tol);
-      // Tilted but not across it: bridges a gap without counting.
-      bridge |= near & (a_this > tol) & (a_this <= bridge_tol);
-      // Claimed by a stronger line that explains this pixel's gradient at least as well (with a
-      // margin of merge_angle_deg against gradient noise): not evidence for this one (an
-      // accumulator side lobe). A border crossing a strong line keeps the shared pixels whose
-      // gradient is its own. A claimed pixel keeps its owner: only unclaimed ones are taken.
-      const bool unclaimed = !(owner == owner);
-      const bool countable = aligned & (unclaimed | (a_this + max_dt < apart(ga, owner)));
-      own_[own_count] = cv::Point(x, y);
-      own_count += static_cast<size_t>(aligned & unclaimed);
-      hits += countable;
-    }
-    bound -= hits;
-    // One vote per row or column, so that a blob of edge pixels does not count thrice. A step
-    // without a hit where the border goes on with its gradient tilted does not break the run.
-    // Before the first hit `last` is far back, so a run starts exactly where the gap is too long.
-    const bool hit = hits > 0;
-    const bool gap_ok = i - last <= o.max_gap_px;
-    last = (hit | (bridge & gap_ok)) ? i : last;
-    run = hit ? (gap_ok ? run + 1 : 1) : run;
-    run_start = (hit & !gap_ok) ? i : run_start;
-    if (run > fresh) {
-      fresh = run;
-      best_a = run_start;
-      best_b = i;
-    }
-  }
+  };
+  if (steep)
+    walk(std::true_type{});
+  else
+    walk(std::false_type{});
   if (fresh <= need) return 0;
   // own_ holds only pixels that were unclaimed (each once: one row or column per step).
   for (size_t q = 0; q < own_count; ++q) {

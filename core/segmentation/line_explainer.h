@@ -42,7 +42,15 @@ class LineExplainer {
   const cv::Mat& gradientAngles() const { return gang_; }
 
  private:
-  cv::Mat edges_, claimed_, near_v_, near_h_, gang_;
+  cv::Mat edges_, claimed_, gang_;
+  // Gradient directions in kDirections bins of 180 / kDirections degrees: per pixel its own bit
+  // (none without an edge), and per pixel the bits of it and its neighbours above and below
+  // (near_v_) or left and right (near_h_).
+  static constexpr int kDirections = 8;
+  cv::Mat dir_bits_, near_v_, near_h_;
+  static uchar directionBit(float ga);
+  uchar directionMask(double theta) const;  // the bins a walk at theta can count or bridge
+  void nearRow(int y, int x_from, int x_to);  // near_v_, near_h_ of row y in [x_from, x_to)
   BoundaryOptions o_;
   std::vector<Line> claimers_;  // ROI coordinates
   std::vector<std::array<cv::Point2d, 2>> claimer_spans_;  // ends of each one's longest run
