@@ -38,7 +38,7 @@ void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
   const float pi = static_cast<float>(CV_PI);
   const int offset = (num_rho_ - 1) / 2;
   // Angle cells within tol of the gradient direction (either side, wrapping at pi).
-  const int centre = static_cast<int>(std::lround(ga / step));
+  const int centre = cvRound(ga / step);
   const int span = static_cast<int>(std::ceil(tol / step)) + 1;
   // Cells at most span - 3 from the centre are within (span - 2.5) steps < tol of ga: only the
   // outer ones need the test.
@@ -146,7 +146,9 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
       part_y_.resize(static_cast<size_t>(edges.rows));
       for (int x = 0; x < edges.cols; ++x) part_x_[static_cast<size_t>(x)] = static_cast<uint8_t>(x * kParts / edges.cols);
       for (int y = 0; y < edges.rows; ++y) part_y_[static_cast<size_t>(y)] = static_cast<uint8_t>(y * kParts / edges.rows);
-      aligned_.assign(static_cast<size_t>(num_angle_) * (num_rho_ + 2) * kParts, 0);
+      // One more cell at the end: where unvote() sends the decrements of the cells it keeps.
+      aligned_.assign((static_cast<size_t>(num_angle_) * (num_rho_ + 2) + 1) * kParts, 0);
+      dummy_cell_ = static_cast<int>(static_cast<size_t>(num_angle_) * (num_rho_ + 2) * kParts);
       // The tables again, wrapped around: entry ext_offset_ + n for any n within the vote span
       // of a cell (unvote() then runs over contiguous entries).
       const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
@@ -163,8 +165,8 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
         ext_theta_[j] = tab_theta_[u];
         ext_cos_[j] = tab_cos_[u];
         ext_sin_[j] = tab_sin_[u];
-        ext_row_[j] = n * (num_rho_ + 2) + 1;
-        ext_steep_[j] = steep_[u];
+        ext_row_[j] = (n * (num_rho_ + 2) + 1 + (num_rho_ - 1) / 2) * kParts;
+        ext_steep_[j] = steep_[u] ? -1 : 0;
       }
       for (int y = 0; y < edges.rows; ++y) {
         const float* a = gang_.ptr<float>(y);
@@ -283,37 +285,49 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
     return std::min(d, pi - d);
   };
   const float limit = static_cast<float>(apart(ga, owner) - max_dt + 1e-5);
-  const int offset = (num_rho_ - 1) / 2;
-  const int centre = static_cast<int>(std::lround(ga / step));
+  const int centre = cvRound(ga / step);
   const int span = static_cast<int>(std::ceil(tol / step)) + 1;
   const float fx = static_cast<float>(p.x), fy = static_cast<float>(p.y);
   const int part_x = part_x_[static_cast<size_t>(p.x)], part_y = part_y_[static_cast<size_t>(p.y)];
   // The cells centre - span .. centre + span through the wrapped tables (ext_*: no wrap test).
   const int j0 = centre - span + ext_offset_, count = 2 * span + 1;
-  auto drop = [&](int j, int r) {
-    const size_t cell = static_cast<size_t>(ext_row_[static_cast<size_t>(j)] + r + offset);
-    --bound_[cell * kParts + static_cast<size_t>(ext_steep_[static_cast<size_t>(j)] ? part_y : part_x)];
+  // Entry of cell j of the wrapped tables at rho index r (cvRound of the pixel's rho there).
+  auto entry = [&](int j, int r) {
+    return ext_row_[static_cast<size_t>(j)] + r * kParts + (ext_steep_[static_cast<size_t>(j)] ? part_y : part_x);
   };
   int k = 0;
 #if defined(__SSE2__)
   // Four cells at a time: the same single-precision operations (cvRound is round-to-nearest as
-  // _mm_cvtps_epi32), the decrements one by one.
+  // _mm_cvtps_epi32), the entries computed alongside; a kept cell's decrement goes to the
+  // dummy entry, so the four decrements need no branch.
+  static_assert((kParts & (kParts - 1)) == 0, "kParts must be a power of two");
+  constexpr int kPartsLog2 = kParts == 1 ? 0 : kParts == 2 ? 1 : kParts == 4 ? 2 : 3;
   const __m128 v_ga = _mm_set1_ps(ga), v_pi = _mm_set1_ps(pi), v_tol = _mm_set1_ps(tol),
                v_limit = _mm_set1_ps(limit), v_fx = _mm_set1_ps(fx), v_fy = _mm_set1_ps(fy),
                v_sign = _mm_set1_ps(-0.0f);
-  alignas(16) int r4[4];
+  const __m128i v_part_x = _mm_set1_epi32(part_x), v_part_y = _mm_set1_epi32(part_y),
+                v_dummy = _mm_set1_epi32(dummy_cell_);
+  alignas(16) int e4[4];
+  int16_t* const bound = bound_.data();
   for (; k + 4 <= count; k += 4) {
-    const int j = j0 + k;
-    const __m128 d = _mm_andnot_ps(v_sign, _mm_sub_ps(v_ga, _mm_loadu_ps(&ext_theta_[static_cast<size_t>(j)])));
+    const size_t j = static_cast<size_t>(j0 + k);
+    const __m128 d = _mm_andnot_ps(v_sign, _mm_sub_ps(v_ga, _mm_loadu_ps(&ext_theta_[j])));
     const __m128 a = _mm_min_ps(d, _mm_sub_ps(v_pi, d));
     // Not voted (a > tol) or still countable (a < limit): kept.
-    const int kept = _mm_movemask_ps(_mm_or_ps(_mm_cmpgt_ps(a, v_tol), _mm_cmplt_ps(a, v_limit)));
-    if (kept == 0xF) continue;
-    const __m128 v = _mm_add_ps(_mm_mul_ps(v_fx, _mm_loadu_ps(&ext_cos_[static_cast<size_t>(j)])),
-                                _mm_mul_ps(v_fy, _mm_loadu_ps(&ext_sin_[static_cast<size_t>(j)])));
-    _mm_store_si128(reinterpret_cast<__m128i*>(r4), _mm_cvtps_epi32(v));
-    for (int q = 0; q < 4; ++q)
-      if (!(kept >> q & 1)) drop(j + q, r4[q]);
+    const __m128 kept = _mm_or_ps(_mm_cmpgt_ps(a, v_tol), _mm_cmplt_ps(a, v_limit));
+    if (_mm_movemask_ps(kept) == 0xF) continue;
+    const __m128 v = _mm_add_ps(_mm_mul_ps(v_fx, _mm_loadu_ps(&ext_cos_[j])), _mm_mul_ps(v_fy, _mm_loadu_ps(&ext_sin_[j])));
+    const __m128i steep = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&ext_steep_[j]));
+    const __m128i part = _mm_or_si128(_mm_and_si128(steep, v_part_y), _mm_andnot_si128(steep, v_part_x));
+    const __m128i e = _mm_add_epi32(_mm_add_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(&ext_row_[j])),
+                                                  _mm_slli_epi32(_mm_cvtps_epi32(v), kPartsLog2)),
+                                    part);
+    const __m128i keep = _mm_castps_si128(kept);
+    _mm_store_si128(reinterpret_cast<__m128i*>(e4), _mm_or_si128(_mm_and_si128(keep, v_dummy), _mm_andnot_si128(keep, e)));
+    --bound[e4[0]];
+    --bound[e4[1]];
+    --bound[e4[2]];
+    --bound[e4[3]];
   }
 #endif
   for (; k < count; ++k) {
@@ -321,7 +335,7 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
     const float a = apart(ga, ext_theta_[static_cast<size_t>(j)]);
     if (a > tol) continue;    // it did not vote there
     if (a < limit) continue;  // it may still count there
-    drop(j, cvRound(fx * ext_cos_[static_cast<size_t>(j)] + fy * ext_sin_[static_cast<size_t>(j)]));
+    --bound_[static_cast<size_t>(entry(j, cvRound(fx * ext_cos_[static_cast<size_t>(j)] + fy * ext_sin_[static_cast<size_t>(j)])))];
   }
 }
 
@@ -373,32 +387,35 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   Line l;
   l.theta = theta;
   l.rho = rho;
+  double c, s;  // cos and sin of theta
+  cellCosSin(maximum[1], &c, &s);
+  // Line::distance() with c and s computed once.
+  const auto distance = [&](const cv::Point2d& p) { return p.x * c + p.y * s - rho; };
   const int nb = static_cast<int>(claimer_buckets_.size());
   const int b0 = bucketOf(theta);
   for (int db = -1; db <= 1; ++db)
     for (int k : claimer_buckets_[static_cast<size_t>(((b0 + db) % nb + nb) % nb)]) {
       if (angleApart(l, claimers_[static_cast<size_t>(k)]) > max_dt) continue;
       const auto& span = claimer_spans_[static_cast<size_t>(k)];
-      if (std::abs(l.distance(span[0])) <= o.merge_distance_px &&
-          std::abs(l.distance(span[1])) <= o.merge_distance_px)
+      if (std::abs(distance(span[0])) <= o.merge_distance_px && std::abs(distance(span[1])) <= o.merge_distance_px)
         return 0;
     }
-  double c, s;
-  cellCosSin(maximum[1], &c, &s);
   // Room for three pixels per step plus the one the branch-free store writes past the count.
   const size_t own_room = 3 * static_cast<size_t>(std::max(edges.rows, edges.cols)) + 1;
   if (own_.size() < own_room) own_.resize(own_room);
-  size_t own_count = 0;
   // Fresh evidence counts in runs: pixels more than max_gap_px apart (along the walk) start a
   // new run, and the line's evidence is its longest run. A long line through texture or wood
   // grain collects scattered votes across the whole ROI; a border's are contiguous.
-  // Steps where the longest run starts and ends (its span, for the near-duplicate test).
-  int fresh = 0, run = 0, last = -1000000, run_start = 0, best_a = 0, best_b = 0;
+  // The walk's result: its longest run, the steps where that run starts and ends (its span,
+  // for the near-duplicate test), and how many of own_ it filled.
+  struct WalkResult {
+    int fresh, best_a, best_b;
+    size_t count;
+  };
   const bool steep = std::abs(s) < std::abs(c);  // closer to vertical: step in y
   // The parts split where the cell's votes do (the same direction; else no split).
   const bool split = cell_n >= 0 && (steep_[static_cast<size_t>(cell_n)] != 0) == steep;
   const std::vector<uint8_t>& part_of = steep ? part_y_ : part_x_;
-  int in_part = 0;  // the part whose start the walk has passed
   const int n = steep ? edges.rows : edges.cols, m = steep ? edges.cols : edges.rows;
   // Minor coordinate along the walk: minor(i) = m0 + i * dm. Each step visits its own row (or
   // column), so no pixel is seen twice by one line.
@@ -417,6 +434,13 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
   // it; else step i is column i, the pixels lie in three rows). Same arithmetic either way.
   const auto walk = [&](auto steep_tag) {
     constexpr bool kSteep = decltype(steep_tag)::value;
+    // The walk's state in locals (stores into own could otherwise alias it).
+    int fresh = 0, run = 0, last = -1000000, run_start = 0, best_a = 0, best_b = 0;
+    int in_part = 0;  // the part whose start the walk has passed
+    int bound_left = bound;
+    size_t count = 0;
+    cv::Point* const own = own_.data();
+    const int max_gap = o.max_gap_px;
     const float* const gang = gang_.ptr<float>(0);
     const float* const claimed = claimed_.ptr<float>(0);
     const size_t row = gang_.step1();  // floats per row (claimed_ has the same layout)
@@ -429,7 +453,7 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     constexpr int kBlock = 32;
     int mcs[kBlock];
     for (int i0 = i_lo; i0 < i_hi; i0 += kBlock) {
-      if (std::max(fresh, run + std::min(i_hi - i0, bound)) <= need) break;
+      if (std::max(fresh, run + std::min(i_hi - i0, bound_left)) <= need) break;
       const int i1 = std::min(i0 + kBlock, i_hi);
       uint32_t mask = 0;
       for (int i = i0; i < i1; ++i) {
@@ -448,11 +472,11 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       // In a later part only its pixels and those of the parts after it are left to count.
       if (split && part_of[static_cast<size_t>(i)] != in_part) {
         in_part = part_of[static_cast<size_t>(i)];
-        bound = std::min(bound, rest[static_cast<size_t>(in_part)]);
+        bound_left = std::min(bound_left, rest[static_cast<size_t>(in_part)]);
       }
       // Cannot become a line any more: neither the steps left nor the countable pixels left
-      // (bound minus those counted) can lift the current run above `need`.
-      if (std::max(fresh, run + std::min(i_hi - i, bound)) <= need) {
+      // (bound_left minus those counted) can lift the current run above `need`.
+      if (std::max(fresh, run + std::min(i_hi - i, bound_left)) <= need) {
         stop = true;
         break;
       }
@@ -476,8 +500,8 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
         // gradient is its own. A claimed pixel keeps its owner: only unclaimed ones are taken.
         const bool unclaimed = !(owner == owner);
         const bool countable = aligned & (unclaimed | (a_this + max_dt < apart(ga, owner)));
-        own_[own_count] = cv::Point(x, y);
-        own_count += static_cast<size_t>(aligned & unclaimed);
+        own[count] = cv::Point(x, y);
+        count += static_cast<size_t>(aligned & unclaimed);
         hits += countable;
       };
       if (mc >= 1 && mc + 1 < m) {  // all three inside: no bounds tests
@@ -490,12 +514,12 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
           pixel(x, y);
         }
       }
-      bound -= hits;
+      bound_left -= hits;
       // One vote per row or column, so that a blob of edge pixels does not count thrice. A step
       // without a hit where the border goes on with its gradient tilted does not break the run.
       // Before the first hit `last` is far back, so a run starts exactly where the gap is too long.
       const bool hit = hits > 0;
-      const bool gap_ok = i - last <= o.max_gap_px;
+      const bool gap_ok = i - last <= max_gap;
       last = (hit | (bridge & gap_ok)) ? i : last;
       run = hit ? (gap_ok ? run + 1 : 1) : run;
       run_start = (hit & !gap_ok) ? i : run_start;
@@ -507,11 +531,11 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       }
       if (stop) break;
     }
+    return WalkResult{fresh, best_a, best_b, count};
   };
-  if (steep)
-    walk(std::true_type{});
-  else
-    walk(std::false_type{});
+  const WalkResult w = steep ? walk(std::true_type{}) : walk(std::false_type{});
+  const int fresh = w.fresh, best_a = w.best_a, best_b = w.best_b;
+  const size_t own_count = w.count;
   if (fresh <= need) return 0;
   // own_ holds only pixels that were unclaimed (each once: one row or column per step).
   for (size_t q = 0; q < own_count; ++q) {

@@ -77,8 +77,9 @@ class LineExplainer {
   std::vector<uint8_t> part_x_, part_y_;  // the part of each column and of each row
   int ext_offset_ = 0;                    // wrapped copies of the tables (see unvote())
   std::vector<float> ext_theta_, ext_cos_, ext_sin_;
-  std::vector<int> ext_row_;
-  std::vector<uint8_t> ext_steep_;
+  std::vector<int> ext_row_;    // entry of rho index 0 of each cell's row ((row + offset) * kParts)
+  std::vector<int> ext_steep_;  // -1 where the cell's walks are steep, else 0
+  int dummy_cell_ = 0;          // entry past the cells (see unvote())
   int part(int n, int x, int y) const {
     return steep_[static_cast<size_t>(n)] ? part_y_[static_cast<size_t>(y)] : part_x_[static_cast<size_t>(x)];
   }
