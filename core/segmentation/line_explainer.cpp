@@ -7,6 +7,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if ROVIS_EXPLAINER_AVX2
+#include <immintrin.h>
+#endif
 
 #include <opencv2/imgproc.hpp>
 
@@ -27,6 +30,9 @@ double angleApart(const Line& a, const Line& b) {
 LineExplainer::LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
                              const BoundaryOptions& o, bool pruning)
     : o_(o), pruning_(pruning) {
+#if ROVIS_EXPLAINER_AVX2
+  avx2_ = __builtin_cpu_supports("avx2");
+#endif
   reset(edges, dx, dy);
 }
 
@@ -269,6 +275,44 @@ void LineExplainer::resetRemoving(const cv::Mat& edges, const int* begin, const 
   }
 }
 
+#if ROVIS_EXPLAINER_AVX2
+// unvote()'s cells eight at a time where the CPU has AVX2 (checked once, in the constructor):
+// the same single-precision operations lane by lane as its four-cell loop (no fused
+// multiply-add: the target is AVX2 alone). Returns the number of cells done (a multiple of 8).
+__attribute__((target("avx2"))) int LineExplainer::unvoteEight(int j0, int count, float ga, float limit,
+                                                               float fx, float fy, int part_x, int part_y) {
+  const float pi = static_cast<float>(CV_PI);
+  const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
+  static_assert(kParts == 2, "the shift below is by log2(kParts)");
+  const __m256 v_ga = _mm256_set1_ps(ga), v_pi = _mm256_set1_ps(pi), v_tol = _mm256_set1_ps(tol),
+               v_limit = _mm256_set1_ps(limit), v_fx = _mm256_set1_ps(fx), v_fy = _mm256_set1_ps(fy),
+               v_sign = _mm256_set1_ps(-0.0f);
+  const __m256i v_part_x = _mm256_set1_epi32(part_x), v_part_y = _mm256_set1_epi32(part_y),
+                v_dummy = _mm256_set1_epi32(dummy_cell_);
+  alignas(32) int e8[8];
+  int16_t* const bound = bound_.data();
+  int k = 0;
+  for (; k + 8 <= count; k += 8) {
+    const size_t j = static_cast<size_t>(j0 + k);
+    const __m256 d = _mm256_andnot_ps(v_sign, _mm256_sub_ps(v_ga, _mm256_loadu_ps(&ext_theta_[j])));
+    const __m256 a = _mm256_min_ps(d, _mm256_sub_ps(v_pi, d));
+    const __m256 kept = _mm256_or_ps(_mm256_cmp_ps(a, v_tol, _CMP_GT_OQ), _mm256_cmp_ps(a, v_limit, _CMP_LT_OQ));
+    if (_mm256_movemask_ps(kept) == 0xFF) continue;
+    const __m256 v = _mm256_add_ps(_mm256_mul_ps(v_fx, _mm256_loadu_ps(&ext_cos_[j])),
+                                   _mm256_mul_ps(v_fy, _mm256_loadu_ps(&ext_sin_[j])));
+    const __m256i steep = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&ext_steep_[j]));
+    const __m256i part = _mm256_blendv_epi8(v_part_x, v_part_y, steep);
+    const __m256i e = _mm256_add_epi32(
+        _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&ext_row_[j])),
+                         _mm256_slli_epi32(_mm256_cvtps_epi32(v), 1)),
+        part);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e8), _mm256_blendv_epi8(e, v_dummy, _mm256_castps_si256(kept)));
+    for (int q = 0; q < 8; ++q) --bound[e8[q]];
+  }
+  return k;
+}
+#endif
+
 void LineExplainer::unvote(const cv::Point& p, float owner) {
   // The walk counts a claimed pixel for a line only if the line explains its gradient better
   // than the owner by merge_angle_deg: apart(ga, theta) + max_dt < apart(ga, owner). Every cell
@@ -296,6 +340,9 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
     return ext_row_[static_cast<size_t>(j)] + r * kParts + (ext_steep_[static_cast<size_t>(j)] ? part_y : part_x);
   };
   int k = 0;
+#if ROVIS_EXPLAINER_AVX2
+  if (avx2_) k = unvoteEight(j0, count, ga, limit, fx, fy, part_x, part_y);
+#endif
 #if defined(__SSE2__)
   // Four cells at a time: the same single-precision operations (cvRound is round-to-nearest as
   // _mm_cvtps_epi32), the entries computed alongside; a kept cell's decrement goes to the
@@ -447,6 +494,13 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     const cv::Mat& near_map = kSteep ? near_h_ : near_v_;
     const uchar reach = directionMask(theta);
     const int cols = edges.cols, rows = edges.rows;
+#if defined(__SSE2__)
+    const double nan_d = std::numeric_limits<double>::quiet_NaN();
+    const __m128d v_sign = _mm_set1_pd(-0.0), v_c = _mm_set1_pd(c), v_s = _mm_set1_pd(s),
+                  v_rho = _mm_set1_pd(rho), v_one = _mm_set1_pd(1.0), v_pi = _mm_set1_pd(CV_PI),
+                  v_theta = _mm_set1_pd(theta), v_tol = _mm_set1_pd(tol), v_bridge = _mm_set1_pd(bridge_tol),
+                  v_dt = _mm_set1_pd(max_dt);
+#endif
     // Blocks of steps: first which steps have an edge pixel within reach (the dilated map), as a
     // bit mask without branches, then only those steps, one by one (a step without one changes
     // nothing; a coin-toss branch per step cost more than the rest of an empty step).
@@ -505,7 +559,53 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
         hits += countable;
       };
       if (mc >= 1 && mc + 1 < m) {  // all three inside: no bounds tests
+#if defined(__SSE2__)
+        // The three pixels in two pairs of doubles (the fourth lane a NaN that fails every
+        // test): the same double operations as pixel(), lane by lane.
+        const int x0 = kSteep ? mc - 1 : i, y0 = kSteep ? i : mc - 1;
+        const size_t at0 = static_cast<size_t>(y0) * row + static_cast<size_t>(x0);
+        const size_t d1 = kSteep ? 1 : row;  // from one pixel to the next across the line
+        const __m128d g_lo = _mm_set_pd(gang[at0 + d1], gang[at0]);
+        const __m128d g_hi = _mm_set_pd(nan_d, gang[at0 + 2 * d1]);
+        const __m128d o_lo = _mm_set_pd(claimed[at0 + d1], claimed[at0]);
+        const __m128d o_hi = _mm_set_pd(nan_d, claimed[at0 + 2 * d1]);
+        // Distances to the line: x * c + y * s - rho with x, y of each pixel.
+        const __m128d x_lo = kSteep ? _mm_set_pd(x0 + 1, x0) : _mm_set1_pd(x0);
+        const __m128d x_hi = _mm_set1_pd(kSteep ? x0 + 2 : x0);
+        const __m128d y_lo = kSteep ? _mm_set1_pd(y0) : _mm_set_pd(y0 + 1, y0);
+        const __m128d y_hi = _mm_set1_pd(kSteep ? y0 : y0 + 2);
+        const auto dist = [&](__m128d x, __m128d y) {
+          return _mm_andnot_pd(v_sign, _mm_sub_pd(_mm_add_pd(_mm_mul_pd(x, v_c), _mm_mul_pd(y, v_s)), v_rho));
+        };
+        const auto apart2 = [&](__m128d a, __m128d b) {
+          const __m128d d = _mm_andnot_pd(v_sign, _mm_sub_pd(a, b));
+          return _mm_min_pd(_mm_sub_pd(v_pi, d), d);  // std::min(d, pi - d)
+        };
+        const int near_bits = _mm_movemask_pd(_mm_cmple_pd(dist(x_lo, y_lo), v_one)) |
+                              _mm_movemask_pd(_mm_cmple_pd(dist(x_hi, y_hi), v_one)) << 2;
+        const __m128d a_lo = apart2(g_lo, v_theta), a_hi = apart2(g_hi, v_theta);
+        const int aligned = near_bits & (_mm_movemask_pd(_mm_cmple_pd(a_lo, v_tol)) |
+                                         _mm_movemask_pd(_mm_cmple_pd(a_hi, v_tol)) << 2);
+        const int tilted =
+            near_bits &
+            (_mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(a_lo, v_tol), _mm_cmple_pd(a_lo, v_bridge))) |
+             _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(a_hi, v_tol), _mm_cmple_pd(a_hi, v_bridge))) << 2);
+        const int unclaimed =
+            _mm_movemask_pd(_mm_cmpunord_pd(o_lo, o_lo)) | _mm_movemask_pd(_mm_cmpunord_pd(o_hi, o_hi)) << 2;
+        const int better =
+            _mm_movemask_pd(_mm_cmplt_pd(_mm_add_pd(a_lo, v_dt), apart2(g_lo, o_lo))) |
+            _mm_movemask_pd(_mm_cmplt_pd(_mm_add_pd(a_hi, v_dt), apart2(g_hi, o_hi))) << 2;
+        const int countable = aligned & (unclaimed | better);
+        const int taken = aligned & unclaimed;
+        for (int k = 0; k < 3; ++k) {
+          own[count] = kSteep ? cv::Point(x0 + k, y0) : cv::Point(x0, y0 + k);
+          count += static_cast<size_t>(taken >> k & 1);
+        }
+        hits = (countable & 1) + (countable >> 1 & 1) + (countable >> 2 & 1);
+        bridge = tilted != 0;
+#else
         for (int k = -1; k <= 1; ++k) kSteep ? pixel(mc + k, i) : pixel(i, mc + k);
+#endif
       } else {
         for (int k = -1; k <= 1; ++k) {
           const int x = kSteep ? mc + k : i;

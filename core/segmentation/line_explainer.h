@@ -7,6 +7,13 @@
 
 #include <opencv2/core.hpp>
 
+// GCC and Clang on x86-64: unvote() uses AVX2 where the CPU has it (decided at run time).
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define ROVIS_EXPLAINER_AVX2 1
+#else
+#define ROVIS_EXPLAINER_AVX2 0
+#endif
+
 #include "segmentation/boundary_segmentation.h"
 
 namespace rovis::segmentation {
@@ -87,6 +94,10 @@ class LineExplainer {
   cv::Mat dx_, dy_;                       // what the angles were computed from
   std::vector<cv::Point> claimed_list_;   // pixels claimed since the last reset
   void unvote(const cv::Point& p, float owner);
+  bool avx2_ = false;
+#if ROVIS_EXPLAINER_AVX2
+  int unvoteEight(int j0, int count, float ga, float limit, float fx, float fy, int part_x, int part_y);
+#endif
   void voteAligned(int x, int y, float ga, int sign);
   void startOver();  // forgets the claims and claimers
 };
