@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "common/error.h"
 
@@ -57,7 +60,23 @@ std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes, size_t max_count)
   // then by cell index, so the scan may run along memory (angle by angle) instead of its own.
   for (int n = 0; n < num_angle_; ++n) {
     const int row = (n + 1) * stride + 1;
-    for (int r = 0; r < num_rho_; ++r) {
+    int r = 0;
+#if defined(__SSE2__)
+    // Four cells at a time past those with too few votes (most of them above low thresholds).
+    const __m128i floor_votes = _mm_set1_epi32(min_votes);
+    for (; r + 4 <= num_rho_; r += 4) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + row + r));
+      if (_mm_movemask_epi8(_mm_cmpgt_epi32(v, floor_votes)) == 0) continue;
+      for (int q = r; q < r + 4; ++q) {
+        const int base = row + q;
+        const int v1 = a[base];
+        if (v1 > min_votes && v1 > a[base - 1] && v1 >= a[base + 1] && v1 > a[base - stride] &&
+            v1 >= a[base + stride])
+          idx.push_back(base);
+      }
+    }
+#endif
+    for (; r < num_rho_; ++r) {
       const int base = row + r;
       const int v = a[base];
       if (v > min_votes && v > a[base - 1] && v >= a[base + 1] && v > a[base - stride] &&

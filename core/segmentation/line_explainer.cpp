@@ -37,29 +37,8 @@ LineExplainer::LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::
 }
 
 void LineExplainer::voteAligned(int x, int y, float ga, int sign) {
-  const float step = static_cast<float>(CV_PI / 180.0);
-  // A little wider than the walk's test: the cells' angles are accumulated in float like
-  // OpenCV's table, the maxima's are products; the bound must never be below the walk.
-  const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
-  const float pi = static_cast<float>(CV_PI);
-  const int offset = (num_rho_ - 1) / 2;
-  // Angle cells within tol of the gradient direction (either side, wrapping at pi).
-  const int centre = cvRound(ga / step);
-  const int span = static_cast<int>(std::ceil(tol / step)) + 1;
-  // Cells at most span - 3 from the centre are within (span - 2.5) steps < tol of ga: only the
-  // outer ones need the test.
-  const int sure = span - 3;
-  for (int dn = -span; dn <= span; ++dn) {
-    int n = centre + dn;  // |dn| < num_angle_: one wrap at most
-    if (n < 0) n += num_angle_;
-    if (n >= num_angle_) n -= num_angle_;
-    if (std::abs(dn) > sure) {
-      const float d = std::abs(ga - tab_theta_[n]);
-      if (std::min(d, pi - d) > tol) continue;
-    }
-    const int r = cvRound(static_cast<float>(x) * tab_cos_[n] + static_cast<float>(y) * tab_sin_[n]) + offset;
-    aligned_[(static_cast<size_t>(n) * (num_rho_ + 2) + r + 1) * kParts + part(n, x, y)] += static_cast<int16_t>(sign);
-  }
+  // Every cell within tol of the gradient direction (either side, wrapping at pi).
+  addToCells(aligned_.data(), x, y, ga, -std::numeric_limits<float>::infinity(), sign);
 }
 
 namespace {
@@ -276,11 +255,12 @@ void LineExplainer::resetRemoving(const cv::Mat& edges, const int* begin, const 
 }
 
 #if ROVIS_EXPLAINER_AVX2
-// unvote()'s cells eight at a time where the CPU has AVX2 (checked once, in the constructor):
+// addToCells()'s cells eight at a time where the CPU has AVX2 (checked once, in the constructor):
 // the same single-precision operations lane by lane as its four-cell loop (no fused
 // multiply-add: the target is AVX2 alone). Returns the number of cells done (a multiple of 8).
-__attribute__((target("avx2"))) int LineExplainer::unvoteEight(int j0, int count, float ga, float limit,
-                                                               float fx, float fy, int part_x, int part_y) {
+__attribute__((target("avx2"))) int LineExplainer::addToCellsEight(int16_t* table, int j0, int count, float ga,
+                                                                   float limit, float fx, float fy, int part_x,
+                                                                   int part_y, int delta) {
   const float pi = static_cast<float>(CV_PI);
   const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
   static_assert(kParts == 2, "the shift below is by log2(kParts)");
@@ -290,7 +270,7 @@ __attribute__((target("avx2"))) int LineExplainer::unvoteEight(int j0, int count
   const __m256i v_part_x = _mm256_set1_epi32(part_x), v_part_y = _mm256_set1_epi32(part_y),
                 v_dummy = _mm256_set1_epi32(dummy_cell_);
   alignas(32) int e8[8];
-  int16_t* const bound = bound_.data();
+  const int16_t d16 = static_cast<int16_t>(delta);
   int k = 0;
   for (; k + 8 <= count; k += 8) {
     const size_t j = static_cast<size_t>(j0 + k);
@@ -307,7 +287,7 @@ __attribute__((target("avx2"))) int LineExplainer::unvoteEight(int j0, int count
                          _mm256_slli_epi32(_mm256_cvtps_epi32(v), 1)),
         part);
     _mm256_store_si256(reinterpret_cast<__m256i*>(e8), _mm256_blendv_epi8(e, v_dummy, _mm256_castps_si256(kept)));
-    for (int q = 0; q < 8; ++q) --bound[e8[q]];
+    for (int q = 0; q < 8; ++q) table[e8[q]] += d16;
   }
   return k;
 }
@@ -319,8 +299,6 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
   // the pixel voted for that cannot pass this (with a margin for float angles) loses its vote.
   // Float angles, as in voteAligned() (the same cells), with margins of 1e-5 rad against the
   // walk's double arithmetic.
-  const float step = static_cast<float>(CV_PI / 180.0);
-  const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
   const double max_dt = o_.merge_angle_deg * CV_PI / 180.0;
   const float ga = gang_.at<float>(p);
   const float pi = static_cast<float>(CV_PI);
@@ -329,10 +307,23 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
     return std::min(d, pi - d);
   };
   const float limit = static_cast<float>(apart(ga, owner) - max_dt + 1e-5);
+  addToCells(bound_.data(), p.x, p.y, ga, limit, -1);
+}
+
+void LineExplainer::addToCells(int16_t* table, int x, int y, float ga, float limit, int delta) {
+  // The cells' angles are accumulated in float like OpenCV's table, the maxima's are products;
+  // tol is a little wider than the walk's test, so that the bound is never below the walk.
+  const float step = static_cast<float>(CV_PI / 180.0);
+  const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
+  const float pi = static_cast<float>(CV_PI);
+  auto apart = [pi](float a, float b) {
+    const float d = std::abs(a - b);
+    return std::min(d, pi - d);
+  };
   const int centre = cvRound(ga / step);
   const int span = static_cast<int>(std::ceil(tol / step)) + 1;
-  const float fx = static_cast<float>(p.x), fy = static_cast<float>(p.y);
-  const int part_x = part_x_[static_cast<size_t>(p.x)], part_y = part_y_[static_cast<size_t>(p.y)];
+  const float fx = static_cast<float>(x), fy = static_cast<float>(y);
+  const int part_x = part_x_[static_cast<size_t>(x)], part_y = part_y_[static_cast<size_t>(y)];
   // The cells centre - span .. centre + span through the wrapped tables (ext_*: no wrap test).
   const int j0 = centre - span + ext_offset_, count = 2 * span + 1;
   // Entry of cell j of the wrapped tables at rho index r (cvRound of the pixel's rho there).
@@ -341,12 +332,12 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
   };
   int k = 0;
 #if ROVIS_EXPLAINER_AVX2
-  if (avx2_) k = unvoteEight(j0, count, ga, limit, fx, fy, part_x, part_y);
+  if (avx2_) k = addToCellsEight(table, j0, count, ga, limit, fx, fy, part_x, part_y, delta);
 #endif
 #if defined(__SSE2__)
   // Four cells at a time: the same single-precision operations (cvRound is round-to-nearest as
-  // _mm_cvtps_epi32), the entries computed alongside; a kept cell's decrement goes to the
-  // dummy entry, so the four decrements need no branch.
+  // _mm_cvtps_epi32), the entries computed alongside; a cell left as it is gets its delta in the
+  // dummy entry, so the four additions need no branch.
   static_assert((kParts & (kParts - 1)) == 0, "kParts must be a power of two");
   constexpr int kPartsLog2 = kParts == 1 ? 0 : kParts == 2 ? 1 : kParts == 4 ? 2 : 3;
   const __m128 v_ga = _mm_set1_ps(ga), v_pi = _mm_set1_ps(pi), v_tol = _mm_set1_ps(tol),
@@ -355,12 +346,12 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
   const __m128i v_part_x = _mm_set1_epi32(part_x), v_part_y = _mm_set1_epi32(part_y),
                 v_dummy = _mm_set1_epi32(dummy_cell_);
   alignas(16) int e4[4];
-  int16_t* const bound = bound_.data();
+  const int16_t d16 = static_cast<int16_t>(delta);
   for (; k + 4 <= count; k += 4) {
     const size_t j = static_cast<size_t>(j0 + k);
     const __m128 d = _mm_andnot_ps(v_sign, _mm_sub_ps(v_ga, _mm_loadu_ps(&ext_theta_[j])));
     const __m128 a = _mm_min_ps(d, _mm_sub_ps(v_pi, d));
-    // Not voted (a > tol) or still countable (a < limit): kept.
+    // Not voted (a > tol) or still countable (a < limit): left as it is.
     const __m128 kept = _mm_or_ps(_mm_cmpgt_ps(a, v_tol), _mm_cmplt_ps(a, v_limit));
     if (_mm_movemask_ps(kept) == 0xF) continue;
     const __m128 v = _mm_add_ps(_mm_mul_ps(v_fx, _mm_loadu_ps(&ext_cos_[j])), _mm_mul_ps(v_fy, _mm_loadu_ps(&ext_sin_[j])));
@@ -371,10 +362,10 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
                                     part);
     const __m128i keep = _mm_castps_si128(kept);
     _mm_store_si128(reinterpret_cast<__m128i*>(e4), _mm_or_si128(_mm_and_si128(keep, v_dummy), _mm_andnot_si128(keep, e)));
-    --bound[e4[0]];
-    --bound[e4[1]];
-    --bound[e4[2]];
-    --bound[e4[3]];
+    table[e4[0]] += d16;
+    table[e4[1]] += d16;
+    table[e4[2]] += d16;
+    table[e4[3]] += d16;
   }
 #endif
   for (; k < count; ++k) {
@@ -382,7 +373,7 @@ void LineExplainer::unvote(const cv::Point& p, float owner) {
     const float a = apart(ga, ext_theta_[static_cast<size_t>(j)]);
     if (a > tol) continue;    // it did not vote there
     if (a < limit) continue;  // it may still count there
-    --bound_[static_cast<size_t>(entry(j, cvRound(fx * ext_cos_[static_cast<size_t>(j)] + fy * ext_sin_[static_cast<size_t>(j)])))];
+    table[entry(j, cvRound(fx * ext_cos_[static_cast<size_t>(j)] + fy * ext_sin_[static_cast<size_t>(j)]))] += static_cast<int16_t>(delta);
   }
 }
 
@@ -493,6 +484,12 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     const size_t row = gang_.step1();  // floats per row (claimed_ has the same layout)
     const cv::Mat& near_map = kSteep ? near_h_ : near_v_;
     const uchar reach = directionMask(theta);
+    const uchar* const near_data = near_map.ptr<uchar>(0);
+    const size_t near_step = near_map.step1();
+#if defined(__SSE2__)
+    const __m128d v_m0 = _mm_set1_pd(m0), v_dm = _mm_set1_pd(dm);
+    const __m128i v_minus1 = _mm_set1_epi32(-1), v_m = _mm_set1_epi32(m);
+#endif
     const int cols = edges.cols, rows = edges.rows;
 #if defined(__SSE2__)
     const double nan_d = std::numeric_limits<double>::quiet_NaN();
@@ -507,10 +504,39 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     constexpr int kBlock = 32;
     int mcs[kBlock];
     for (int i0 = i_lo; i0 < i_hi; i0 += kBlock) {
+      // In a later part only its pixels and those of the parts after it are left to count (a
+      // part that starts inside the block counts from the next block on: a looser bound).
+      if (split && part_of[static_cast<size_t>(i0)] != in_part) {
+        in_part = part_of[static_cast<size_t>(i0)];
+        bound_left = std::min(bound_left, rest[static_cast<size_t>(in_part)]);
+      }
+      // Cannot become a line any more: neither the steps left nor the countable pixels left
+      // (bound minus those counted) can lift the current run above `need`. Tested per block:
+      // a walk that could stop inside one goes on to its end, with the same result.
       if (std::max(fresh, run + std::min(i_hi - i0, bound_left)) <= need) break;
       const int i1 = std::min(i0 + kBlock, i_hi);
       uint32_t mask = 0;
-      for (int i = i0; i < i1; ++i) {
+      int i = i0;
+#if defined(__SSE2__)
+      // Four steps at a time: m0 + i * dm in double and rounded to nearest as cvRound does
+      // (_mm_cvtpd_epi32), the look-ups one by one.
+      for (; i + 4 <= i1; i += 4) {
+        const __m128i lo = _mm_cvtpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_set_pd(i + 1, i), v_dm), v_m0));
+        const __m128i hi = _mm_cvtpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_set_pd(i + 3, i + 2), v_dm), v_m0));
+        const __m128i mc4 = _mm_unpacklo_epi64(lo, hi);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(&mcs[i - i0]), mc4);
+        const __m128i inside = _mm_and_si128(_mm_cmpgt_epi32(mc4, v_minus1), _mm_cmplt_epi32(mc4, v_m));
+        alignas(16) int c4[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(c4), _mm_and_si128(mc4, inside));
+        const int outside = ~_mm_movemask_ps(_mm_castsi128_ps(inside));
+        for (int q = 0; q < 4; ++q) {
+          const uchar any = kSteep ? near_data[static_cast<size_t>(i + q) * near_step + static_cast<size_t>(c4[q])]
+                                   : near_data[static_cast<size_t>(c4[q]) * near_step + static_cast<size_t>(i + q)];
+          mask |= static_cast<uint32_t>((outside >> q & 1) | ((any & reach) != 0)) << (i + q - i0);
+        }
+      }
+#endif
+      for (; i < i1; ++i) {
         const int mc = cvRound(m0 + i * dm);
         mcs[i - i0] = mc;
         const bool inside = mc >= 0 && mc < m;
@@ -518,22 +544,10 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
         const uchar any = kSteep ? near_map.ptr<uchar>(i)[mcc] : near_map.ptr<uchar>(mcc)[i];
         mask |= static_cast<uint32_t>(!inside | ((any & reach) != 0)) << (i - i0);
       }
-      bool stop = false;
       while (mask) {
       const int i = i0 + __builtin_ctz(mask);
       mask &= mask - 1;
       const int mc = mcs[i - i0];
-      // In a later part only its pixels and those of the parts after it are left to count.
-      if (split && part_of[static_cast<size_t>(i)] != in_part) {
-        in_part = part_of[static_cast<size_t>(i)];
-        bound_left = std::min(bound_left, rest[static_cast<size_t>(in_part)]);
-      }
-      // Cannot become a line any more: neither the steps left nor the countable pixels left
-      // (bound_left minus those counted) can lift the current run above `need`.
-      if (std::max(fresh, run + std::min(i_hi - i, bound_left)) <= need) {
-        stop = true;
-        break;
-      }
       // The three pixels across the line, without branches on the data (edge or not, aligned or
       // not, claimed or not: in texture each is a coin toss, and mispredicted branches cost more
       // than the arithmetic). NaN angles (no edge) fail every comparison.
@@ -601,7 +615,7 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
           own[count] = kSteep ? cv::Point(x0 + k, y0) : cv::Point(x0, y0 + k);
           count += static_cast<size_t>(taken >> k & 1);
         }
-        hits = (countable & 1) + (countable >> 1 & 1) + (countable >> 2 & 1);
+        hits = (0xE994 >> (2 * countable)) & 3;  // bits set in countable (2 bits per value 0-7)
         bridge = tilted != 0;
 #else
         for (int k = -1; k <= 1; ++k) kSteep ? pixel(mc + k, i) : pixel(i, mc + k);
@@ -629,7 +643,6 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
         best_b = i;
       }
       }
-      if (stop) break;
     }
     return WalkResult{fresh, best_a, best_b, count};
   };

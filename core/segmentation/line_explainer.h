@@ -96,9 +96,14 @@ class LineExplainer {
   void unvote(const cv::Point& p, float owner);
   bool avx2_ = false;
 #if ROVIS_EXPLAINER_AVX2
-  int unvoteEight(int j0, int count, float ga, float limit, float fx, float fy, int part_x, int part_y);
+  int addToCellsEight(int16_t* table, int j0, int count, float ga, float limit, float fx, float fy, int part_x,
+                      int part_y, int delta);
 #endif
   void voteAligned(int x, int y, float ga, int sign);
+  // Adds delta to the cells of table (aligned_ or bound_) that pixel (x, y) with gradient
+  // direction ga votes for (within the alignment tolerance) and whose angle lies at least
+  // `limit` from ga (-infinity: every one of them).
+  void addToCells(int16_t* table, int x, int y, float ga, float limit, int delta);
   void startOver();  // forgets the claims and claimers
 };
 
