@@ -26,6 +26,9 @@ HoughAccumulator::HoughAccumulator(cv::Size image) : size_(image) {
     cos_[n] = static_cast<float>(std::cos(static_cast<double>(ang)) * 1.0f);
   }
   accum_.assign(static_cast<size_t>(num_angle_ + 2) * (num_rho_ + 2), 0);
+  // Where rho index 0 of angle n lies (vote() adds cvRound(rho) to it).
+  row_base_.resize(static_cast<size_t>(num_angle_));
+  for (int n = 0; n < num_angle_; ++n) row_base_[static_cast<size_t>(n)] = (n + 1) * (num_rho_ + 2) + 1 + (num_rho_ - 1) / 2;
 }
 
 void HoughAccumulator::clear() { std::fill(accum_.begin(), accum_.end(), 0); }
@@ -33,7 +36,24 @@ void HoughAccumulator::clear() { std::fill(accum_.begin(), accum_.end(), 0); }
 void HoughAccumulator::vote(int x, int y, int sign) {
   const int offset = (num_rho_ - 1) / 2;
   int* a = accum_.data();
-  for (int n = 0; n < num_angle_; ++n) {
+  int n = 0;
+#if defined(__SSE2__)
+  // Four angles at a time: the same single-precision products and sum, rounded to nearest as
+  // cvRound does (_mm_cvtps_epi32); the four additions one by one.
+  const __m128 fx = _mm_set1_ps(static_cast<float>(x)), fy = _mm_set1_ps(static_cast<float>(y));
+  alignas(16) int e[4];
+  for (; n + 4 <= num_angle_; n += 4) {
+    const __m128 v = _mm_add_ps(_mm_mul_ps(fx, _mm_loadu_ps(&cos_[static_cast<size_t>(n)])),
+                                _mm_mul_ps(fy, _mm_loadu_ps(&sin_[static_cast<size_t>(n)])));
+    _mm_store_si128(reinterpret_cast<__m128i*>(e),
+                    _mm_add_epi32(_mm_cvtps_epi32(v), _mm_loadu_si128(reinterpret_cast<const __m128i*>(&row_base_[static_cast<size_t>(n)]))));
+    a[e[0]] += sign;
+    a[e[1]] += sign;
+    a[e[2]] += sign;
+    a[e[3]] += sign;
+  }
+#endif
+  for (; n < num_angle_; ++n) {
     const float v = static_cast<float>(x) * cos_[n] + static_cast<float>(y) * sin_[n];
     const int r = cvRound(v) + offset;
     a[(n + 1) * (num_rho_ + 2) + r + 1] += sign;

@@ -33,6 +33,7 @@ class HoughAccumulator {
   int num_angle_ = 0, num_rho_ = 0;
   float theta_ = 0;
   std::vector<float> sin_, cos_;
+  std::vector<int> row_base_;
   std::vector<int> accum_;  // (num_angle + 2) x (num_rho + 2), as OpenCV lays it out
 };
 
