@@ -62,17 +62,23 @@ PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges, const cv::
   if (edges.empty() || lo > hi) return p;
   p.t0 = std::ceil(lo);
   const int steps = static_cast<int>(std::floor(hi) - p.t0) + 1;
-  p.prefix.reserve(static_cast<size_t>(std::max(steps, 0)) + 1);
   const double tol = alignment_tol_deg * CV_PI / 180.0;
-  const bool check_angle = !angles.empty();
+  const int cols = edges.cols, rows = edges.rows;
+  const uchar* const E = edges.ptr<uchar>(0);
+  const size_t e_step = edges.step;
+  const float* const A = angles.empty() ? nullptr : angles.ptr<float>(0);
+  const size_t a_step = angles.empty() ? 0 : angles.step1();
   auto edge = [&](int x, int y) {
-    if (x < 0 || y < 0 || x >= edges.cols || y >= edges.rows || edges.at<uchar>(y, x) == 0) return false;
-    if (!check_angle) return true;
-    const float a = angles.at<float>(y, x);
-    if (!(a == a)) return false;
-    const double d = std::abs(static_cast<double>(a) - p.theta);
+    if (static_cast<unsigned>(x) >= static_cast<unsigned>(cols) || static_cast<unsigned>(y) >= static_cast<unsigned>(rows) ||
+        E[static_cast<size_t>(y) * e_step + static_cast<size_t>(x)] == 0)
+      return false;
+    if (!A) return true;
+    // No gradient direction (NaN): fails the comparison.
+    const double d = std::abs(static_cast<double>(A[static_cast<size_t>(y) * a_step + static_cast<size_t>(x)]) - p.theta);
     return std::min(d, CV_PI - d) <= tol;
   };
+  p.prefix.resize(static_cast<size_t>(std::max(steps, 0)) + 1);
+  int32_t* const prefix = p.prefix.data();
   int acc = 0;
   for (int i = 0; i < steps; ++i) {
     const double t = p.t0 + i;
@@ -81,7 +87,7 @@ PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges, const cv::
     if (edge(cvRound(x), cvRound(y)) || edge(cvRound(x + p.c), cvRound(y + p.s)) ||
         edge(cvRound(x - p.c), cvRound(y - p.s)))
       ++acc;
-    p.prefix.push_back(acc);
+    prefix[i + 1] = acc;
   }
   return p;
 }

@@ -263,7 +263,8 @@ __attribute__((target("avx2"))) int LineExplainer::addToCellsEight(int16_t* tabl
                                                                    int part_y, int delta) {
   const float pi = static_cast<float>(CV_PI);
   const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
-  static_assert(kParts == 2, "the shift below is by log2(kParts)");
+  static_assert(kParts == 1 || kParts == 2 || kParts == 4 || kParts == 8, "kParts must be a power of two up to 8");
+  constexpr int kPartsLog2 = kParts == 1 ? 0 : kParts == 2 ? 1 : kParts == 4 ? 2 : 3;
   const __m256 v_ga = _mm256_set1_ps(ga), v_pi = _mm256_set1_ps(pi), v_tol = _mm256_set1_ps(tol),
                v_limit = _mm256_set1_ps(limit), v_fx = _mm256_set1_ps(fx), v_fy = _mm256_set1_ps(fy),
                v_sign = _mm256_set1_ps(-0.0f);
@@ -284,7 +285,7 @@ __attribute__((target("avx2"))) int LineExplainer::addToCellsEight(int16_t* tabl
     const __m256i part = _mm256_blendv_epi8(v_part_x, v_part_y, steep);
     const __m256i e = _mm256_add_epi32(
         _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&ext_row_[j])),
-                         _mm256_slli_epi32(_mm256_cvtps_epi32(v), 1)),
+                         _mm256_slli_epi32(_mm256_cvtps_epi32(v), kPartsLog2)),
         part);
     _mm256_store_si256(reinterpret_cast<__m256i*>(e8), _mm256_blendv_epi8(e, v_dummy, _mm256_castps_si256(kept)));
     for (int q = 0; q < 8; ++q) table[e8[q]] += d16;
