@@ -84,15 +84,22 @@ std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes, size_t max_count)
 #if defined(__SSE2__)
     // Four cells at a time past those with too few votes (most of them above low thresholds).
     const __m128i floor_votes = _mm_set1_epi32(min_votes);
+    // The local-maximum rule four cells at a time: v > floor, v > left, v >= right, v > above,
+    // v >= below (as v > neighbour - 1 for the integer votes).
+    const __m128i one = _mm_set1_epi32(1);
     for (; r + 4 <= num_rho_; r += 4) {
-      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + row + r));
-      if (_mm_movemask_epi8(_mm_cmpgt_epi32(v, floor_votes)) == 0) continue;
-      for (int q = r; q < r + 4; ++q) {
-        const int base = row + q;
-        const int v1 = a[base];
-        if (v1 > min_votes && v1 > a[base - 1] && v1 >= a[base + 1] && v1 > a[base - stride] &&
-            v1 >= a[base + stride])
-          idx.push_back(base);
+      const int* c = a + row + r;
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c));
+      __m128i m = _mm_cmpgt_epi32(v, floor_votes);
+      if (_mm_movemask_epi8(m) == 0) continue;
+      m = _mm_and_si128(m, _mm_cmpgt_epi32(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(c - 1))));
+      m = _mm_and_si128(m, _mm_cmpgt_epi32(v, _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + 1)), one)));
+      m = _mm_and_si128(m, _mm_cmpgt_epi32(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(c - stride))));
+      m = _mm_and_si128(m, _mm_cmpgt_epi32(v, _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + stride)), one)));
+      int bits = _mm_movemask_ps(_mm_castsi128_ps(m));
+      while (bits) {
+        idx.push_back(row + r + __builtin_ctz(static_cast<unsigned>(bits)));
+        bits &= bits - 1;
       }
     }
 #endif
