@@ -1,6 +1,7 @@
 #include "segmentation/line_explainer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -27,11 +28,17 @@ double angleApart(const Line& a, const Line& b) {
 
 }  // namespace
 
+namespace {
+std::atomic<bool> g_allow_avx2{true};
+}  // namespace
+
+bool LineExplainer::allowAvx2(bool allow) { return g_allow_avx2.exchange(allow); }
+
 LineExplainer::LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
                              const BoundaryOptions& o, bool pruning)
     : o_(o), pruning_(pruning) {
 #if ROVIS_EXPLAINER_AVX2
-  avx2_ = __builtin_cpu_supports("avx2");
+  avx2_ = g_allow_avx2.load() && __builtin_cpu_supports("avx2");
 #endif
   reset(edges, dx, dy);
 }

@@ -45,6 +45,9 @@ class LineExplainer {
   // Own evidence of the next maximum (rho, theta, votes) in ROI coordinates; maxima must come
   // strongest first, in cv::HoughLines' order.
   int explain(const cv::Vec3f& maximum);
+  // Whether explainers constructed from now on may use AVX2 where the CPU has it (default true;
+  // false: the SSE2 code, the same results). Returns the previous setting. For tests of both.
+  static bool allowAvx2(bool allow);
   // CV_32F, the edge pixels' gradient directions in [0, pi), NaN elsewhere.
   const cv::Mat& gradientAngles() const { return gang_; }
 

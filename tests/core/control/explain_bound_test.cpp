@@ -13,7 +13,19 @@
 using namespace rovis;
 using namespace rovis::control;
 
-TEST(LineExplainer, ThePruningBoundNeverChangesAMaximumsEvidence) {
+// The bound's cells are updated four at a time (SSE2) or eight (AVX2, where the CPU has it):
+// both must keep it a bound. Without AVX2 on the CPU both runs take the SSE2 code.
+class PruningBound : public ::testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override { previous_ = segmentation::LineExplainer::allowAvx2(GetParam()); }
+  void TearDown() override { segmentation::LineExplainer::allowAvx2(previous_); }
+  bool previous_ = true;
+};
+
+INSTANTIATE_TEST_SUITE_P(LineExplainer, PruningBound, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Avx2" : "Sse2"; });
+
+TEST_P(PruningBound, NeverChangesAMaximumsEvidence) {
   for (const auto& [seed, lux] : {std::make_pair(1, 500.0), std::make_pair(5, 40.0), std::make_pair(12, 1200.0)}) {
     const SurfaceInput in = test::deskSurfaceInput(seed, lux);
     std::optional<segmentation::LineExplainer> pruned, full;
