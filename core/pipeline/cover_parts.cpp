@@ -185,7 +185,7 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                     const ChainOptions& o, const std::vector<StereoMatch>& all,
                     std::optional<stereo::HeightMap>* heights_out,
-                    std::vector<Quad>* seen_through) {
+                    std::vector<Quad>* seen_through, CoverHeights* reuse) {
   if (!o.height_map.enabled || !(o.max_surface_beyond < 1) || kept->empty()) return;
   if (!res->desk_plane) {
     dropFlatPrints(kept, res, grey_L, grey_R, calib, o);
@@ -203,12 +203,20 @@ void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv:
     region = region.empty() ? r : (region | r);
   }
   std::optional<stereo::HeightMap> heights;
-  try {
-    heights.emplace(grey_L, grey_R, calib, *res->desk_plane, region, o.height_map);
-  } catch (const Error&) {
-    // A pair the rectification refuses (cameras one above the other) or outlines outside the
-    // image: no heights, nothing is dropped.
-    return;
+  if (reuse && reuse->map && (reuse->region & region) == region) {
+    heights = reuse->map;
+  } else {
+    try {
+      heights.emplace(grey_L, grey_R, calib, *res->desk_plane, region, o.height_map);
+    } catch (const Error&) {
+      // A pair the rectification refuses (cameras one above the other) or outlines outside the
+      // image: no heights, nothing is dropped.
+      return;
+    }
+    if (reuse && !reuse->map) {
+      reuse->region = region;
+      reuse->map = heights;
+    }
   }
   widenToLevelBands(kept, all, res->left, *heights, grey_L, grey_R, calib, *res->desk_plane, o);
   std::vector<StereoMatch> whole;

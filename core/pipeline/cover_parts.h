@@ -24,11 +24,19 @@ namespace rovis::pipeline {
 // ChainOptions::height_map off or max_surface_beyond = 1, or where the pair cannot be matched.
 // With `heights`, the dense heights used (with the desk plane) are handed out there; with
 // `seen_through`, the left outlines dropped because the desk or a lower book shows inside them.
+// With `reuse`, dense heights of an earlier call on the same pair: used again when their region
+// covers this call's (semi-global matching over another region gives other heights near its
+// borders, and a band's level then moves across the gate from one selection round to the next),
+// else the heights computed here are kept there.
+struct CoverHeights {
+  cv::Rect region;
+  std::optional<stereo::HeightMap> map;
+};
 void dropCoverParts(std::vector<StereoMatch>* kept, StereoResult* res, const cv::Mat& grey_L,
                     const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                     const ChainOptions& o, const std::vector<StereoMatch>& all,
                     std::optional<stereo::HeightMap>* heights = nullptr,
-                    std::vector<Quad>* seen_through = nullptr);
+                    std::vector<Quad>* seen_through = nullptr, CoverHeights* reuse = nullptr);
 
 // Two outlines of one view whose opposite sides lie on the same two lines (within 2.5 px and 3
 // degrees) and that touch along them (the union at most 10 px longer than both together): the

@@ -425,6 +425,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
   const size_t n_cand_L = res.left.candidates.size(), n_cand_R = res.right.candidates.size();
   const size_t n_pos_L = res.left.positives.size(), n_pos_R = res.right.positives.size();
   const size_t n_dropped = res.dropped_parts_left.size();
+  CoverHeights first_heights;  // the first round's dense heights, for the later rounds
   for (int round = 0;; ++round) {
     kept_matches.clear();
     heights.reset();  // only this round's dense heights go on to the stack test
@@ -433,7 +434,7 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
     addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
     std::vector<Quad> seen_through;
-    dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights, &seen_through);
+    dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights, &seen_through, &first_heights);
     if (seen_through.empty() || round == 2) break;
     const size_t n_before = matches.size();
     matches.erase(std::remove_if(matches.begin(), matches.end(),

@@ -268,6 +268,28 @@ TEST(BandAtLevel, TheChainTakesTheOutlineOutToTheBorder) {
   }
 }
 
+// Scene 45: book 4 has a band along its left side that the right camera does not see against
+// the spine; the outline out to the border comes from the left view (as in scene 74 above). The
+// desk showed inside another outline, so the selection ran a second round, whose dense heights,
+// matched over the region of that round's outlines, put the band at the top's level over 0.84 of
+// it (the first round's: 0.87; the gate is 0.85): the inner outline was reported, a side off.
+// The later rounds now judge on the first round's heights where they cover their outlines.
+TEST(BandAtLevel, LaterSelectionRoundsJudgeTheBandOnTheFirstRoundsHeights) {
+  const sim::RigOptions rig;
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(45), rig, {}, {}, 45);
+  const StereoResult res = recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, ChainOptions());
+  const eval::SceneScore score = eval::scoreScene(r.truth, res.books);
+  EXPECT_EQ(score.found, 5);
+  EXPECT_EQ(score.false_detections, 0);
+  bool book4 = false;
+  for (const Book3D& b : res.books)
+    if (maxCornerDistance(b.corners_left, r.truth.books.at(4).corners_left) < 3.0) {
+      book4 = true;
+      EXPECT_LT(cv::norm(b.frame.origin - r.truth.books.at(4).centre), 0.005);
+    }
+  EXPECT_TRUE(book4);
+}
+
 // Scene 13: the far borders of books 2 and 3 lie in line, and an outline joining the two books
 // across the desk between them (and one from book 2's side to book 0) won the selection. The
 // dense heights see the desk inside them: 53 and 27 % of their interiors lie far below their tops,
