@@ -38,6 +38,7 @@ LineExplainer::LineExplainer(const cv::Mat& edges, const cv::Mat& dx, const cv::
                              const BoundaryOptions& o, bool pruning)
     : o_(o), pruning_(pruning) {
 #if ROVIS_EXPLAINER_AVX2
+  __builtin_cpu_init();  // needed only before main(); harmless after
   avx2_ = g_allow_avx2.load() && __builtin_cpu_supports("avx2");
 #endif
   reset(edges, dx, dy);
