@@ -28,7 +28,8 @@ HoughAccumulator::HoughAccumulator(cv::Size image) : size_(image) {
   accum_.assign(static_cast<size_t>(num_angle_ + 2) * (num_rho_ + 2), 0);
   // Where rho index 0 of angle n lies (vote() adds cvRound(rho) to it).
   row_base_.resize(static_cast<size_t>(num_angle_));
-  for (int n = 0; n < num_angle_; ++n) row_base_[static_cast<size_t>(n)] = (n + 1) * (num_rho_ + 2) + 1 + (num_rho_ - 1) / 2;
+  for (int n = 0; n < num_angle_; ++n)
+    row_base_[static_cast<size_t>(n)] = (n + 1) * (num_rho_ + 2) + 1 + (num_rho_ - 1) / 2;
 }
 
 void HoughAccumulator::clear() { std::fill(accum_.begin(), accum_.end(), 0); }
@@ -45,8 +46,10 @@ void HoughAccumulator::vote(int x, int y, int sign) {
   for (; n + 4 <= num_angle_; n += 4) {
     const __m128 v = _mm_add_ps(_mm_mul_ps(fx, _mm_loadu_ps(&cos_[static_cast<size_t>(n)])),
                                 _mm_mul_ps(fy, _mm_loadu_ps(&sin_[static_cast<size_t>(n)])));
-    _mm_store_si128(reinterpret_cast<__m128i*>(e),
-                    _mm_add_epi32(_mm_cvtps_epi32(v), _mm_loadu_si128(reinterpret_cast<const __m128i*>(&row_base_[static_cast<size_t>(n)]))));
+    _mm_store_si128(
+        reinterpret_cast<__m128i*>(e),
+        _mm_add_epi32(_mm_cvtps_epi32(v), _mm_loadu_si128(reinterpret_cast<const __m128i*>(
+                                              &row_base_[static_cast<size_t>(n)]))));
     a[e[0]] += sign;
     a[e[1]] += sign;
     a[e[2]] += sign;
@@ -92,10 +95,17 @@ std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes, size_t max_count)
       const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c));
       __m128i m = _mm_cmpgt_epi32(v, floor_votes);
       if (_mm_movemask_epi8(m) == 0) continue;
-      m = _mm_and_si128(m, _mm_cmpgt_epi32(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(c - 1))));
-      m = _mm_and_si128(m, _mm_cmpgt_epi32(v, _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + 1)), one)));
-      m = _mm_and_si128(m, _mm_cmpgt_epi32(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(c - stride))));
-      m = _mm_and_si128(m, _mm_cmpgt_epi32(v, _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + stride)), one)));
+      m = _mm_and_si128(
+          m, _mm_cmpgt_epi32(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(c - 1))));
+      m = _mm_and_si128(
+          m, _mm_cmpgt_epi32(
+                 v, _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + 1)), one)));
+      m = _mm_and_si128(
+          m, _mm_cmpgt_epi32(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(c - stride))));
+      m = _mm_and_si128(
+          m, _mm_cmpgt_epi32(
+                 v, _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + stride)),
+                                  one)));
       int bits = _mm_movemask_ps(_mm_castsi128_ps(m));
       while (bits) {
         idx.push_back(row + r + __builtin_ctz(static_cast<unsigned>(bits)));
@@ -111,7 +121,9 @@ std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes, size_t max_count)
         idx.push_back(base);
     }
   }
-  const auto stronger = [a](int l1, int l2) { return a[l1] > a[l2] || (a[l1] == a[l2] && l1 < l2); };
+  const auto stronger = [a](int l1, int l2) {
+    return a[l1] > a[l2] || (a[l1] == a[l2] && l1 < l2);
+  };
   if (idx.size() > max_count) {
     std::nth_element(idx.begin(), idx.begin() + static_cast<long>(max_count), idx.end(), stronger);
     idx.resize(max_count);

@@ -69,12 +69,14 @@ PreparedLine prepareLine(const cv::Vec3f& line, const cv::Mat& edges, const cv::
   const float* const A = angles.empty() ? nullptr : angles.ptr<float>(0);
   const size_t a_step = angles.empty() ? 0 : angles.step1();
   auto edge = [&](int x, int y) {
-    if (static_cast<unsigned>(x) >= static_cast<unsigned>(cols) || static_cast<unsigned>(y) >= static_cast<unsigned>(rows) ||
+    if (static_cast<unsigned>(x) >= static_cast<unsigned>(cols) ||
+        static_cast<unsigned>(y) >= static_cast<unsigned>(rows) ||
         E[static_cast<size_t>(y) * e_step + static_cast<size_t>(x)] == 0)
       return false;
     if (!A) return true;
     // No gradient direction (NaN): fails the comparison.
-    const double d = std::abs(static_cast<double>(A[static_cast<size_t>(y) * a_step + static_cast<size_t>(x)]) - p.theta);
+    const double d = std::abs(
+        static_cast<double>(A[static_cast<size_t>(y) * a_step + static_cast<size_t>(x)]) - p.theta);
     return std::min(d, CV_PI - d) <= tol;
   };
   p.prefix.resize(static_cast<size_t>(std::max(steps, 0)) + 1);
@@ -147,13 +149,15 @@ Quality qualityOf(const cv::Mat& edges, const std::vector<cv::Vec3f>& lines, dou
     throw Error(ErrorCode::kBadArgument, "quality: edge map must be a non-empty CV_8UC1 image");
   if (!(roi_area > 0)) throw Error(ErrorCode::kBadArgument, "quality: ROI area must be positive");
   if (!angles.empty() && (angles.size() != edges.size() || angles.type() != CV_32FC1))
-    throw Error(ErrorCode::kBadArgument, "quality: gradient angles must be CV_32F, the size of the edges");
+    throw Error(ErrorCode::kBadArgument,
+                "quality: gradient angles must be CV_32F, the size of the edges");
   Quality q;
   q.lines = static_cast<int>(lines.size());
   if (q.lines > o.n_max) return q;
   std::vector<detail::PreparedLine> P;
   P.reserve(lines.size());
-  for (const auto& l : lines) P.push_back(detail::prepareLine(l, edges, angles, o.alignment_tol_deg));
+  for (const auto& l : lines)
+    P.push_back(detail::prepareLine(l, edges, angles, o.alignment_tol_deg));
   const size_t n = P.size();
   std::vector<uint8_t> rel(n * n, 0);
   std::vector<std::pair<int, int>> parallel;

@@ -68,8 +68,8 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
   // (see part()). Most maxima at low T_H run through texture and are dismissed without a walk
   // or part-way through it; the result is the same as walking.
   bound_ready_ = pruning_ && o_.rho_step_px == 1.0 && o_.theta_step_deg == 1.0;
-  const bool incremental = !edges_.empty() && edges_.size() == edges.size() && dx.data == dx_.data &&
-                           dy.data == dy_.data;
+  const bool incremental = !edges_.empty() && edges_.size() == edges.size() &&
+                           dx.data == dx_.data && dy.data == dy_.data;
   if (incremental) {
     // Same derivatives, other edges (the next T_H of a surface): undo the last claims, then
     // update only the pixels whose edge state changed.
@@ -137,8 +137,10 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
       }
       part_x_.resize(static_cast<size_t>(edges.cols));
       part_y_.resize(static_cast<size_t>(edges.rows));
-      for (int x = 0; x < edges.cols; ++x) part_x_[static_cast<size_t>(x)] = static_cast<uint8_t>(x * kParts / edges.cols);
-      for (int y = 0; y < edges.rows; ++y) part_y_[static_cast<size_t>(y)] = static_cast<uint8_t>(y * kParts / edges.rows);
+      for (int x = 0; x < edges.cols; ++x)
+        part_x_[static_cast<size_t>(x)] = static_cast<uint8_t>(x * kParts / edges.cols);
+      for (int y = 0; y < edges.rows; ++y)
+        part_y_[static_cast<size_t>(y)] = static_cast<uint8_t>(y * kParts / edges.rows);
       // One more cell at the end: where unvote() sends the decrements of the cells it keeps.
       aligned_.assign((static_cast<size_t>(num_angle_) * (num_rho_ + 2) + 1) * kParts, 0);
       dummy_cell_ = static_cast<int>(static_cast<size_t>(num_angle_) * (num_rho_ + 2) * kParts);
@@ -186,7 +188,8 @@ void LineExplainer::reset(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat
 
 uchar LineExplainer::directionBit(float ga) {
   if (!(ga == ga)) return 0;  // no edge, or no gradient: nothing counts
-  const int bin = std::clamp(static_cast<int>(ga * static_cast<float>(kDirections / CV_PI)), 0, kDirections - 1);
+  const int bin = std::clamp(static_cast<int>(ga * static_cast<float>(kDirections / CV_PI)), 0,
+                             kDirections - 1);
   return static_cast<uchar>(1u << bin);
 }
 
@@ -239,7 +242,8 @@ void LineExplainer::startOver() {
 
 void LineExplainer::resetRemoving(const cv::Mat& edges, const int* begin, const int* end) {
   if (edges_.empty() || edges.size() != edges_.size() || edges.type() != CV_8UC1)
-    throw Error(ErrorCode::kBadArgument, "line explainer: removing pixels needs edges of the last map's size");
+    throw Error(ErrorCode::kBadArgument,
+                "line explainer: removing pixels needs edges of the last map's size");
   const float nan = std::numeric_limits<float>::quiet_NaN();
   startOver();
   const int W = edges.cols, H = edges.rows;
@@ -266,16 +270,18 @@ void LineExplainer::resetRemoving(const cv::Mat& edges, const int* begin, const 
 // addToCells()'s cells eight at a time where the CPU has AVX2 (checked once, in the constructor):
 // the same single-precision operations lane by lane as its four-cell loop (no fused
 // multiply-add: the target is AVX2 alone). Returns the number of cells done (a multiple of 8).
-__attribute__((target("avx2"))) int LineExplainer::addToCellsEight(int16_t* table, int j0, int count, float ga,
-                                                                   float limit, float fx, float fy, int part_x,
+__attribute__((target("avx2"))) int LineExplainer::addToCellsEight(int16_t* table, int j0,
+                                                                   int count, float ga, float limit,
+                                                                   float fx, float fy, int part_x,
                                                                    int part_y, int delta) {
   const float pi = static_cast<float>(CV_PI);
   const float tol = static_cast<float>(o_.alignment_tol_deg * CV_PI / 180.0 + 1e-5);
-  static_assert(kParts == 1 || kParts == 2 || kParts == 4 || kParts == 8, "kParts must be a power of two up to 8");
+  static_assert(kParts == 1 || kParts == 2 || kParts == 4 || kParts == 8,
+                "kParts must be a power of two up to 8");
   constexpr int kPartsLog2 = kParts == 1 ? 0 : kParts == 2 ? 1 : kParts == 4 ? 2 : 3;
   const __m256 v_ga = _mm256_set1_ps(ga), v_pi = _mm256_set1_ps(pi), v_tol = _mm256_set1_ps(tol),
-               v_limit = _mm256_set1_ps(limit), v_fx = _mm256_set1_ps(fx), v_fy = _mm256_set1_ps(fy),
-               v_sign = _mm256_set1_ps(-0.0f);
+               v_limit = _mm256_set1_ps(limit), v_fx = _mm256_set1_ps(fx),
+               v_fy = _mm256_set1_ps(fy), v_sign = _mm256_set1_ps(-0.0f);
   const __m256i v_part_x = _mm256_set1_epi32(part_x), v_part_y = _mm256_set1_epi32(part_y),
                 v_dummy = _mm256_set1_epi32(dummy_cell_);
   alignas(32) int e8[8];
@@ -285,7 +291,8 @@ __attribute__((target("avx2"))) int LineExplainer::addToCellsEight(int16_t* tabl
     const size_t j = static_cast<size_t>(j0 + k);
     const __m256 d = _mm256_andnot_ps(v_sign, _mm256_sub_ps(v_ga, _mm256_loadu_ps(&ext_theta_[j])));
     const __m256 a = _mm256_min_ps(d, _mm256_sub_ps(v_pi, d));
-    const __m256 kept = _mm256_or_ps(_mm256_cmp_ps(a, v_tol, _CMP_GT_OQ), _mm256_cmp_ps(a, v_limit, _CMP_LT_OQ));
+    const __m256 kept =
+        _mm256_or_ps(_mm256_cmp_ps(a, v_tol, _CMP_GT_OQ), _mm256_cmp_ps(a, v_limit, _CMP_LT_OQ));
     if (_mm256_movemask_ps(kept) == 0xFF) continue;
     const __m256 v = _mm256_add_ps(_mm256_mul_ps(v_fx, _mm256_loadu_ps(&ext_cos_[j])),
                                    _mm256_mul_ps(v_fy, _mm256_loadu_ps(&ext_sin_[j])));
@@ -295,7 +302,8 @@ __attribute__((target("avx2"))) int LineExplainer::addToCellsEight(int16_t* tabl
         _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&ext_row_[j])),
                          _mm256_slli_epi32(_mm256_cvtps_epi32(v), kPartsLog2)),
         part);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(e8), _mm256_blendv_epi8(e, v_dummy, _mm256_castps_si256(kept)));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e8),
+                       _mm256_blendv_epi8(e, v_dummy, _mm256_castps_si256(kept)));
     for (int q = 0; q < 8; ++q) table[e8[q]] += d16;
   }
   return k;
@@ -337,7 +345,8 @@ void LineExplainer::addToCells(int16_t* table, int x, int y, float ga, float lim
   const int j0 = centre - span + ext_offset_, count = 2 * span + 1;
   // Entry of cell j of the wrapped tables at rho index r (cvRound of the pixel's rho there).
   auto entry = [&](int j, int r) {
-    return ext_row_[static_cast<size_t>(j)] + r * kParts + (ext_steep_[static_cast<size_t>(j)] ? part_y : part_x);
+    return ext_row_[static_cast<size_t>(j)] + r * kParts +
+           (ext_steep_[static_cast<size_t>(j)] ? part_y : part_x);
   };
   int k = 0;
 #if ROVIS_EXPLAINER_AVX2
@@ -363,14 +372,18 @@ void LineExplainer::addToCells(int16_t* table, int x, int y, float ga, float lim
     // Not voted (a > tol) or still countable (a < limit): left as it is.
     const __m128 kept = _mm_or_ps(_mm_cmpgt_ps(a, v_tol), _mm_cmplt_ps(a, v_limit));
     if (_mm_movemask_ps(kept) == 0xF) continue;
-    const __m128 v = _mm_add_ps(_mm_mul_ps(v_fx, _mm_loadu_ps(&ext_cos_[j])), _mm_mul_ps(v_fy, _mm_loadu_ps(&ext_sin_[j])));
+    const __m128 v = _mm_add_ps(_mm_mul_ps(v_fx, _mm_loadu_ps(&ext_cos_[j])),
+                                _mm_mul_ps(v_fy, _mm_loadu_ps(&ext_sin_[j])));
     const __m128i steep = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&ext_steep_[j]));
-    const __m128i part = _mm_or_si128(_mm_and_si128(steep, v_part_y), _mm_andnot_si128(steep, v_part_x));
-    const __m128i e = _mm_add_epi32(_mm_add_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(&ext_row_[j])),
-                                                  _mm_slli_epi32(_mm_cvtps_epi32(v), kPartsLog2)),
-                                    part);
+    const __m128i part =
+        _mm_or_si128(_mm_and_si128(steep, v_part_y), _mm_andnot_si128(steep, v_part_x));
+    const __m128i e =
+        _mm_add_epi32(_mm_add_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(&ext_row_[j])),
+                                    _mm_slli_epi32(_mm_cvtps_epi32(v), kPartsLog2)),
+                      part);
     const __m128i keep = _mm_castps_si128(kept);
-    _mm_store_si128(reinterpret_cast<__m128i*>(e4), _mm_or_si128(_mm_and_si128(keep, v_dummy), _mm_andnot_si128(keep, e)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(e4),
+                    _mm_or_si128(_mm_and_si128(keep, v_dummy), _mm_andnot_si128(keep, e)));
     table[e4[0]] += d16;
     table[e4[1]] += d16;
     table[e4[2]] += d16;
@@ -382,7 +395,8 @@ void LineExplainer::addToCells(int16_t* table, int x, int y, float ga, float lim
     const float a = apart(ga, ext_theta_[static_cast<size_t>(j)]);
     if (a > tol) continue;    // it did not vote there
     if (a < limit) continue;  // it may still count there
-    table[entry(j, cvRound(fx * ext_cos_[static_cast<size_t>(j)] + fy * ext_sin_[static_cast<size_t>(j)]))] += static_cast<int16_t>(delta);
+    table[entry(j, cvRound(fx * ext_cos_[static_cast<size_t>(j)] +
+                           fy * ext_sin_[static_cast<size_t>(j)]))] += static_cast<int16_t>(delta);
   }
 }
 
@@ -444,7 +458,8 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     for (int k : claimer_buckets_[static_cast<size_t>(((b0 + db) % nb + nb) % nb)]) {
       if (angleApart(l, claimers_[static_cast<size_t>(k)]) > max_dt) continue;
       const auto& span = claimer_spans_[static_cast<size_t>(k)];
-      if (std::abs(distance(span[0])) <= o.merge_distance_px && std::abs(distance(span[1])) <= o.merge_distance_px)
+      if (std::abs(distance(span[0])) <= o.merge_distance_px &&
+          std::abs(distance(span[1])) <= o.merge_distance_px)
         return 0;
     }
   // Room for three pixels per step plus the one the branch-free store writes past the count.
@@ -504,12 +519,13 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     const double nan_d = std::numeric_limits<double>::quiet_NaN();
     const __m128d v_sign = _mm_set1_pd(-0.0), v_c = _mm_set1_pd(c), v_s = _mm_set1_pd(s),
                   v_rho = _mm_set1_pd(rho), v_one = _mm_set1_pd(1.0), v_pi = _mm_set1_pd(CV_PI),
-                  v_theta = _mm_set1_pd(theta), v_tol = _mm_set1_pd(tol), v_bridge = _mm_set1_pd(bridge_tol),
-                  v_dt = _mm_set1_pd(max_dt);
+                  v_theta = _mm_set1_pd(theta), v_tol = _mm_set1_pd(tol),
+                  v_bridge = _mm_set1_pd(bridge_tol), v_dt = _mm_set1_pd(max_dt);
 #endif
-    // Blocks of steps: first which steps have an edge pixel within reach (the dilated map), as a
-    // bit mask without branches, then only those steps, one by one (a step without one changes
-    // nothing; a coin-toss branch per step cost more than the rest of an empty step).
+    // Blocks of steps: first which steps have a pixel within reach whose gradient direction the
+    // walk can count or bridge (near_v_ / near_h_), as a bit mask without branches, then only
+    // those steps, one by one (a step without one changes nothing; a coin-toss branch per step
+    // cost more than the rest of an empty step).
     constexpr int kBlock = 32;
     int mcs[kBlock];
     for (int i0 = i_lo; i0 < i_hi; i0 += kBlock) {
@@ -530,17 +546,22 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
       // Four steps at a time: m0 + i * dm in double and rounded to nearest as cvRound does
       // (_mm_cvtpd_epi32), the look-ups one by one.
       for (; i + 4 <= i1; i += 4) {
-        const __m128i lo = _mm_cvtpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_set_pd(i + 1, i), v_dm), v_m0));
-        const __m128i hi = _mm_cvtpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_set_pd(i + 3, i + 2), v_dm), v_m0));
+        const __m128i lo =
+            _mm_cvtpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_set_pd(i + 1, i), v_dm), v_m0));
+        const __m128i hi =
+            _mm_cvtpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_set_pd(i + 3, i + 2), v_dm), v_m0));
         const __m128i mc4 = _mm_unpacklo_epi64(lo, hi);
         _mm_storeu_si128(reinterpret_cast<__m128i*>(&mcs[i - i0]), mc4);
-        const __m128i inside = _mm_and_si128(_mm_cmpgt_epi32(mc4, v_minus1), _mm_cmplt_epi32(mc4, v_m));
+        const __m128i inside =
+            _mm_and_si128(_mm_cmpgt_epi32(mc4, v_minus1), _mm_cmplt_epi32(mc4, v_m));
         alignas(16) int c4[4];
         _mm_store_si128(reinterpret_cast<__m128i*>(c4), _mm_and_si128(mc4, inside));
         const int outside = ~_mm_movemask_ps(_mm_castsi128_ps(inside));
         for (int q = 0; q < 4; ++q) {
-          const uchar any = kSteep ? near_data[static_cast<size_t>(i + q) * near_step + static_cast<size_t>(c4[q])]
-                                   : near_data[static_cast<size_t>(c4[q]) * near_step + static_cast<size_t>(i + q)];
+          const uchar any =
+              kSteep
+                  ? near_data[static_cast<size_t>(i + q) * near_step + static_cast<size_t>(c4[q])]
+                  : near_data[static_cast<size_t>(c4[q]) * near_step + static_cast<size_t>(i + q)];
           mask |= static_cast<uint32_t>((outside >> q & 1) | ((any & reach) != 0)) << (i + q - i0);
         }
       }
@@ -554,103 +575,107 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
         mask |= static_cast<uint32_t>(!inside | ((any & reach) != 0)) << (i - i0);
       }
       while (mask) {
-      const int i = i0 + __builtin_ctz(mask);
-      mask &= mask - 1;
-      const int mc = mcs[i - i0];
-      // The three pixels across the line, without branches on the data (edge or not, aligned or
-      // not, claimed or not: in texture each is a coin toss, and mispredicted branches cost more
-      // than the arithmetic). NaN angles (no edge) fail every comparison.
-      int hits = 0;
-      bool bridge = false;
-      const auto pixel = [&](int x, int y) {
-        const size_t at = static_cast<size_t>(y) * row + static_cast<size_t>(x);
-        const float ga = gang[at];
-        const float owner = claimed[at];
-        const bool near = std::abs(x * c + y * s - rho) <= 1.0;
-        const double a_this = apart(ga, theta);
-        const bool aligned = near & (a_this <= tol);
-        // Tilted but not across it: bridges a gap without counting.
-        bridge |= near & (a_this > tol) & (a_this <= bridge_tol);
-        // Claimed by a stronger line that explains this pixel's gradient at least as well (with a
-        // margin of merge_angle_deg against gradient noise): not evidence for this one (an
-        // accumulator side lobe). A border crossing a strong line keeps the shared pixels whose
-        // gradient is its own. A claimed pixel keeps its owner: only unclaimed ones are taken.
-        const bool unclaimed = !(owner == owner);
-        const bool countable = aligned & (unclaimed | (a_this + max_dt < apart(ga, owner)));
-        own[count] = cv::Point(x, y);
-        count += static_cast<size_t>(aligned & unclaimed);
-        hits += countable;
-      };
-      if (mc >= 1 && mc + 1 < m) {  // all three inside: no bounds tests
+        const int i = i0 + __builtin_ctz(mask);
+        mask &= mask - 1;
+        const int mc = mcs[i - i0];
+        // The three pixels across the line, without branches on the data (edge or not, aligned or
+        // not, claimed or not: in texture each is a coin toss, and mispredicted branches cost more
+        // than the arithmetic). NaN angles (no edge) fail every comparison.
+        int hits = 0;
+        bool bridge = false;
+        const auto pixel = [&](int x, int y) {
+          const size_t at = static_cast<size_t>(y) * row + static_cast<size_t>(x);
+          const float ga = gang[at];
+          const float owner = claimed[at];
+          const bool near = std::abs(x * c + y * s - rho) <= 1.0;
+          const double a_this = apart(ga, theta);
+          const bool aligned = near & (a_this <= tol);
+          // Tilted but not across it: bridges a gap without counting.
+          bridge |= near & (a_this > tol) & (a_this <= bridge_tol);
+          // Claimed by a stronger line that explains this pixel's gradient at least as well (with a
+          // margin of merge_angle_deg against gradient noise): not evidence for this one (an
+          // accumulator side lobe). A border crossing a strong line keeps the shared pixels whose
+          // gradient is its own. A claimed pixel keeps its owner: only unclaimed ones are taken.
+          const bool unclaimed = !(owner == owner);
+          const bool countable = aligned & (unclaimed | (a_this + max_dt < apart(ga, owner)));
+          own[count] = cv::Point(x, y);
+          count += static_cast<size_t>(aligned & unclaimed);
+          hits += countable;
+        };
+        if (mc >= 1 && mc + 1 < m) {  // all three inside: no bounds tests
 #if defined(__SSE2__)
-        // The three pixels in two pairs of doubles (the fourth lane a NaN that fails every
-        // test): the same double operations as pixel(), lane by lane.
-        const int x0 = kSteep ? mc - 1 : i, y0 = kSteep ? i : mc - 1;
-        const size_t at0 = static_cast<size_t>(y0) * row + static_cast<size_t>(x0);
-        const size_t d1 = kSteep ? 1 : row;  // from one pixel to the next across the line
-        const __m128d g_lo = _mm_set_pd(gang[at0 + d1], gang[at0]);
-        const __m128d g_hi = _mm_set_pd(nan_d, gang[at0 + 2 * d1]);
-        const __m128d o_lo = _mm_set_pd(claimed[at0 + d1], claimed[at0]);
-        const __m128d o_hi = _mm_set_pd(nan_d, claimed[at0 + 2 * d1]);
-        // Distances to the line: x * c + y * s - rho with x, y of each pixel.
-        const __m128d x_lo = kSteep ? _mm_set_pd(x0 + 1, x0) : _mm_set1_pd(x0);
-        const __m128d x_hi = _mm_set1_pd(kSteep ? x0 + 2 : x0);
-        const __m128d y_lo = kSteep ? _mm_set1_pd(y0) : _mm_set_pd(y0 + 1, y0);
-        const __m128d y_hi = _mm_set1_pd(kSteep ? y0 : y0 + 2);
-        const auto dist = [&](__m128d x, __m128d y) {
-          return _mm_andnot_pd(v_sign, _mm_sub_pd(_mm_add_pd(_mm_mul_pd(x, v_c), _mm_mul_pd(y, v_s)), v_rho));
-        };
-        const auto apart2 = [&](__m128d a, __m128d b) {
-          const __m128d d = _mm_andnot_pd(v_sign, _mm_sub_pd(a, b));
-          return _mm_min_pd(_mm_sub_pd(v_pi, d), d);  // std::min(d, pi - d)
-        };
-        const int near_bits = _mm_movemask_pd(_mm_cmple_pd(dist(x_lo, y_lo), v_one)) |
-                              _mm_movemask_pd(_mm_cmple_pd(dist(x_hi, y_hi), v_one)) << 2;
-        const __m128d a_lo = apart2(g_lo, v_theta), a_hi = apart2(g_hi, v_theta);
-        const int aligned = near_bits & (_mm_movemask_pd(_mm_cmple_pd(a_lo, v_tol)) |
-                                         _mm_movemask_pd(_mm_cmple_pd(a_hi, v_tol)) << 2);
-        const int tilted =
-            near_bits &
-            (_mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(a_lo, v_tol), _mm_cmple_pd(a_lo, v_bridge))) |
-             _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(a_hi, v_tol), _mm_cmple_pd(a_hi, v_bridge))) << 2);
-        const int unclaimed =
-            _mm_movemask_pd(_mm_cmpunord_pd(o_lo, o_lo)) | _mm_movemask_pd(_mm_cmpunord_pd(o_hi, o_hi)) << 2;
-        const int better =
-            _mm_movemask_pd(_mm_cmplt_pd(_mm_add_pd(a_lo, v_dt), apart2(g_lo, o_lo))) |
-            _mm_movemask_pd(_mm_cmplt_pd(_mm_add_pd(a_hi, v_dt), apart2(g_hi, o_hi))) << 2;
-        const int countable = aligned & (unclaimed | better);
-        const int taken = aligned & unclaimed;
-        for (int k = 0; k < 3; ++k) {
-          own[count] = kSteep ? cv::Point(x0 + k, y0) : cv::Point(x0, y0 + k);
-          count += static_cast<size_t>(taken >> k & 1);
-        }
-        hits = (0xE994 >> (2 * countable)) & 3;  // bits set in countable (2 bits per value 0-7)
-        bridge = tilted != 0;
+          // The three pixels in two pairs of doubles (the fourth lane a NaN that fails every
+          // test): the same double operations as pixel(), lane by lane.
+          const int x0 = kSteep ? mc - 1 : i, y0 = kSteep ? i : mc - 1;
+          const size_t at0 = static_cast<size_t>(y0) * row + static_cast<size_t>(x0);
+          const size_t d1 = kSteep ? 1 : row;  // from one pixel to the next across the line
+          const __m128d g_lo = _mm_set_pd(gang[at0 + d1], gang[at0]);
+          const __m128d g_hi = _mm_set_pd(nan_d, gang[at0 + 2 * d1]);
+          const __m128d o_lo = _mm_set_pd(claimed[at0 + d1], claimed[at0]);
+          const __m128d o_hi = _mm_set_pd(nan_d, claimed[at0 + 2 * d1]);
+          // Distances to the line: x * c + y * s - rho with x, y of each pixel.
+          const __m128d x_lo = kSteep ? _mm_set_pd(x0 + 1, x0) : _mm_set1_pd(x0);
+          const __m128d x_hi = _mm_set1_pd(kSteep ? x0 + 2 : x0);
+          const __m128d y_lo = kSteep ? _mm_set1_pd(y0) : _mm_set_pd(y0 + 1, y0);
+          const __m128d y_hi = _mm_set1_pd(kSteep ? y0 : y0 + 2);
+          const auto dist = [&](__m128d x, __m128d y) {
+            return _mm_andnot_pd(
+                v_sign, _mm_sub_pd(_mm_add_pd(_mm_mul_pd(x, v_c), _mm_mul_pd(y, v_s)), v_rho));
+          };
+          const auto apart2 = [&](__m128d a, __m128d b) {
+            const __m128d d = _mm_andnot_pd(v_sign, _mm_sub_pd(a, b));
+            return _mm_min_pd(_mm_sub_pd(v_pi, d), d);  // std::min(d, pi - d)
+          };
+          const int near_bits = _mm_movemask_pd(_mm_cmple_pd(dist(x_lo, y_lo), v_one)) |
+                                _mm_movemask_pd(_mm_cmple_pd(dist(x_hi, y_hi), v_one)) << 2;
+          const __m128d a_lo = apart2(g_lo, v_theta), a_hi = apart2(g_hi, v_theta);
+          const int aligned = near_bits & (_mm_movemask_pd(_mm_cmple_pd(a_lo, v_tol)) |
+                                           _mm_movemask_pd(_mm_cmple_pd(a_hi, v_tol)) << 2);
+          const int tilted =
+              near_bits &
+              (_mm_movemask_pd(
+                   _mm_and_pd(_mm_cmpgt_pd(a_lo, v_tol), _mm_cmple_pd(a_lo, v_bridge))) |
+               _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(a_hi, v_tol), _mm_cmple_pd(a_hi, v_bridge)))
+                   << 2);
+          const int unclaimed = _mm_movemask_pd(_mm_cmpunord_pd(o_lo, o_lo)) |
+                                _mm_movemask_pd(_mm_cmpunord_pd(o_hi, o_hi)) << 2;
+          const int better =
+              _mm_movemask_pd(_mm_cmplt_pd(_mm_add_pd(a_lo, v_dt), apart2(g_lo, o_lo))) |
+              _mm_movemask_pd(_mm_cmplt_pd(_mm_add_pd(a_hi, v_dt), apart2(g_hi, o_hi))) << 2;
+          const int countable = aligned & (unclaimed | better);
+          const int taken = aligned & unclaimed;
+          for (int k = 0; k < 3; ++k) {
+            own[count] = kSteep ? cv::Point(x0 + k, y0) : cv::Point(x0, y0 + k);
+            count += static_cast<size_t>(taken >> k & 1);
+          }
+          hits = (0xE994 >> (2 * countable)) & 3;  // bits set in countable (2 bits per value 0-7)
+          bridge = tilted != 0;
 #else
-        for (int k = -1; k <= 1; ++k) kSteep ? pixel(mc + k, i) : pixel(i, mc + k);
+          for (int k = -1; k <= 1; ++k) kSteep ? pixel(mc + k, i) : pixel(i, mc + k);
 #endif
-      } else {
-        for (int k = -1; k <= 1; ++k) {
-          const int x = kSteep ? mc + k : i;
-          const int y = kSteep ? i : mc + k;
-          if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
-          pixel(x, y);
+        } else {
+          for (int k = -1; k <= 1; ++k) {
+            const int x = kSteep ? mc + k : i;
+            const int y = kSteep ? i : mc + k;
+            if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
+            pixel(x, y);
+          }
         }
-      }
-      bound_left -= hits;
-      // One vote per row or column, so that a blob of edge pixels does not count thrice. A step
-      // without a hit where the border goes on with its gradient tilted does not break the run.
-      // Before the first hit `last` is far back, so a run starts exactly where the gap is too long.
-      const bool hit = hits > 0;
-      const bool gap_ok = i - last <= max_gap;
-      last = (hit | (bridge & gap_ok)) ? i : last;
-      run = hit ? (gap_ok ? run + 1 : 1) : run;
-      run_start = (hit & !gap_ok) ? i : run_start;
-      if (run > fresh) {
-        fresh = run;
-        best_a = run_start;
-        best_b = i;
-      }
+        bound_left -= hits;
+        // One vote per row or column, so that a blob of edge pixels does not count thrice. A step
+        // without a hit where the border goes on with its gradient tilted does not break the run.
+        // Before the first hit `last` is far back, so a run starts exactly where the gap is too
+        // long.
+        const bool hit = hits > 0;
+        const bool gap_ok = i - last <= max_gap;
+        last = (hit | (bridge & gap_ok)) ? i : last;
+        run = hit ? (gap_ok ? run + 1 : 1) : run;
+        run_start = (hit & !gap_ok) ? i : run_start;
+        if (run > fresh) {
+          fresh = run;
+          best_a = run_start;
+          best_b = i;
+        }
       }
     }
     return WalkResult{fresh, best_a, best_b, count};
@@ -668,7 +693,8 @@ int LineExplainer::explain(const cv::Vec3f& maximum) {
     // A claimed pixel leaves the bound of the lines it can no longer count for.
     if (bound_ready_) unvote(p, owner);
   }
-  claimer_buckets_[static_cast<size_t>(bucketOf(l.theta))].push_back(static_cast<int>(claimers_.size()));
+  claimer_buckets_[static_cast<size_t>(bucketOf(l.theta))].push_back(
+      static_cast<int>(claimers_.size()));
   claimers_.push_back(l);
   auto at = [&](int i) {
     const double mc = m0 + i * dm;

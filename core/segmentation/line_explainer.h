@@ -22,11 +22,11 @@ namespace rovis::segmentation {
 // longest contiguous run (gaps up to max_gap_px; a pixel tilted within bridge_tol_deg bridges
 // without counting) of edge pixels within 1 px whose gradient lies
 // across it (alignment_tol_deg) and that no stronger line claimed with a gradient it explains as
-// well; maxima with at most min_line_px votes, runs of at most min_line_px, and near-duplicates of a stronger line (merge_angle_deg,
-// merge_distance_px), give 0; otherwise the maximum claims its pixels. This removes the side
-// lobes of the accumulator (lines 1-2 degrees off a strong edge, crossing it, which collect tens
-// of votes from its pixel staircase) and lines strung through text and wood grain, without
-// merging nearby parallel borders. Nothing here depends on T_HG.
+// well; maxima with at most min_line_px votes, runs of at most min_line_px, and near-duplicates of
+// a stronger line (merge_angle_deg, merge_distance_px), give 0; otherwise the maximum claims its
+// pixels. This removes the side lobes of the accumulator (lines 1-2 degrees off a strong edge,
+// crossing it, which collect tens of votes from its pixel staircase) and lines strung through text
+// and wood grain, without merging nearby parallel borders. Nothing here depends on T_HG.
 class LineExplainer {
  public:
   // edges, dx, dy: the ROI's Canny edges and derivatives (ROI coordinates). pruning = false
@@ -59,10 +59,10 @@ class LineExplainer {
   static constexpr int kDirections = 8;
   cv::Mat dir_bits_, near_v_, near_h_;
   static uchar directionBit(float ga);
-  uchar directionMask(double theta) const;  // the bins a walk at theta can count or bridge
+  uchar directionMask(double theta) const;    // the bins a walk at theta can count or bridge
   void nearRow(int y, int x_from, int x_to);  // near_v_, near_h_ of row y in [x_from, x_to)
   BoundaryOptions o_;
-  std::vector<Line> claimers_;  // ROI coordinates
+  std::vector<Line> claimers_;                             // ROI coordinates
   std::vector<std::array<cv::Point2d, 2>> claimer_spans_;  // ends of each one's longest run
   // claimers_ by angle, in buckets merge_angle_deg wide (at least 1 degree): a near-duplicate
   // lies in its own bucket or a neighbour (cyclically).
@@ -82,7 +82,7 @@ class LineExplainer {
   // reaches a part knows how many countable pixels the rest of it can still have.
   std::vector<int16_t> aligned_;          // votes of the current edges
   std::vector<int16_t> bound_;            // aligned_ minus the votes claims took away
-  static constexpr int kParts = 2;  // 4: as fast, 8: 10 % slower (fourteenth session)
+  static constexpr int kParts = 2;        // 4: as fast, 8: 10 % slower (fourteenth session)
   std::vector<uint8_t> steep_;            // per angle cell: its walks step in y
   std::vector<uint8_t> part_x_, part_y_;  // the part of each column and of each row
   int ext_offset_ = 0;                    // wrapped copies of the tables (see unvote())
@@ -91,16 +91,17 @@ class LineExplainer {
   std::vector<int> ext_steep_;  // -1 where the cell's walks are steep, else 0
   int dummy_cell_ = 0;          // entry past the cells (see unvote())
   int part(int n, int x, int y) const {
-    return steep_[static_cast<size_t>(n)] ? part_y_[static_cast<size_t>(y)] : part_x_[static_cast<size_t>(x)];
+    return steep_[static_cast<size_t>(n)] ? part_y_[static_cast<size_t>(y)]
+                                          : part_x_[static_cast<size_t>(x)];
   }
 
-  cv::Mat dx_, dy_;                       // what the angles were computed from
-  std::vector<cv::Point> claimed_list_;   // pixels claimed since the last reset
+  cv::Mat dx_, dy_;                      // what the angles were computed from
+  std::vector<cv::Point> claimed_list_;  // pixels claimed since the last reset
   void unvote(const cv::Point& p, float owner);
   bool avx2_ = false;
 #if ROVIS_EXPLAINER_AVX2
-  int addToCellsEight(int16_t* table, int j0, int count, float ga, float limit, float fx, float fy, int part_x,
-                      int part_y, int delta);
+  int addToCellsEight(int16_t* table, int j0, int count, float ga, float limit, float fx, float fy,
+                      int part_x, int part_y, int delta);
 #endif
   void voteAligned(int x, int y, float ga, int sign);
   // Adds delta to the cells of table (aligned_ or bound_) that pixel (x, y) with gradient

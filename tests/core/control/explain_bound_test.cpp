@@ -23,10 +23,13 @@ class PruningBound : public ::testing::TestWithParam<bool> {
 };
 
 INSTANTIATE_TEST_SUITE_P(LineExplainer, PruningBound, ::testing::Values(true, false),
-                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Avx2" : "Sse2"; });
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? "Avx2" : "Sse2";
+                         });
 
 TEST_P(PruningBound, NeverChangesAMaximumsEvidence) {
-  for (const auto& [seed, lux] : {std::make_pair(1, 500.0), std::make_pair(5, 40.0), std::make_pair(12, 1200.0)}) {
+  for (const auto& [seed, lux] :
+       {std::make_pair(1, 500.0), std::make_pair(5, 40.0), std::make_pair(12, 1200.0)}) {
     const SurfaceInput in = test::deskSurfaceInput(seed, lux);
     std::optional<segmentation::LineExplainer> pruned, full;
     int lines = 0, maxima = 0;
@@ -40,7 +43,8 @@ TEST_P(PruningBound, NeverChangesAMaximumsEvidence) {
         std::vector<int> leaving;
         for (int y = 0; y < edges.rows; ++y)
           for (int x = 0; x < edges.cols; ++x)
-            if (previous.at<uchar>(y, x) && !edges.at<uchar>(y, x)) leaving.push_back(y * edges.cols + x);
+            if (previous.at<uchar>(y, x) && !edges.at<uchar>(y, x))
+              leaving.push_back(y * edges.cols + x);
         ASSERT_EQ(cv::countNonZero(edges & ~previous), 0) << "the edge maps must be nested";
         pruned->resetRemoving(edges, leaving.data(), leaving.data() + leaving.size());
         full.emplace(edges, in.dx, in.dy, in.boundary, false);
@@ -50,10 +54,12 @@ TEST_P(PruningBound, NeverChangesAMaximumsEvidence) {
       }
       std::vector<cv::Vec3f> raw;
       cv::HoughLines(edges, raw, 1, CV_PI / 180, in.boundary.min_line_px);
-      if (raw.size() > static_cast<size_t>(in.boundary.max_maxima)) raw.resize(static_cast<size_t>(in.boundary.max_maxima));
+      if (raw.size() > static_cast<size_t>(in.boundary.max_maxima))
+        raw.resize(static_cast<size_t>(in.boundary.max_maxima));
       for (const auto& m : raw) {
         const int a = pruned->explain(m), b = full->explain(m);
-        ASSERT_EQ(a, b) << "scene " << seed << " T_H " << th << " maximum (" << m[0] << ", " << m[1] << ", " << m[2] << ")";
+        ASSERT_EQ(a, b) << "scene " << seed << " T_H " << th << " maximum (" << m[0] << ", " << m[1]
+                        << ", " << m[2] << ")";
         lines += a > 0;
       }
       maxima += static_cast<int>(raw.size());
