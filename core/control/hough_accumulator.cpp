@@ -35,7 +35,6 @@ HoughAccumulator::HoughAccumulator(cv::Size image) : size_(image) {
 void HoughAccumulator::clear() { std::fill(accum_.begin(), accum_.end(), 0); }
 
 void HoughAccumulator::vote(int x, int y, int sign) {
-  const int offset = (num_rho_ - 1) / 2;
   int* a = accum_.data();
   int n = 0;
 #if defined(__SSE2__)
@@ -58,8 +57,7 @@ void HoughAccumulator::vote(int x, int y, int sign) {
 #endif
   for (; n < num_angle_; ++n) {
     const float v = static_cast<float>(x) * cos_[n] + static_cast<float>(y) * sin_[n];
-    const int r = cvRound(v) + offset;
-    a[(n + 1) * (num_rho_ + 2) + r + 1] += sign;
+    a[row_base_[static_cast<size_t>(n)] + cvRound(v)] += sign;
   }
 }
 

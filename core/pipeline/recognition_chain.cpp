@@ -434,7 +434,8 @@ StereoResult recognizeWorking(const cv::Mat& left, const cv::Mat& right,
     kept_matches = mergeCoverParts(std::move(kept_matches), res.left, grey_L, grey_R, calib, o);
     addOccludedBooks(&res, &kept_matches, grey_L, grey_R, calib, o);
     std::vector<Quad> seen_through;
-    dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights, &seen_through, &first_heights);
+    dropCoverParts(&kept_matches, &res, grey_L, grey_R, calib, o, matches, &heights, &seen_through,
+                   &first_heights);
     if (seen_through.empty() || round == 2) break;
     const size_t n_before = matches.size();
     matches.erase(std::remove_if(matches.begin(), matches.end(),

@@ -7,7 +7,7 @@
 
 #include <opencv2/core.hpp>
 
-// GCC and Clang on x86-64: unvote() uses AVX2 where the CPU has it (decided at run time).
+// GCC and Clang on x86-64: addToCells() uses AVX2 where the CPU has it (decided at run time).
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define ROVIS_EXPLAINER_AVX2 1
 #else
@@ -70,35 +70,36 @@ class LineExplainer {
   double bucket_width_ = 1.0;
   int bucketOf(double theta) const;
   std::vector<cv::Point> own_;
-  // Aligned-vote accumulator bounding the own evidence (see reset()).
+  // Aligned-vote accumulator bounding the own evidence (see reset(); line_explainer_bound.cpp).
   bool pruning_ = true;
   bool bound_ready_ = false;
   int num_angle_ = 0, num_rho_ = 0;
-  std::vector<float> tab_sin_, tab_cos_, tab_theta_;
   // int16: a cell counts pixels of one line through the ROI (< 32768), and half the memory
   // keeps the random access of claims in cache.
   // Per cell kParts counts side by side: the pixels in each part of the walk (the ROI cut into
   // kParts bands of columns for walks along rows, of rows for steep lines), so that a walk that
   // reaches a part knows how many countable pixels the rest of it can still have.
-  std::vector<int16_t> aligned_;          // votes of the current edges
-  std::vector<int16_t> bound_;            // aligned_ minus the votes claims took away
-  static constexpr int kParts = 2;        // 4: as fast, 8: 10 % slower (fourteenth session)
+  std::vector<int16_t> aligned_;    // votes of the current edges
+  std::vector<int16_t> bound_;      // aligned_ minus the votes claims took away
+  static constexpr int kParts = 2;  // 4: as fast, 8: 10 % slower (fourteenth session)
+  static_assert(kParts == 1 || kParts == 2 || kParts == 4 || kParts == 8,
+                "kParts must be a power of two up to 8");
+  static constexpr int kPartsLog2 = kParts == 1 ? 0 : kParts == 2 ? 1 : kParts == 4 ? 2 : 3;
   std::vector<uint8_t> steep_;            // per angle cell: its walks step in y
   std::vector<uint8_t> part_x_, part_y_;  // the part of each column and of each row
-  int ext_offset_ = 0;                    // wrapped copies of the tables (see unvote())
+  int ext_offset_ = 0;                    // wrapped copies of the tables (see addToCells())
   std::vector<float> ext_theta_, ext_cos_, ext_sin_;
   std::vector<int> ext_row_;    // entry of rho index 0 of each cell's row ((row + offset) * kParts)
   std::vector<int> ext_steep_;  // -1 where the cell's walks are steep, else 0
-  int dummy_cell_ = 0;          // entry past the cells (see unvote())
-  int part(int n, int x, int y) const {
-    return steep_[static_cast<size_t>(n)] ? part_y_[static_cast<size_t>(y)]
-                                          : part_x_[static_cast<size_t>(x)];
-  }
+  int dummy_cell_ = 0;          // entry past the cells (see addToCells())
+  // Sizes the bound's tables for an ROI of cols x rows and clears aligned_ (reset()).
+  void buildBoundTables(int cols, int rows);
 
   cv::Mat dx_, dy_;                      // what the angles were computed from
   std::vector<cv::Point> claimed_list_;  // pixels claimed since the last reset
   void unvote(const cv::Point& p, float owner);
   bool avx2_ = false;
+  static bool avx2Usable();  // allowAvx2() and the CPU
 #if ROVIS_EXPLAINER_AVX2
   int addToCellsEight(int16_t* table, int j0, int count, float ga, float limit, float fx, float fy,
                       int part_x, int part_y, int delta);
