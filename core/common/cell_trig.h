@@ -1,5 +1,5 @@
 #pragma once
-// cos and sin of a Hough maximum's angle. cv::HoughLines (and control::HoughAccumulator) give
+// cos and sin of a Hough maximum's angle. cv::HoughLines (and segmentation::HoughAccumulator) give
 // angles at whole cells of 1 degree, as the cell index times the float step; their cos and sin
 // are kept in a table computed once, with the very values std::cos and std::sin give for that
 // angle. Any other angle is computed.

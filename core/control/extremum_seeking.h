@@ -20,7 +20,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "control/hough_accumulator.h"
+#include "segmentation/hough_accumulator.h"
 #include "control/quality_surface.h"
 
 namespace rovis::control {
@@ -42,7 +42,7 @@ class QualityProbe {
  private:
   SurfaceInput in_;
   ColumnEvaluator eval_;
-  HoughAccumulator acc_;
+  segmentation::HoughAccumulator acc_;
   cv::Mat last_edges_;
   struct Column {
     std::vector<double> y;

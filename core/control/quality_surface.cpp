@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
-#include "control/hough_accumulator.h"
+#include "segmentation/hough_accumulator.h"
 #include "control/nested_canny.h"
 
 namespace rovis::control {
@@ -110,7 +110,7 @@ ColumnEvaluator::ColumnEvaluator(const SurfaceInput& in, const QualityOptions& o
   o_.check();
 }
 
-void ColumnEvaluator::column(const cv::Mat& edges, const HoughAccumulator& acc, int thg_max,
+void ColumnEvaluator::column(const cv::Mat& edges, const segmentation::HoughAccumulator& acc, int thg_max,
                              std::vector<double>* y, std::vector<int>* n_lines, const int* removed_begin,
                              const int* removed_end) {
   // Every maximum that can be a line (more votes than min_line_px), strongest first.
@@ -224,7 +224,7 @@ QualitySurface fastSurface(const SurfaceInput& in, const SurfaceGrid& grid, cons
   checkInput(in);
   QualitySurface s = emptySurface(grid);
   ColumnEvaluator eval(in, o);
-  HoughAccumulator acc(in.dx.size());
+  segmentation::HoughAccumulator acc(in.dx.size());
   // Every column's Canny edges at once (the same maps as surfaceEdges()): each column's are the
   // previous column's minus the pixels that leave.
   std::vector<int> highs;

@@ -22,6 +22,7 @@
 #include "common/image_roi.h"
 #include "control/quality_measure.h"
 #include "segmentation/boundary_segmentation.h"
+#include "segmentation/hough_accumulator.h"
 #include "segmentation/line_explainer.h"
 
 namespace rovis::control {
@@ -79,7 +80,7 @@ class ColumnEvaluator {
   // and lines[t] says N_max + 1).
   // removed_begin, removed_end (optional): `edges` are the last column's minus these pixels
   // (offsets y * cols + x); the explainer then updates only them.
-  void column(const cv::Mat& edges, const class HoughAccumulator& acc, int thg_max,
+  void column(const cv::Mat& edges, const segmentation::HoughAccumulator& acc, int thg_max,
               std::vector<double>* y, std::vector<int>* lines, const int* removed_begin = nullptr,
               const int* removed_end = nullptr);
 

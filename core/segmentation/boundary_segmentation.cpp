@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "segmentation/hough_accumulator.h"
 #include "segmentation/line_explainer.h"
 #include "segmentation/line_refinement.h"
 
@@ -182,8 +183,15 @@ cv::Mat cannyEdges(const cv::Mat& dx, const cv::Mat& dy, const ImageRoi& roi, do
 std::vector<Line> houghLines(const cv::Mat& edges, const cv::Mat& dx, const cv::Mat& dy,
                              const cv::Point& offset, const BoundaryOptions& o, int* raw_count) {
   std::vector<cv::Vec3f> raw;
-  cv::HoughLines(edges, raw, o.rho_step_px, o.theta_step_deg * CV_PI / 180.0,
-                 std::max(o.hough_threshold, 1));
+  if (o.rho_step_px == 1.0 && o.theta_step_deg == 1.0) {
+    // cv::HoughLines' result at its default cells, from votes cast four angles at a time.
+    HoughAccumulator acc(edges.size());
+    acc.add(edges);
+    raw = acc.maxima(std::max(o.hough_threshold, 1));
+  } else {
+    cv::HoughLines(edges, raw, o.rho_step_px, o.theta_step_deg * CV_PI / 180.0,
+                   std::max(o.hough_threshold, 1));
+  }
   if (raw_count) *raw_count = static_cast<int>(raw.size());
   // OpenCV returns the maxima strongest first; keep that order stable for equal votes.
   std::stable_sort(raw.begin(), raw.end(),

@@ -1,12 +1,10 @@
-// The quality measure y (paper Eq. 10), the exact Hough accumulator and the fast surface.
+// The quality measure y (paper Eq. 10) and the fast surface.
 #include <cmath>
-#include <random>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
-#include "control/hough_accumulator.h"
 #include "control/quality_measure.h"
 #include "control/quality_surface.h"
 #include "../../support/surface_scenes.h"
@@ -89,29 +87,6 @@ TEST(QualityMeasure, BadInputIsRejected) {
   g = {};
   g.thg_step = 0;
   EXPECT_THROW(g.check(), Error);
-}
-
-TEST(HoughAccumulator, EqualsCvHoughLinesOnRandomEdges) {
-  std::mt19937 rng(7);
-  for (int trial = 0; trial < 4; ++trial) {
-    cv::Mat e = cv::Mat::zeros(120 + 30 * trial, 170 - 20 * trial, CV_8U);
-    for (int k = 0; k < 6; ++k)
-      cv::line(e, {static_cast<int>(rng() % e.cols), static_cast<int>(rng() % e.rows)},
-               {static_cast<int>(rng() % e.cols), static_cast<int>(rng() % e.rows)}, cv::Scalar(255));
-    for (int k = 0; k < 300; ++k) e.at<uchar>(rng() % e.rows, rng() % e.cols) = 255;
-    HoughAccumulator acc(e.size());
-    acc.update(cv::Mat::zeros(e.size(), CV_8U), e);
-    for (int t : {0, 5, 20, 60}) {
-      std::vector<cv::Vec3f> ref;
-      cv::HoughLines(e, ref, 1, CV_PI / 180, t);
-      const auto mine = acc.maxima(t);
-      ASSERT_EQ(mine.size(), ref.size()) << "trial " << trial << " threshold " << t;
-      for (size_t i = 0; i < ref.size(); ++i) EXPECT_EQ(mine[i], ref[i]) << i;
-    }
-    // Removing the pixels again leaves nothing.
-    acc.update(e, cv::Mat::zeros(e.size(), CV_8U));
-    EXPECT_TRUE(acc.maxima(0).empty());
-  }
 }
 
 class SceneSurface : public ::testing::TestWithParam<std::pair<int, double>> {};

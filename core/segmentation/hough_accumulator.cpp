@@ -1,4 +1,4 @@
-#include "control/hough_accumulator.h"
+#include "segmentation/hough_accumulator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "common/error.h"
 
-namespace rovis::control {
+namespace rovis::segmentation {
 
 HoughAccumulator::HoughAccumulator(cv::Size image) : size_(image) {
   if (image.width <= 0 || image.height <= 0)
@@ -70,6 +70,16 @@ void HoughAccumulator::update(const cv::Mat& old_edges, const cv::Mat& new_edges
       const bool was = o[x] != 0, is = e[x] != 0;
       if (was != is) vote(x, y, is ? 1 : -1);
     }
+  }
+}
+
+void HoughAccumulator::add(const cv::Mat& edges) {
+  if (edges.size() != size_ || edges.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadArgument, "Hough accumulator: edges must be CV_8U of its size");
+  for (int y = 0; y < size_.height; ++y) {
+    const uchar* e = edges.ptr<uchar>(y);
+    for (int x = 0; x < size_.width; ++x)
+      if (e[x]) vote(x, y, 1);
   }
 }
 
@@ -140,4 +150,4 @@ std::vector<cv::Vec3f> HoughAccumulator::maxima(int min_votes, size_t max_count)
   return out;
 }
 
-}  // namespace rovis::control
+}  // namespace rovis::segmentation

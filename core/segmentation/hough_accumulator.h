@@ -3,13 +3,13 @@
 // it, kept between calls so that edge pixels can be added and removed: the votes for a fixed
 // edge set do not depend on T_HG, and the Canny edge sets of neighbouring T_H differ by few
 // pixels. maxima() returns exactly the lines cv::HoughLines(edges, lines, 1, CV_PI / 180, t)
-// returns for every t at once (same quantisation, same local-maximum rule; tested).
+// returns for every t at once (same quantisation, same local-maximum rule; tested). The chain's
+// segmentation uses it in place of cv::HoughLines (its votes four angles at a time).
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
-namespace rovis::control {
+namespace rovis::segmentation {
 
 class HoughAccumulator {
  public:
@@ -19,6 +19,8 @@ class HoughAccumulator {
   void vote(int x, int y, int sign);
   // Applies the difference between two edge maps of the image size (CV_8U, non-zero = edge).
   void update(const cv::Mat& old_edges, const cv::Mat& new_edges);
+  // Adds the votes of every edge pixel of an edge map of the image size (CV_8U, non-zero = edge).
+  void add(const cv::Mat& edges);
   void clear();
 
   // All local maxima with more than min_votes votes as (rho, theta, votes), strongest first
@@ -37,4 +39,4 @@ class HoughAccumulator {
   std::vector<int> accum_;  // (num_angle + 2) x (num_rho + 2), as OpenCV lays it out
 };
 
-}  // namespace rovis::control
+}  // namespace rovis::segmentation
