@@ -76,10 +76,6 @@ int twoSidesMovedOut(const Quad& inner, const Quad& outer) {
   return -1;
 }
 
-namespace {
-
-// Whether the camera at C sees the face below side k of the top `top` (world): C lies outside
-// the vertical plane through that side, i.e. beyond it as seen from the top's centre.
 bool sideFaceFacesCamera(const Corners3& top, int k, const cv::Vec3d& C) {
   const cv::Vec3d centre = 0.25 * (top[0] + top[1] + top[2] + top[3]);
   const cv::Vec3d up = (top[1] - top[0]).cross(top[3] - top[0]);
@@ -87,8 +83,6 @@ bool sideFaceFacesCamera(const Corners3& top, int k, const cv::Vec3d& C) {
   if (out.dot(top[k] - centre) < 0) out = -out;
   return out.dot(C - top[k]) > 0;
 }
-
-}  // namespace
 
 std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult& lv,
                              const ViewResult& rv, const camera::StereoCalibration& calib,

@@ -120,6 +120,10 @@ void promoteNestedTies(std::vector<int>* order, const std::function<double(int)>
 // side of inner (from corner i to i + 1), or -1.
 int oneSideMovedOut(const Quad& inner, const Quad& outer);
 
+// Whether the camera at C sees the face below side k of the top `top` (world): C lies outside
+// the vertical plane through that side, i.e. beyond it as seen from the top's centre.
+bool sideFaceFacesCamera(const Corners3& top, int k, const cv::Vec3d& C);
+
 // `outer` is `inner` with two adjacent sides k and k + 1 moved outwards: the corner between
 // the other two within 2 px of inner's, the two corners beside it on inner's lines through that
 // corner (within 1.5 px), the moved sides parallel (within 3 degrees) to inner's, and inner

@@ -54,12 +54,28 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     // The band's width when `outer` is `q` with one side moved out over a band at its level,
     // wider than `than` and clear of the other chosen books; else 0.
     std::optional<std::vector<Quad>> faces;
-    auto levelBand = [&](const Quad& outer, double than) {
+    std::optional<cv::Matx33d> F_lines;  // for sideLineHeight, computed when first needed
+    // Whether side k of the stereo match n (m's side `side` moved out) lies at m's and n's top
+    // height in 3D, beyond a side whose face the camera does not see.
+    auto outerSideOnTop = [&](const StereoMatch& n, const Quad& outer, int side) {
+      if (!o.widen_by_side_height || !n.height || sideFaceFacesCamera(m.book.corners_world, side, C_L))
+        return false;
+      int shift = 0;
+      maxCornerDistance(q, outer, &shift);  // the correspondence oneSideMovedOut used
+      if (!F_lines) F_lines = calib.fundamental();
+      const auto hk = sideLineHeight(n.book.left, n.book.right, (side + shift) % 4, calib, *F_lines,
+                                     desk, o.side_line_min_sin);
+      const double tol = 0.5 * o.same_plane_m;
+      return hk && std::abs(*hk - *m.height) < tol && std::abs(*hk - *n.height) < tol;
+    };
+    auto levelBand = [&](const Quad& outer, double than, const StereoMatch* n = nullptr) {
       // One side moved out, or two adjacent ones (a printed frame inside the cover, whose outer
       // edge two of the outline's sides took): every band at the outline's level.
       std::vector<int> sides;
+      bool on_top = false;  // the outer side measured at the top's height
       if (const int side = oneSideMovedOut(q, outer); side >= 0) {
         sides = {side};
+        on_top = n && outerSideOnTop(*n, outer, side);
       } else if (const int k = o.widen_two_sides ? twoSidesMovedOut(q, outer) : -1; k >= 0) {
         // Not where the outline's own box puts "top + side faces": two moved sides may be a thin
         // book's faces, whose heights stay within same_plane_m of its top.
@@ -73,7 +89,7 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
       double width = 1e300;
       for (const int side : sides) {
         const LevelBand band = bandAtLevel(heights, q, outer, side, *top, o.same_plane_m);
-        if (band.width_px < min_band_px || !(band.level > o.max_surface_beyond)) return 0.0;
+        if (band.width_px < min_band_px || !(band.level > o.max_surface_beyond || on_top)) return 0.0;
         width = std::min(width, band.width_px);
       }
       if (width <= than) return 0.0;
@@ -85,7 +101,7 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     double widest_px = 0;
     for (const StereoMatch& n : all) {
       if (!n.height || std::abs(*n.height - *m.height) > o.same_plane_m) continue;
-      if (const double w = levelBand(n.leftCorners(left), widest_px); w > 0) {
+      if (const double w = levelBand(n.leftCorners(left), widest_px, &n); w > 0) {
         widest = &n;
         widest_px = w;
       }

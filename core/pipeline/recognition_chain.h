@@ -238,6 +238,13 @@ struct ChainOptions {
   // "top + side faces" there (a thin book's faces lie within same_plane_m of its top). VTK
   // renders 1-100: 266 / 14 -> 268 / 12 found / false (docs/paper-notes.md, fifteenth session).
   bool widen_two_sides = true;
+  // ... and, for one side moved out beyond a side whose face the camera does not see, also where
+  // the dense heights miss the band (a band of 1.5-3 cm thick books lies 1-2 px of the height
+  // map's disparity above the desk) but stereo measures the outer side itself (sideLineHeight)
+  // within half of same_plane_m of both tops' heights: the border of a band on the top, not a
+  // line on the desk beyond it (docs/paper-notes.md, nineteenth session). Where a face is seen,
+  // a line just beyond the side can be the face's cover board and is left to the dense heights.
+  bool widen_by_side_height = true;
   // ... and an outline whose interior lies lower than its top (by half the top's height, at least
   // 9 mm) over more than this fraction is no book (level_surfaces.h, interiorBelow; cover_parts.h,
   // dropCoverParts). 1 = off. Not 0.2: in low light the dense heights of a dark cover run down

@@ -290,6 +290,33 @@ TEST(BandAtLevel, LaterSelectionRoundsJudgeTheBandOnTheFirstRoundsHeights) {
   EXPECT_TRUE(book4);
 }
 
+// Seeds 101-200, scene 130, book 0: an ochre band printed along the cover's far side, against
+// wood of nearly its colour. The outline out to the border is matched in both views, but the
+// dense heights put the band at the top's level over only 0.42 of it (a 2.6 cm book: 1-2 px of
+// the height map's disparity above the desk). Stereo measures the outer side itself at 27.0 mm,
+// the tops at 25.9 and 27.0: the band's border lies on the top, and no face can end there, since
+// the camera does not see the face below the far side.
+TEST(BandAtLevel, AFarBandIsTakenWhereStereoPutsItsBorderOnTheTop) {
+  const sim::RigOptions rig;
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(130), rig, {}, {}, 130);
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  ChainOptions off;
+  off.widen_by_side_height = false;
+  const StereoResult res = recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions());
+  const eval::SceneScore with = eval::scoreScene(r.truth, res.books);
+  const eval::SceneScore without =
+      eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, off).books);
+  EXPECT_EQ(with.found, without.found + 1);
+  EXPECT_EQ(with.false_detections + 1, without.false_detections);
+  bool book0 = false;
+  for (const Book3D& b : res.books)
+    if (maxCornerDistance(b.corners_left, r.truth.books.at(0).corners_left) < 3.0) {
+      book0 = true;
+      EXPECT_LT(cv::norm(b.frame.origin - r.truth.books.at(0).centre), 0.005);
+    }
+  EXPECT_TRUE(book0);
+}
+
 // Scene 13: the far borders of books 2 and 3 lie in line, and an outline joining the two books
 // across the desk between them (and one from book 2's side to book 0) won the selection. The
 // dense heights see the desk inside them: 53 and 27 % of their interiors lie far below their tops,
