@@ -160,16 +160,27 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         // top nor outline needs computing for it.
         if (!quadInside(qa, PL[m[b].left].corners, o.side_face_match_px + 1.0)) continue;
         const bool level = onLevel(a, b);
-        auto& out = outlines[level];
-        if (!out) {
-          out = sideFaceOutlines(topOf(a, level), qa, calib, *desk, o.side_faces);
-          for (const Quad& q : *out) oc[level].push_back(cornerMean(q));
+        // Where b is "top + side face" its near corners lie on the desk, too far below its far
+        // ones for a level top of its own, and the two are compared on their corners; a's box
+        // is then also predicted from a's level top when a has one (its corners' heights can be
+        // a few millimetres off, which moves a 14 px face's bottom by 8 px: seeds 101-200, scene
+        // 150, where the level top predicts it within 2 px) (ChainOptions::face_from_level_top).
+        const bool also_level = !level && o.face_from_level_top && hasLevel(a);
+        bool explained = false;
+        for (const bool from_level : {level, also_level}) {
+          if (explained || (from_level != level && !also_level)) continue;
+          auto& out = outlines[from_level];
+          if (!out) {
+            out = sideFaceOutlines(topOf(a, from_level), qa, calib, *desk, o.side_faces);
+            for (const Quad& q : *out) oc[from_level].push_back(cornerMean(q));
+          }
+          for (size_t k = 0; k < out->size() && !explained; ++k)
+            explained = cv::norm(centre[b] - oc[from_level][k]) < o.side_face_match_px &&
+                        maxCornerDistance(PL[m[b].left].corners, (*out)[k]) < o.side_face_match_px;
         }
-        for (size_t k = 0; k < out->size(); ++k)
-          if (cv::norm(centre[b] - oc[level][k]) < o.side_face_match_px &&
-              maxCornerDistance(PL[m[b].left].corners, (*out)[k]) < o.side_face_match_px &&
-              (sideEvidence(a, level) >= sideEvidence(b, level) + o.side_face_margin || onDeskSide(b)))
-            dropped[b] = true;
+        if (explained &&
+            (sideEvidence(a, level) >= sideEvidence(b, level) + o.side_face_margin || onDeskSide(b)))
+          dropped[b] = true;
       }
     }
   std::vector<int> order(n);

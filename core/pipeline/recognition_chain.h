@@ -125,6 +125,10 @@ struct ChainOptions {
   // An outline within this of the "top + side face" outline that another book's box predicts
   // is that book's side face, not a book (pipeline/side_faces.h).
   double side_face_match_px = 4.0;
+  // ... predicted also from the other book's level top (levelTop) where the outline has none of
+  // its own ("top + side face" corners on the desk) and the two are compared on their corners
+  // (book_selection.cpp).
+  bool face_from_level_top = true;
   // ... and only when the smaller outline's box explains the side faces clearly better than the
   // larger outline's own box (by this much of sideFaceEvidence): a cover frame inset by about a
   // side face's height would otherwise replace its cover.

@@ -290,6 +290,30 @@ TEST(BandAtLevel, LaterSelectionRoundsJudgeTheBandOnTheFirstRoundsHeights) {
   EXPECT_TRUE(book4);
 }
 
+// Seeds 101-200, scenes 133 and 150: a book whose near face (page edges, grey) the camera sees,
+// and the outline "top + side face" down to that face's bottom, which ranks first on edge
+// evidence. Its near corners lie on the desk, so it has no level top and the selection compares
+// it with the top on their corners; the top's corner heights put its face's bottom 8 px above
+// the outline's (scene 150: a 14 px face), beyond side_face_match_px, and the outline was
+// reported, a side off. The top's level height predicts that bottom within 2 px.
+TEST(SelectBooks, ATopAndItsFaceAreExplainedByTheTopsLevelHeight) {
+  const sim::RigOptions rig;
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  ChainOptions off;
+  off.face_from_level_top = false;
+  for (const int seed : {133, 150}) {
+    const sim::StereoRender r =
+        sim::renderStereo(sim::generateScene(static_cast<uint64_t>(seed)), rig, {}, {}, static_cast<uint64_t>(seed));
+    const eval::SceneScore with =
+        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+    const eval::SceneScore without =
+        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, off).books);
+    EXPECT_EQ(with.found, without.found + 1) << seed;
+    EXPECT_EQ(with.false_detections, 0) << seed;
+    EXPECT_EQ(without.false_detections, 1) << seed;
+  }
+}
+
 // Seeds 101-200, scene 130, book 0: an ochre band printed along the cover's far side, against
 // wood of nearly its colour. The outline out to the border is matched in both views, but the
 // dense heights put the band at the top's level over only 0.42 of it (a 2.6 cm book: 1-2 px of
