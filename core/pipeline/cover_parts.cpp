@@ -94,7 +94,15 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
       }
       if (width <= than) return 0.0;
       for (const StereoMatch& k : *kept)
-        if (&k != &m && smallerOverlap(k.leftCorners(left), outer) > o.max_overlap) return 0.0;
+        if (&k != &m) {
+          // A book under m or on it (another plane), which m overlaps already: the selection let
+          // the two overlap as a stack.
+          const double ov = smallerOverlap(k.leftCorners(left), outer);
+          const bool stacked = o.widen_over_stacks && k.height &&
+                               std::abs(*k.height - *m.height) > o.same_plane_m &&
+                               smallerOverlap(k.leftCorners(left), q) > o.max_overlap;
+          if (ov > o.max_overlap && !stacked) return 0.0;
+        }
       return width;
     };
     const StereoMatch* widest = nullptr;
@@ -115,8 +123,15 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     std::optional<StereoMatch> from_left;
     for (size_t i = 0; i < left.positives.size(); ++i) {
       // "Top + side face" outlines are books only as the lift makes them (book_selection.cpp).
-      if (left.positives[i].candidate.side_face_side >= 0) continue;
+      // Unless the camera does not see a face beyond the side it moves out: then what the
+      // outline takes in there is no face (ChainOptions::widen_unseen_face_outlines).
       const Quad& outer = left.positives[i].corners;
+      if (left.positives[i].candidate.side_face_side >= 0) {
+        const int side = oneSideMovedOut(q, outer);
+        if (!o.widen_unseen_face_outlines || side < 0 ||
+            sideFaceFacesCamera(m.book.corners_world, side, C_L))
+          continue;
+      }
       const double w = levelBand(outer, widest_px);
       if (!(w > 0)) continue;
       const std::vector<cv::Point2d> il = calib.undistortLeft(toVec(outer));

@@ -249,6 +249,12 @@ struct ChainOptions {
   // line on the desk beyond it (docs/paper-notes.md, nineteenth session). Where a face is seen,
   // a line just beyond the side can be the face's cover board and is left to the dense heights.
   bool widen_by_side_height = true;
+  // ... and to the left view's "top + side face" outlines where the side moved out is one whose
+  // face the camera does not see.
+  bool widen_unseen_face_outlines = true;
+  // ... also where the outline out to the border overlaps a chosen book on another plane (one
+  // book lying on the other) by no more than max_stack_overlap.
+  bool widen_over_stacks = true;
   // ... and an outline whose interior lies lower than its top (by half the top's height, at least
   // 9 mm) over more than this fraction is no book (level_surfaces.h, interiorBelow; cover_parts.h,
   // dropCoverParts). 1 = off. Not 0.2: in low light the dense heights of a dark cover run down

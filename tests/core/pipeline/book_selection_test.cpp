@@ -314,6 +314,29 @@ TEST(SelectBooks, ATopAndItsFaceAreExplainedByTheTopsLevelHeight) {
   }
 }
 
+// Seeds 201-300, scene 208, book 4: a book lying on another, with a dark band along its right
+// side, whose face the camera does not see. The left view's outline out to the border was taken
+// for "top + side face" (it is one only as the lift makes it), and it overlaps the book below,
+// which the selection had let the chosen outline overlap as a stack: both kept it out, and the
+// inner outline was reported, 20 px short. The band lies at the top's level over all of it.
+TEST(BandAtLevel, ABookOnABookIsWidenedToItsBorderBeyondASideWhoseFaceIsNotSeen) {
+  const sim::RigOptions rig;
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(208), rig, {}, {}, 208);
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  auto book4 = [&](const ChainOptions& o) {
+    for (const Book3D& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
+      if (maxCornerDistance(b.corners_left, r.truth.books.at(4).corners_left) < 8.0) return true;
+    return false;
+  };
+  EXPECT_TRUE(book4(ChainOptions()));
+  ChainOptions no_face;
+  no_face.widen_unseen_face_outlines = false;
+  EXPECT_FALSE(book4(no_face));
+  ChainOptions no_stack;
+  no_stack.widen_over_stacks = false;
+  EXPECT_FALSE(book4(no_stack));
+}
+
 // Seeds 101-200, scene 130, book 0: an ochre band printed along the cover's far side, against
 // wood of nearly its colour. The outline out to the border is matched in both views, but the
 // dense heights put the band at the top's level over only 0.42 of it (a 2.6 cm book: 1-2 px of
@@ -431,10 +454,12 @@ TEST(SelectBooks, ABookMatchedAtTwoHeightsIsNoStack) {
     const sim::StereoRender r = test::renderDesk(seed);
     // Without the repair of tilted flat covers (levelFlatCover), which takes scene 63's book
     // back from the pair under the rule before as well, and without the nested tie by the
-    // outer side's stereo height, which takes one of the loose rule's books back: this rule alone.
+    // outer side's stereo height and the widening over stacks, which take one of the loose
+    // rule's books back each: this rule alone.
     ChainOptions strict;
     strict.flat_cover_max_tilt_deg = 90;
     strict.nested_tie_by_height = false;
+    strict.widen_over_stacks = false;
     ChainOptions loose = strict;
     loose.max_stack_overlap = 0.9;  // the rule before
     const eval::SceneScore a =
