@@ -183,6 +183,51 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
           dropped[b] = true;
       }
     }
+  // An outline that holds two other outlines side by side, each explaining its side faces clearly
+  // better than it does and together most of its area, is two books' borders joined across the
+  // gap between them (ChainOptions::drop_two_book_outlines). Its interior may show too little of
+  // the desk for the dense heights to drop it, and ranked first on edge evidence it displaced
+  // both books (seeds 201-300, scene 236).
+  if (desk && o.drop_two_book_outlines)
+    for (size_t b = 0; b < n; ++b) {
+      if (dropped[b]) continue;
+      const Quad& qb = m[b].leftCorners(lv);
+      std::vector<size_t> inside;
+      for (size_t a = 0; a < n; ++a)
+        if (a != b && !dropped[a] && quadInside(m[a].leftCorners(lv), qb, 3.0)) inside.push_back(a);
+      if (inside.size() < 2 || !(sideEvidence(b, false) + o.side_face_margin <= 1.0)) continue;
+      std::vector<size_t> better;
+      for (size_t a : inside)
+        if (sideEvidence(a, false) >= sideEvidence(b, false) + o.side_face_margin) better.push_back(a);
+      const double ab = area(qb);
+      for (size_t i = 0; i < better.size() && !dropped[b]; ++i)
+        for (size_t j = i + 1; j < better.size() && !dropped[b]; ++j) {
+          const Quad& q1 = m[better[i]].leftCorners(lv);
+          const Quad& q2 = m[better[j]].leftCorners(lv);
+          // Print inside a cover lies on it: at least one of the two lies at another height.
+          const auto off = [&](size_t a) {
+            return m[a].height && m[b].height && std::abs(*m[a].height - *m[b].height) > o.same_plane_m;
+          };
+          // Each side of the joined outline runs along a side of one of the two (the books' far
+          // and near sides in line, the outer ends' sides): print does not end on a border.
+          const auto along = [&](int k) {
+            const cv::Point2d p = qb[static_cast<size_t>(k)], e = qb[static_cast<size_t>((k + 1) % 4)];
+            const cv::Point2d d = (e - p) * (1.0 / std::max(1e-9, cv::norm(e - p)));
+            const cv::Point2d nrm(-d.y, d.x);
+            for (const Quad* q : {&q1, &q2})
+              for (int j = 0; j < 4; ++j) {
+                const cv::Point2d r = (*q)[static_cast<size_t>(j)], t = (*q)[static_cast<size_t>((j + 1) % 4)];
+                if (std::abs((r - p).dot(nrm)) < 2.5 && std::abs((t - p).dot(nrm)) < 2.5 &&
+                    cv::norm(t - r) > 10)
+                  return true;
+              }
+            return false;
+          };
+          if (smallerOverlap(q1, q2) < 0.1 && area(q1) + area(q2) > 0.6 * ab &&
+              (off(better[i]) || off(better[j])) && along(0) && along(1) && along(2) && along(3))
+            dropped[b] = true;
+        }
+    }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   // Most edge evidence first (Candidate::evidence), counted in both views: a cover wins over its

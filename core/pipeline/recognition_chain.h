@@ -125,6 +125,10 @@ struct ChainOptions {
   // An outline within this of the "top + side face" outline that another book's box predicts
   // is that book's side face, not a book (pipeline/side_faces.h).
   double side_face_match_px = 4.0;
+  // An outline that holds two disjoint outlines, each with side-face evidence better than its own
+  // by side_face_margin and together over 0.6 of its area, is no book: two books' borders joined
+  // across the gap between them (book_selection.cpp).
+  bool drop_two_book_outlines = true;
   // ... predicted also from the other book's level top (levelTop) where the outline has none of
   // its own ("top + side face" corners on the desk) and the two are compared on their corners
   // (book_selection.cpp).
@@ -253,7 +257,8 @@ struct ChainOptions {
   // face the camera does not see.
   bool widen_unseen_face_outlines = true;
   // ... also where the outline out to the border overlaps a chosen book on another plane (one
-  // book lying on the other) by no more than max_stack_overlap.
+  // book lying on the other) that the chosen outline overlaps already: the selection let the two
+  // overlap as a stack.
   bool widen_over_stacks = true;
   // ... and an outline whose interior lies lower than its top (by half the top's height, at least
   // 9 mm) over more than this fraction is no book (level_surfaces.h, interiorBelow; cover_parts.h,

@@ -337,6 +337,26 @@ TEST(BandAtLevel, ABookOnABookIsWidenedToItsBorderBeyondASideWhoseFaceIsNotSeen)
   EXPECT_FALSE(book4(no_stack));
 }
 
+// Seeds 201-300, scene 236: two books side by side at the desk's far end, their far and near
+// sides in line. The outline joining them across the 30 px gap ranks first on edge evidence,
+// and the dense heights see too little desk inside it to drop it; it displaced both books, and
+// book 0 was reported cut in half. Each of its sides runs along a side of one of the two books'
+// own outlines, which explain their side faces far better (book 1's 0.99 against 0.21).
+TEST(SelectBooks, AnOutlineJoiningTwoBooksIsNoBook) {
+  const sim::RigOptions rig;
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(236), rig, {}, {}, 236);
+  const camera::StereoCalibration calib = sim::rigCalibration(rig);
+  auto book0 = [&](const ChainOptions& o) {
+    for (const Book3D& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
+      if (maxCornerDistance(b.corners_left, r.truth.books.at(0).corners_left) < 8.0) return true;
+    return false;
+  };
+  EXPECT_TRUE(book0(ChainOptions()));
+  ChainOptions off;
+  off.drop_two_book_outlines = false;
+  EXPECT_FALSE(book0(off));
+}
+
 // Seeds 101-200, scene 130, book 0: an ochre band printed along the cover's far side, against
 // wood of nearly its colour. The outline out to the border is matched in both views, but the
 // dense heights put the band at the top's level over only 0.42 of it (a 2.6 cm book: 1-2 px of
