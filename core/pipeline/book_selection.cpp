@@ -188,44 +188,58 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // gap between them (ChainOptions::drop_two_book_outlines). Its interior may show too little of
   // the desk for the dense heights to drop it, and ranked first on edge evidence it displaced
   // both books (seeds 201-300, scene 236).
+  std::vector<cv::Rect2d> box;  // the left outlines' bounding boxes, a cheap test before quadInside
+  if (desk && o.drop_two_book_outlines) {
+    box.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      const Quad& q = m[i].leftCorners(lv);
+      double x0 = q[0].x, x1 = q[0].x, y0 = q[0].y, y1 = q[0].y;
+      for (const cv::Point2d& c : q) x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+      box[i] = cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
+    }
+  }
   if (desk && o.drop_two_book_outlines)
     for (size_t b = 0; b < n; ++b) {
       if (dropped[b]) continue;
       const Quad& qb = m[b].leftCorners(lv);
+      const cv::Rect2d grown(box[b].x - 3, box[b].y - 3, box[b].width + 6, box[b].height + 6);
       std::vector<size_t> inside;
       for (size_t a = 0; a < n; ++a)
-        if (a != b && !dropped[a] && quadInside(m[a].leftCorners(lv), qb, 3.0)) inside.push_back(a);
-      if (inside.size() < 2 || !(sideEvidence(b, false) + o.side_face_margin <= 1.0)) continue;
-      std::vector<size_t> better;
-      for (size_t a : inside)
-        if (sideEvidence(a, false) >= sideEvidence(b, false) + o.side_face_margin) better.push_back(a);
+        if (a != b && !dropped[a] && (box[a] & grown) == box[a] && quadInside(m[a].leftCorners(lv), qb, 3.0))
+          inside.push_back(a);
+      if (inside.size() < 2) continue;
       const double ab = area(qb);
-      for (size_t i = 0; i < better.size() && !dropped[b]; ++i)
-        for (size_t j = i + 1; j < better.size() && !dropped[b]; ++j) {
-          const Quad& q1 = m[better[i]].leftCorners(lv);
-          const Quad& q2 = m[better[j]].leftCorners(lv);
-          // Print inside a cover lies on it: at least one of the two lies at another height.
-          const auto off = [&](size_t a) {
-            return m[a].height && m[b].height && std::abs(*m[a].height - *m[b].height) > o.same_plane_m;
-          };
-          // Each side of the joined outline runs along a side of one of the two (the books' far
-          // and near sides in line, the outer ends' sides): print does not end on a border.
-          const auto along = [&](int k) {
-            const cv::Point2d p = qb[static_cast<size_t>(k)], e = qb[static_cast<size_t>((k + 1) % 4)];
-            const cv::Point2d d = (e - p) * (1.0 / std::max(1e-9, cv::norm(e - p)));
-            const cv::Point2d nrm(-d.y, d.x);
-            for (const Quad* q : {&q1, &q2})
-              for (int j = 0; j < 4; ++j) {
-                const cv::Point2d r = (*q)[static_cast<size_t>(j)], t = (*q)[static_cast<size_t>((j + 1) % 4)];
-                if (std::abs((r - p).dot(nrm)) < 2.5 && std::abs((t - p).dot(nrm)) < 2.5 &&
-                    cv::norm(t - r) > 10)
-                  return true;
-              }
-            return false;
-          };
-          if (smallerOverlap(q1, q2) < 0.1 && area(q1) + area(q2) > 0.6 * ab &&
-              (off(better[i]) || off(better[j])) && along(0) && along(1) && along(2) && along(3))
-            dropped[b] = true;
+      // Per outline inside: which of b's sides it runs along (each side of the joined outline
+      // runs along a side of one of the two: the books' far and near sides in line, the outer
+      // ends' sides; print does not end on a border), and whether it lies at another height than
+      // b (print inside a cover lies on it: one of the two must).
+      std::vector<unsigned> along(inside.size(), 0);
+      std::vector<char> off(inside.size(), 0);
+      for (size_t i = 0; i < inside.size(); ++i) {
+        const Quad& q = m[inside[i]].leftCorners(lv);
+        for (int k = 0; k < 4; ++k) {
+          const cv::Point2d p = qb[static_cast<size_t>(k)], e = qb[static_cast<size_t>((k + 1) % 4)];
+          const cv::Point2d d = (e - p) * (1.0 / std::max(1e-9, cv::norm(e - p)));
+          const cv::Point2d nrm(-d.y, d.x);
+          for (int j = 0; j < 4; ++j) {
+            const cv::Point2d r = q[static_cast<size_t>(j)], t = q[static_cast<size_t>((j + 1) % 4)];
+            if (std::abs((r - p).dot(nrm)) < 2.5 && std::abs((t - p).dot(nrm)) < 2.5 && cv::norm(t - r) > 10)
+              along[i] |= 1u << k;
+          }
+        }
+        const size_t a = inside[i];
+        off[i] = m[a].height && m[b].height && std::abs(*m[a].height - *m[b].height) > o.same_plane_m;
+      }
+      // The geometric tests first, the side-face evidence (costly) last.
+      for (size_t i = 0; i < inside.size() && !dropped[b]; ++i)
+        for (size_t j = i + 1; j < inside.size() && !dropped[b]; ++j) {
+          if ((along[i] | along[j]) != 15u || !(off[i] || off[j])) continue;
+          const size_t a1 = inside[i], a2 = inside[j];
+          const Quad& q1 = m[a1].leftCorners(lv);
+          const Quad& q2 = m[a2].leftCorners(lv);
+          if (!(area(q1) + area(q2) > 0.6 * ab) || !(smallerOverlap(q1, q2) < 0.1)) continue;
+          const double eb = sideEvidence(b, false) + o.side_face_margin;
+          if (eb <= 1.0 && sideEvidence(a1, false) >= eb && sideEvidence(a2, false) >= eb) dropped[b] = true;
         }
     }
   std::vector<int> order(n);
