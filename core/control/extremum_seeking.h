@@ -20,8 +20,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "segmentation/hough_accumulator.h"
 #include "control/quality_surface.h"
+#include "segmentation/hough_accumulator.h"
 
 namespace rovis::control {
 

@@ -7,8 +7,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
-#include "segmentation/hough_accumulator.h"
 #include "control/nested_canny.h"
+#include "segmentation/hough_accumulator.h"
 
 namespace rovis::control {
 
@@ -110,9 +110,9 @@ ColumnEvaluator::ColumnEvaluator(const SurfaceInput& in, const QualityOptions& o
   o_.check();
 }
 
-void ColumnEvaluator::column(const cv::Mat& edges, const segmentation::HoughAccumulator& acc, int thg_max,
-                             std::vector<double>* y, std::vector<int>* n_lines, const int* removed_begin,
-                             const int* removed_end) {
+void ColumnEvaluator::column(const cv::Mat& edges, const segmentation::HoughAccumulator& acc,
+                             int thg_max, std::vector<double>* y, std::vector<int>* n_lines,
+                             const int* removed_begin, const int* removed_end) {
   // Every maximum that can be a line (more votes than min_line_px), strongest first.
   const std::vector<cv::Vec3f> maxima =
       acc.maxima(in_.boundary.min_line_px, static_cast<size_t>(in_.boundary.max_maxima));

@@ -178,8 +178,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
             explained = cv::norm(centre[b] - oc[from_level][k]) < o.side_face_match_px &&
                         maxCornerDistance(PL[m[b].left].corners, (*out)[k]) < o.side_face_match_px;
         }
-        if (explained &&
-            (sideEvidence(a, level) >= sideEvidence(b, level) + o.side_face_margin || onDeskSide(b)))
+        if (explained && (sideEvidence(a, level) >= sideEvidence(b, level) + o.side_face_margin ||
+                          onDeskSide(b)))
           dropped[b] = true;
       }
     }
@@ -194,7 +194,9 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
     for (size_t i = 0; i < n; ++i) {
       const Quad& q = m[i].leftCorners(lv);
       double x0 = q[0].x, x1 = q[0].x, y0 = q[0].y, y1 = q[0].y;
-      for (const cv::Point2d& c : q) x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+      for (const cv::Point2d& c : q)
+        x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y),
+        y1 = std::max(y1, c.y);
       box[i] = cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
     }
   }
@@ -205,7 +207,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
       const cv::Rect2d grown(box[b].x - 3, box[b].y - 3, box[b].width + 6, box[b].height + 6);
       std::vector<size_t> inside;
       for (size_t a = 0; a < n; ++a)
-        if (a != b && !dropped[a] && (box[a] & grown) == box[a] && quadInside(m[a].leftCorners(lv), qb, 3.0))
+        if (a != b && !dropped[a] && (box[a] & grown) == box[a] &&
+            quadInside(m[a].leftCorners(lv), qb, 3.0))
           inside.push_back(a);
       if (inside.size() < 2) continue;
       const double ab = area(qb);
@@ -218,17 +221,21 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
       for (size_t i = 0; i < inside.size(); ++i) {
         const Quad& q = m[inside[i]].leftCorners(lv);
         for (int k = 0; k < 4; ++k) {
-          const cv::Point2d p = qb[static_cast<size_t>(k)], e = qb[static_cast<size_t>((k + 1) % 4)];
+          const cv::Point2d p = qb[static_cast<size_t>(k)],
+                            e = qb[static_cast<size_t>((k + 1) % 4)];
           const cv::Point2d d = (e - p) * (1.0 / std::max(1e-9, cv::norm(e - p)));
           const cv::Point2d nrm(-d.y, d.x);
           for (int j = 0; j < 4; ++j) {
-            const cv::Point2d r = q[static_cast<size_t>(j)], t = q[static_cast<size_t>((j + 1) % 4)];
-            if (std::abs((r - p).dot(nrm)) < 2.5 && std::abs((t - p).dot(nrm)) < 2.5 && cv::norm(t - r) > 10)
+            const cv::Point2d r = q[static_cast<size_t>(j)],
+                              t = q[static_cast<size_t>((j + 1) % 4)];
+            if (std::abs((r - p).dot(nrm)) < 2.5 && std::abs((t - p).dot(nrm)) < 2.5 &&
+                cv::norm(t - r) > 10)
               along[i] |= 1u << k;
           }
         }
         const size_t a = inside[i];
-        off[i] = m[a].height && m[b].height && std::abs(*m[a].height - *m[b].height) > o.same_plane_m;
+        off[i] =
+            m[a].height && m[b].height && std::abs(*m[a].height - *m[b].height) > o.same_plane_m;
       }
       // The geometric tests first, the side-face evidence (costly) last.
       for (size_t i = 0; i < inside.size() && !dropped[b]; ++i)
@@ -239,7 +246,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
           const Quad& q2 = m[a2].leftCorners(lv);
           if (!(area(q1) + area(q2) > 0.6 * ab) || !(smallerOverlap(q1, q2) < 0.1)) continue;
           const double eb = sideEvidence(b, false) + o.side_face_margin;
-          if (eb <= 1.0 && sideEvidence(a1, false) >= eb && sideEvidence(a2, false) >= eb) dropped[b] = true;
+          if (eb <= 1.0 && sideEvidence(a1, false) >= eb && sideEvidence(a2, false) >= eb)
+            dropped[b] = true;
         }
     }
   std::vector<int> order(n);

@@ -58,7 +58,8 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     // Whether side k of the stereo match n (m's side `side` moved out) lies at m's and n's top
     // height in 3D, beyond a side whose face the camera does not see.
     auto outerSideOnTop = [&](const StereoMatch& n, const Quad& outer, int side) {
-      if (!o.widen_by_side_height || !n.height || sideFaceFacesCamera(m.book.corners_world, side, C_L))
+      if (!o.widen_by_side_height || !n.height ||
+          sideFaceFacesCamera(m.book.corners_world, side, C_L))
         return false;
       int shift = 0;
       maxCornerDistance(q, outer, &shift);  // the correspondence oneSideMovedOut used
@@ -89,7 +90,8 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
       double width = 1e300;
       for (const int side : sides) {
         const LevelBand band = bandAtLevel(heights, q, outer, side, *top, o.same_plane_m);
-        if (band.width_px < min_band_px || !(band.level > o.max_surface_beyond || on_top)) return 0.0;
+        if (band.width_px < min_band_px || !(band.level > o.max_surface_beyond || on_top))
+          return 0.0;
         width = std::min(width, band.width_px);
       }
       if (width <= than) return 0.0;

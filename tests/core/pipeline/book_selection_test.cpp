@@ -302,10 +302,10 @@ TEST(SelectBooks, ATopAndItsFaceAreExplainedByTheTopsLevelHeight) {
   ChainOptions off;
   off.face_from_level_top = false;
   for (const int seed : {133, 150}) {
-    const sim::StereoRender r =
-        sim::renderStereo(sim::generateScene(static_cast<uint64_t>(seed)), rig, {}, {}, static_cast<uint64_t>(seed));
-    const eval::SceneScore with =
-        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
+    const sim::StereoRender r = sim::renderStereo(sim::generateScene(static_cast<uint64_t>(seed)),
+                                                  rig, {}, {}, static_cast<uint64_t>(seed));
+    const eval::SceneScore with = eval::scoreScene(
+        r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
     const eval::SceneScore without =
         eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, off).books);
     EXPECT_EQ(with.found, without.found + 1) << seed;
