@@ -188,9 +188,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // gap between them (ChainOptions::drop_two_book_outlines). Its interior may show too little of
   // the desk for the dense heights to drop it, and ranked first on edge evidence it displaced
   // both books (seeds 201-300, scene 236).
-  std::vector<cv::Rect2d> box;  // the left outlines' bounding boxes, a cheap test before quadInside
   if (desk && o.drop_two_book_outlines) {
-    box.resize(n);
+    std::vector<cv::Rect2d> box(n);  // the left outlines' bounding boxes, tested before quadInside
     for (size_t i = 0; i < n; ++i) {
       const Quad& q = m[i].leftCorners(lv);
       double x0 = q[0].x, x1 = q[0].x, y0 = q[0].y, y1 = q[0].y;
@@ -199,8 +198,6 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         y1 = std::max(y1, c.y);
       box[i] = cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
     }
-  }
-  if (desk && o.drop_two_book_outlines)
     for (size_t b = 0; b < n; ++b) {
       if (dropped[b]) continue;
       const Quad& qb = m[b].leftCorners(lv);
@@ -250,6 +247,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
             dropped[b] = true;
         }
     }
+  }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   // Most edge evidence first (Candidate::evidence), counted in both views: a cover wins over its

@@ -52,9 +52,9 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     const std::optional<double> top = interiorHeight(heights, q);
     if (!top || !m.height) continue;
     // The band's width when `outer` is `q` with one side moved out over a band at its level,
-    // wider than `than` and clear of the other chosen books; else 0.
+    // wider than `than` and clear of the other chosen books (but for those stacked with m);
+    // else 0. `n`: outer's stereo match, whose moved side stereo can place by itself.
     std::optional<std::vector<Quad>> faces;
-    std::optional<cv::Matx33d> F_lines;  // for sideLineHeight, computed when first needed
     // Whether side k of the stereo match n (m's side `side` moved out) lies at m's and n's top
     // height in 3D, beyond a side whose face the camera does not see.
     auto outerSideOnTop = [&](const StereoMatch& n, const Quad& outer, int side) {
@@ -63,9 +63,8 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
         return false;
       int shift = 0;
       maxCornerDistance(q, outer, &shift);  // the correspondence oneSideMovedOut used
-      if (!F_lines) F_lines = calib.fundamental();
-      const auto hk = sideLineHeight(n.book.left, n.book.right, (side + shift) % 4, calib, *F_lines,
-                                     desk, o.side_line_min_sin);
+      const auto hk = sideLineHeight(n.book.left, n.book.right, (side + shift) % 4, calib, F, desk,
+                                     o.side_line_min_sin);
       const double tol = 0.5 * o.same_plane_m;
       return hk && std::abs(*hk - *m.height) < tol && std::abs(*hk - *n.height) < tol;
     };
@@ -96,14 +95,13 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
       }
       if (width <= than) return 0.0;
       for (const StereoMatch& k : *kept)
-        if (&k != &m) {
-          // A book under m or on it (another plane), which m overlaps already: the selection let
-          // the two overlap as a stack.
-          const double ov = smallerOverlap(k.leftCorners(left), outer);
+        if (&k != &m && smallerOverlap(k.leftCorners(left), outer) > o.max_overlap) {
+          // Unless k lies under m or on it (another plane) and m overlaps it already: the
+          // selection let the two overlap as a stack (ChainOptions::widen_over_stacks).
           const bool stacked = o.widen_over_stacks && k.height &&
                                std::abs(*k.height - *m.height) > o.same_plane_m &&
                                smallerOverlap(k.leftCorners(left), q) > o.max_overlap;
-          if (ov > o.max_overlap && !stacked) return 0.0;
+          if (!stacked) return 0.0;
         }
       return width;
     };
