@@ -37,7 +37,7 @@ bool nearlyParallel(const cv::Point2d& da, const cv::Point2d& db) {
 // `outer` is `inner` with one side moved outwards: two corners within 2 px of inner's, the other
 // two on a side parallel (within 3 degrees) to inner's, and inner inside outer. Returns that
 // side of inner (from corner i to i + 1), or -1.
-int oneSideMovedOut(const Quad& inner, const Quad& outer) {
+int oneSideMovedOut(const Quad& inner, const Quad& outer, int* outer_side) {
   int shift = 0;
   maxCornerDistance(inner, outer, &shift);  // the cyclic correspondence of the corners
   auto at = [&](int i) { return outer[(i + shift) % 4]; };
@@ -47,10 +47,11 @@ int oneSideMovedOut(const Quad& inner, const Quad& outer) {
     if (cv::norm(inner[i] - at(i)) >= 2.0 && cv::norm(inner[(i + 1) % 4] - at(i + 1)) >= 2.0) moved = i;
   }
   if (same != 2 || moved < 0) return -1;
-  return nearlyParallel(inner[(moved + 1) % 4] - inner[moved], at(moved + 1) - at(moved)) &&
-                 quadInside(inner, outer, 2.0)
-             ? moved
-             : -1;
+  if (!nearlyParallel(inner[(moved + 1) % 4] - inner[moved], at(moved + 1) - at(moved)) ||
+      !quadInside(inner, outer, 2.0))
+    return -1;
+  if (outer_side) *outer_side = (moved + shift) % 4;
+  return moved;
 }
 
 int twoSidesMovedOut(const Quad& inner, const Quad& outer) {
@@ -165,19 +166,20 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
         // is then also predicted from a's level top when a has one (its corners' heights can be
         // a few millimetres off, which moves a 14 px face's bottom by 8 px: seeds 101-200, scene
         // 150, where the level top predicts it within 2 px) (ChainOptions::face_from_level_top).
-        const bool also_level = !level && o.face_from_level_top && hasLevel(a);
-        bool explained = false;
-        for (const bool from_level : {level, also_level}) {
-          if (explained || (from_level != level && !also_level)) continue;
+        auto explainedFrom = [&](bool from_level) {
           auto& out = outlines[from_level];
           if (!out) {
             out = sideFaceOutlines(topOf(a, from_level), qa, calib, *desk, o.side_faces);
             for (const Quad& q : *out) oc[from_level].push_back(cornerMean(q));
           }
-          for (size_t k = 0; k < out->size() && !explained; ++k)
-            explained = cv::norm(centre[b] - oc[from_level][k]) < o.side_face_match_px &&
-                        maxCornerDistance(PL[m[b].left].corners, (*out)[k]) < o.side_face_match_px;
-        }
+          for (size_t k = 0; k < out->size(); ++k)
+            if (cv::norm(centre[b] - oc[from_level][k]) < o.side_face_match_px &&
+                maxCornerDistance(PL[m[b].left].corners, (*out)[k]) < o.side_face_match_px)
+              return true;
+          return false;
+        };
+        const bool explained = explainedFrom(level) ||
+                               (!level && o.face_from_level_top && hasLevel(a) && explainedFrom(true));
         if (explained && (sideEvidence(a, level) >= sideEvidence(b, level) + o.side_face_margin ||
                           onDeskSide(b)))
           dropped[b] = true;
@@ -299,12 +301,10 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // face of that book ends there. A nearer line (a face's bottom, a cover board's lower edge)
   // stays with the side-face rules: a few pixels of offset are a few millimetres of height, which
   // the stereo height alone does not tell apart (a VTK render's board edge 1.6 mm off).
-  auto outerSideOnTop = [&](size_t a, size_t b, int k) {
+  // kb: that side in b's corner order (oneSideMovedOut).
+  auto outerSideOnTop = [&](size_t a, size_t b, int k, int kb) {
     const Quad& qa = m[a].leftCorners(lv);
     const Quad& qb = m[b].leftCorners(lv);
-    int shift = 0;
-    maxCornerDistance(qa, qb, &shift);  // the correspondence oneSideMovedOut used
-    const int kb = (k + shift) % 4;
     // How tall a face below side k would be with its bottom on b's side: the image offset of b's
     // side from a's against the image motion of a's side midpoint dropped by 1 cm.
     const cv::Point2d mid = 0.5 * (qa[k] + qa[(k + 1) % 4]);
@@ -331,7 +331,8 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
     if (!(rank(a) - rank(b) <= o.nested_tie_fraction * std::abs(rank(a))) ||
         !(area(qa) > o.nested_tie_min_area * area(qb)))
       return false;
-    const int side = oneSideMovedOut(qa, qb);  // cheap; the side-face evidence is not
+    int side_b = -1;
+    const int side = oneSideMovedOut(qa, qb, &side_b);  // cheap; the side-face evidence is not
     if (side < 0 ||
         sideEvidence(static_cast<size_t>(b), onLevel(static_cast<size_t>(a), static_cast<size_t>(b))) <
             sideEvidence(static_cast<size_t>(a), onLevel(static_cast<size_t>(a), static_cast<size_t>(b))) - 0.05)
@@ -344,7 +345,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
     // The right view must show the same nesting (else the moved side's height mixes two lines).
     return o.nested_tie_by_height && desk && m[a].right >= 0 && m[b].right >= 0 &&
            oneSideMovedOut(m[a].image_right, m[b].image_right) == side &&
-           outerSideOnTop(static_cast<size_t>(a), static_cast<size_t>(b), side);
+           outerSideOnTop(static_cast<size_t>(a), static_cast<size_t>(b), side, side_b);
   };
   // Every outline within the tie window below it, not only its neighbour in the rank: other
   // outlines of the same book often lie in between. Each outline moves up at most once.

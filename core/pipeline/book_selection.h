@@ -117,8 +117,9 @@ void promoteNestedTies(std::vector<int>* order, const std::function<double(int)>
 
 // `outer` is `inner` with one side moved outwards: two corners within 2 px of inner's, the other
 // two on a side parallel (within 3 degrees) to inner's, and inner inside outer. Returns that
-// side of inner (from corner i to i + 1), or -1.
-int oneSideMovedOut(const Quad& inner, const Quad& outer);
+// side of inner (from corner i to i + 1), or -1; `outer_side`, when given, gets the index of
+// that side in outer's own corner order.
+int oneSideMovedOut(const Quad& inner, const Quad& outer, int* outer_side = nullptr);
 
 // Whether the camera at C sees the face below side k of the top `top` (world): C lies outside
 // the vertical plane through that side, i.e. beyond it as seen from the top's centre.

@@ -55,15 +55,13 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     // wider than `than` and clear of the other chosen books (but for those stacked with m);
     // else 0. `n`: outer's stereo match, whose moved side stereo can place by itself.
     std::optional<std::vector<Quad>> faces;
-    // Whether side k of the stereo match n (m's side `side` moved out) lies at m's and n's top
-    // height in 3D, beyond a side whose face the camera does not see.
-    auto outerSideOnTop = [&](const StereoMatch& n, const Quad& outer, int side) {
+    // Whether side n_side of the stereo match n (m's side `side` moved out) lies at m's and n's
+    // top height in 3D, beyond a side whose face the camera does not see.
+    auto outerSideOnTop = [&](const StereoMatch& n, int side, int n_side) {
       if (!o.widen_by_side_height || !n.height ||
           sideFaceFacesCamera(m.book.corners_world, side, C_L))
         return false;
-      int shift = 0;
-      maxCornerDistance(q, outer, &shift);  // the correspondence oneSideMovedOut used
-      const auto hk = sideLineHeight(n.book.left, n.book.right, (side + shift) % 4, calib, F, desk,
+      const auto hk = sideLineHeight(n.book.left, n.book.right, n_side, calib, F, desk,
                                      o.side_line_min_sin);
       const double tol = 0.5 * o.same_plane_m;
       return hk && std::abs(*hk - *m.height) < tol && std::abs(*hk - *n.height) < tol;
@@ -73,9 +71,10 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
       // edge two of the outline's sides took): every band at the outline's level.
       std::vector<int> sides;
       bool on_top = false;  // the outer side measured at the top's height
-      if (const int side = oneSideMovedOut(q, outer); side >= 0) {
+      int outer_side = -1;
+      if (const int side = oneSideMovedOut(q, outer, &outer_side); side >= 0) {
         sides = {side};
-        on_top = n && outerSideOnTop(*n, outer, side);
+        on_top = n && outerSideOnTop(*n, side, outer_side);
       } else if (const int k = o.widen_two_sides ? twoSidesMovedOut(q, outer) : -1; k >= 0) {
         // Not where the outline's own box puts "top + side faces": two moved sides may be a thin
         // book's faces, whose heights stay within same_plane_m of its top.

@@ -29,6 +29,15 @@ eval::SceneScore chainScore(uint64_t seed, const ChainOptions& o) {
   return eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o).books);
 }
 
+// Whether the chain with options o reports truth book `book` of render r (corners within 8 px,
+// the evaluation's "found").
+bool chainFinds(const sim::StereoRender& r, size_t book, const ChainOptions& o) {
+  const camera::StereoCalibration calib = sim::rigCalibration(sim::RigOptions());
+  for (const Book3D& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
+    if (maxCornerDistance(b.corners_left, r.truth.books.at(book).corners_left) < 8.0) return true;
+  return false;
+}
+
 // A view whose only edges are the segment a-b (1 px wide, gradient across it).
 ViewResult viewWithEdge(cv::Size size, const std::optional<std::pair<cv::Point2d, cv::Point2d>>& seg) {
   ViewResult v;
@@ -297,17 +306,11 @@ TEST(BandAtLevel, LaterSelectionRoundsJudgeTheBandOnTheFirstRoundsHeights) {
 // the outline's (scene 150: a 14 px face), beyond side_face_match_px, and the outline was
 // reported, a side off. The top's level height predicts that bottom within 2 px.
 TEST(SelectBooks, ATopAndItsFaceAreExplainedByTheTopsLevelHeight) {
-  const sim::RigOptions rig;
-  const camera::StereoCalibration calib = sim::rigCalibration(rig);
   ChainOptions off;
   off.face_from_level_top = false;
-  for (const int seed : {133, 150}) {
-    const sim::StereoRender r = sim::renderStereo(sim::generateScene(static_cast<uint64_t>(seed)),
-                                                  rig, {}, {}, static_cast<uint64_t>(seed));
-    const eval::SceneScore with = eval::scoreScene(
-        r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, ChainOptions()).books);
-    const eval::SceneScore without =
-        eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, calib, std::nullopt, off).books);
+  for (const uint64_t seed : {133, 150}) {
+    const eval::SceneScore with = chainScore(seed, ChainOptions());
+    const eval::SceneScore without = chainScore(seed, off);
     EXPECT_EQ(with.found, without.found + 1) << seed;
     EXPECT_EQ(with.false_detections, 0) << seed;
     EXPECT_EQ(without.false_detections, 1) << seed;
@@ -320,21 +323,14 @@ TEST(SelectBooks, ATopAndItsFaceAreExplainedByTheTopsLevelHeight) {
 // which the selection had let the chosen outline overlap as a stack: both kept it out, and the
 // inner outline was reported, 20 px short. The band lies at the top's level over all of it.
 TEST(BandAtLevel, ABookOnABookIsWidenedToItsBorderBeyondASideWhoseFaceIsNotSeen) {
-  const sim::RigOptions rig;
-  const sim::StereoRender r = sim::renderStereo(sim::generateScene(208), rig, {}, {}, 208);
-  const camera::StereoCalibration calib = sim::rigCalibration(rig);
-  auto book4 = [&](const ChainOptions& o) {
-    for (const Book3D& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
-      if (maxCornerDistance(b.corners_left, r.truth.books.at(4).corners_left) < 8.0) return true;
-    return false;
-  };
-  EXPECT_TRUE(book4(ChainOptions()));
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(208), {}, {}, {}, 208);
+  EXPECT_TRUE(chainFinds(r, 4, ChainOptions()));
   ChainOptions no_face;
   no_face.widen_unseen_face_outlines = false;
-  EXPECT_FALSE(book4(no_face));
+  EXPECT_FALSE(chainFinds(r, 4, no_face));
   ChainOptions no_stack;
   no_stack.widen_over_stacks = false;
-  EXPECT_FALSE(book4(no_stack));
+  EXPECT_FALSE(chainFinds(r, 4, no_stack));
 }
 
 // Seeds 201-300, scene 236: two books side by side at the desk's far end, their far and near
@@ -343,18 +339,11 @@ TEST(BandAtLevel, ABookOnABookIsWidenedToItsBorderBeyondASideWhoseFaceIsNotSeen)
 // book 0 was reported cut in half. Each of its sides runs along a side of one of the two books'
 // own outlines, which explain their side faces far better (book 1's 0.99 against 0.21).
 TEST(SelectBooks, AnOutlineJoiningTwoBooksIsNoBook) {
-  const sim::RigOptions rig;
-  const sim::StereoRender r = sim::renderStereo(sim::generateScene(236), rig, {}, {}, 236);
-  const camera::StereoCalibration calib = sim::rigCalibration(rig);
-  auto book0 = [&](const ChainOptions& o) {
-    for (const Book3D& b : recognizeStereo(r.left, r.right, calib, std::nullopt, o).books)
-      if (maxCornerDistance(b.corners_left, r.truth.books.at(0).corners_left) < 8.0) return true;
-    return false;
-  };
-  EXPECT_TRUE(book0(ChainOptions()));
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(236), {}, {}, {}, 236);
+  EXPECT_TRUE(chainFinds(r, 0, ChainOptions()));
   ChainOptions off;
   off.drop_two_book_outlines = false;
-  EXPECT_FALSE(book0(off));
+  EXPECT_FALSE(chainFinds(r, 0, off));
 }
 
 // Seeds 101-200, scene 130, book 0: an ochre band printed along the cover's far side, against
