@@ -14,6 +14,26 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# The chain's loops (colour gradients, Hough votes, cover samples, the double-precision
+# geometry) in AVX2 where the machine that builds the project also runs it: 10 % fewer
+# instructions per stereo pair (scripts/chain_instructions.sh). Without fused multiply-adds
+# (-mno-fma, also in Eigen's packets), which round differently: the chain gives the same
+# results as in a baseline x86-64 build (docs/paper-notes.md, "Performance").
+option(ROVIS_X86_64_V3 "Compile for x86-64-v3 (AVX2, no FMA) when the build machine runs it" ON)
+if(ROVIS_X86_64_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3 -mno-fma")
+  check_cxx_source_runs([[
+int main() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("x86-64-v3") ? 0 : 1;
+}]] ROVIS_HOST_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(ROVIS_HOST_RUNS_X86_64_V3)
+    add_compile_options(-march=x86-64-v3 -mno-fma)
+  endif()
+endif()
+
 option(ROVIS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ROVIS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 

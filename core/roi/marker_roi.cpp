@@ -30,11 +30,14 @@ cv::Point2d apply(const cv::Matx33d& H, const cv::Point2d& p) {
 
 namespace {
 
-std::optional<MarkerDetection> detectAt(const cv::Mat& grey, int marker_id) {
+// window_px > 0: ArUco's adaptive threshold with that one window instead of its three (3, 13
+// and 23 px).
+std::optional<MarkerDetection> detectAt(const cv::Mat& grey, int marker_id, int window_px = 0) {
   const cv::Ptr<cv::aruco::Dictionary> dict =
       cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
   cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  if (window_px > 0) params->adaptiveThreshWinSizeMin = params->adaptiveThreshWinSizeMax = window_px;
   std::vector<std::vector<cv::Point2f>> corners;
   std::vector<int> ids;
   cv::aruco::detectMarkers(grey, dict, corners, ids, params);
@@ -77,7 +80,11 @@ std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) 
   for (size_t l : order) {
     const cv::Mat* img = level(l);
     if (!img) continue;
-    std::optional<MarkerDetection> m = detectAt(*img, marker_id);
+    // At half resolution first with the middle window alone, which suits the cells of markers
+    // of the size that level is for (cells of 5-12 px there); the full set where that fails.
+    std::optional<MarkerDetection> m;
+    if (l == 1) m = detectAt(*img, marker_id, 13);
+    if (!m) m = detectAt(*img, marker_id);
     if (!m) continue;
     if (l == 0) return m;
     const double f = static_cast<double>(1 << l);  // pyrDown: level pixel i sits at 2^l i

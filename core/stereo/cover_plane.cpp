@@ -343,19 +343,40 @@ std::optional<double> levelCoverHeight(const camera::StereoCalibration& calib,
   if (n < static_cast<int>(grid.size()) / 2) return std::nullopt;
   mean /= n;
   if (std::sqrt(std::max(0.0, var / n - mean * mean)) < o.min_contrast) return std::nullopt;
-  // Correlation with the right view for the plane at height h (left rays met on it, projected).
-  const RayCaster rays(calib.P_L);
+  // Correlation with the right view for the plane at height h: left ray i, C + t dir_i, meets
+  // it at t_i = (desk.d + h - n.C) / (n.dir_i), and projects to P_R (C + t_i dir_i) =
+  // P_R C + t_i P_R dir_i; the two projections are computed once per grid point, not per height.
+  const cv::Vec3d C = camera::StereoCalibration::cameraCentre(calib.P_L);
+  const cv::Matx33d M_inv = calib.P_L.get_minor<3, 3>(0, 0).inv();
+  const cv::Matx33d M_R = calib.P_R.get_minor<3, 3>(0, 0);
+  const cv::Vec3d PC = M_R * C + cv::Vec3d(calib.P_R(0, 3), calib.P_R(1, 3), calib.P_R(2, 3));
+  const double nC = desk.n.dot(C);
+  std::vector<cv::Vec3d> P_dir(grid.size());
+  std::vector<double> inv_nd(grid.size());  // 0: a ray parallel to the planes
+  for (size_t i = 0; i < grid.size(); ++i) {
+    const cv::Vec3d dir = M_inv * cv::Vec3d(grid[i].x, grid[i].y, 1.0);
+    const double nd = desk.n.dot(dir);
+    inv_nd[i] = std::abs(nd) < 1e-12 ? 0.0 : 1.0 / nd;
+    P_dir[i] = M_R * dir;
+  }
+  std::vector<cv::Point2d> right(grid.size());
+  std::vector<double> b(grid.size());
   auto ncc = [&](double h) {
-    const Plane top{desk.n, desk.d + h};
-    std::vector<cv::Point2d> right;
-    right.reserve(grid.size());
-    for (const cv::Point2d& x : grid) {
-      const auto X = rays.onPlane(x, top);
-      right.push_back(X ? camera::StereoCalibration::project(calib.P_R, *X) : cv::Point2d(-1e9, -1e9));
+    const double dist = desk.d + h - nC;
+    for (size_t i = 0; i < grid.size(); ++i) {
+      if (inv_nd[i] == 0.0) {
+        right[i] = {-1e9, -1e9};
+        continue;
+      }
+      const cv::Vec3d x = PC + P_dir[i] * (dist * inv_nd[i]);
+      right[i] = {x[0] / x[2], x[1] / x[2]};
     }
-    const std::vector<cv::Point2d> at_right = calib.distortRight(right);
-    std::vector<double> b(grid.size());
-    for (size_t i = 0; i < grid.size(); ++i) b[i] = bilinear(grey_R, 0, at_right[i].x, at_right[i].y);
+    if (calib.lens_R) {
+      const std::vector<cv::Point2d> at_right = calib.distortRight(right);
+      for (size_t i = 0; i < grid.size(); ++i) b[i] = bilinear(grey_R, 0, at_right[i].x, at_right[i].y);
+    } else {
+      for (size_t i = 0; i < grid.size(); ++i) b[i] = bilinear(grey_R, 0, right[i].x, right[i].y);
+    }
     return sampledNcc(a, b);
   };
   const int steps = static_cast<int>(std::floor((hi_m - lo_m) / o.step_m)) + 1;
