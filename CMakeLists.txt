@@ -18,7 +18,7 @@ endif()
 # geometry) in AVX2 where the machine that builds the project also runs it: 10 % fewer
 # instructions per stereo pair (scripts/chain_instructions.sh). Without fused multiply-adds
 # (-mno-fma, also in Eigen's packets), which round differently: the chain gives the same
-# results as in a baseline x86-64 build (docs/paper-notes.md, "Performance").
+# results as in a baseline x86-64 build (docs/paper-notes.md, twentieth session).
 option(ROVIS_X86_64_V3 "Compile for x86-64-v3 (AVX2, no FMA) when the build machine runs it" ON)
 if(ROVIS_X86_64_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   include(CheckCXXSourceRuns)

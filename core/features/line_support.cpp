@@ -51,28 +51,35 @@ void LineSupport::add(const segmentation::Segmentation& s, const std::vector<Lin
     p.backed.assign(n + 1, 0);
     p.fg.assign(n + 1, 0);
     p.bg.assign(n + 1, 0);
+    // The minor axis's extent in the ROI; the major coordinate is inside it by construction.
+    const int minor_lo = p.steep ? rect.x : rect.y, minor_hi = minor_lo + (p.steep ? rect.width : rect.height);
+    // Steps from one minor coordinate to the next in the edge map and the derivatives.
+    const size_t e_row = edges.step[0], x_row = s.dx.step[0], y_row = s.dy.step[0];
+    const size_t e_step = p.steep ? 1 : e_row;
+    const size_t x_step = p.steep ? sizeof(short) : x_row, y_step = p.steep ? sizeof(short) : y_row;
     for (int k = 0; k < n; ++k) {
       const int major = p.first + k;
       const double minor = p.steep ? (l.rho - major * sn) / c : (l.rho - major * c) / sn;
       const int mi = cvRound(minor);
       int on = 0, f = 0, b = 0;
-      auto at = [&](const cv::Mat& m, int mn) -> int {
-        const int x = (p.steep ? mn : major) - rect.x, y = (p.steep ? major : mn) - rect.y;
-        if (x < 0 || y < 0 || x >= rect.width || y >= rect.height) return -1;
-        return m.at<uchar>(y, x) != 0 ? 1 : 0;
-      };
-      for (int d = -reach; d <= reach; ++d) {
+      // The pixel at minor coordinate mn is at offset (mn - minor_lo) * step from the ROI's first
+      // pixel on this row (steep) or column.
+      const int d0 = std::max(-reach, minor_lo - mi), d1 = std::min(reach, minor_hi - 1 - mi);
+      const size_t at_major = static_cast<size_t>(major - (p.steep ? rect.y : rect.x));
+      const uchar* e_line = edges.data + (p.steep ? at_major * e_row : at_major);
+      const uchar* dx_line = s.dx.data + (p.steep ? at_major * x_row : at_major * sizeof(short));
+      const uchar* dy_line = s.dy.data + (p.steep ? at_major * y_row : at_major * sizeof(short));
+      for (int d = d0; d <= d1; ++d) {
         const int mn = mi + d;
         const double x = p.steep ? mn : major, y = p.steep ? major : mn;
         const double dist = std::abs(x * c + y * sn - l.rho);
-        const int e = at(edges, mn);
-        if (e < 0) continue;
+        const size_t o = static_cast<size_t>(mn - minor_lo);
+        const bool e = e_line[o * e_step] != 0;
         // Backed: an edge pixel near the line whose gradient is across the line.
-        if (e && dist <= tolerance_px) {
-          const int lx = static_cast<int>(x) - rect.x, ly = static_cast<int>(y) - rect.y;
-          if (segmentation::aligned(s.dx.at<short>(ly, lx), s.dy.at<short>(ly, lx), c, sn, cos_tol))
-            on = 1;
-        }
+        if (e && dist <= tolerance_px &&
+            segmentation::aligned(*reinterpret_cast<const short*>(dx_line + o * x_step),
+                                  *reinterpret_cast<const short*>(dy_line + o * y_step), c, sn, cos_tol))
+          on = 1;
         // The pixels the line covers: within 1 px of it (a 2 px wide line).
         if (dist < 1.0) (e ? f : b) += 1;
       }
