@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -21,6 +23,51 @@ cv::Matx33d scaled(const cv::Matx33d& K, double s) {
 
 cv::Mat lensD(const std::optional<Lens>& lens) {
   return lens && !lens->D.empty() ? lens->D : cv::Mat::zeros(1, 5, CV_64F);
+}
+
+// cv::initUndistortRectifyMap's maps, kept for the last few inputs: a rig's calibration stays
+// the same from one stereo pair to the next, and building the two maps is about a third of
+// rectifying a pair. Keyed on the inputs' exact values; the maps are only read once built.
+class RectifyMaps {
+ public:
+  void get(const cv::Matx33d& K, const cv::Mat& D, const cv::Mat& R, const cv::Mat& P,
+           const cv::Size& size, cv::Mat* m1, cv::Mat* m2) {
+    std::vector<double> key(K.val, K.val + 9);
+    for (const cv::Mat* m : {&D, &R, &P}) {
+      const cv::Mat d = m->reshape(1, 1);
+      cv::Mat dd;
+      d.convertTo(dd, CV_64F);
+      key.insert(key.end(), dd.ptr<double>(), dd.ptr<double>() + dd.cols);
+    }
+    key.push_back(size.width);
+    key.push_back(size.height);
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      for (const Entry& e : entries_)
+        if (e.key == key) {
+          *m1 = e.m1;
+          *m2 = e.m2;
+          return;
+        }
+    }
+    cv::initUndistortRectifyMap(cv::Mat(K), D, R, P, size, CV_16SC2, *m1, *m2);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (entries_.size() >= 4) entries_.erase(entries_.begin());
+    entries_.push_back({std::move(key), *m1, *m2});
+  }
+
+ private:
+  struct Entry {
+    std::vector<double> key;
+    cv::Mat m1, m2;
+  };
+  std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
+RectifyMaps& rectifyMaps() {
+  static RectifyMaps maps;
+  return maps;
 }
 
 }  // namespace
@@ -71,9 +118,9 @@ RectifiedPair rectifyPair(const cv::Mat& grey_L, const cv::Mat& grey_R,
   out.fb = std::abs(tx);
   out.negative = tx > 0;
   cv::Mat m1, m2;
-  cv::initUndistortRectifyMap(cv::Mat(K_L), lensD(calib.lens_L), R1, P1, out.size, CV_16SC2, m1, m2);
+  rectifyMaps().get(K_L, lensD(calib.lens_L), R1, P1, out.size, &m1, &m2);
   cv::remap(small_L, out.left, m1, m2, cv::INTER_LINEAR);
-  cv::initUndistortRectifyMap(cv::Mat(K_R), lensD(calib.lens_R), R2, P2, out.size, CV_16SC2, m1, m2);
+  rectifyMaps().get(K_R, lensD(calib.lens_R), R2, P2, out.size, &m1, &m2);
   cv::remap(small_R, out.right, m1, m2, cv::INTER_LINEAR);
 
   // A rectified pixel (x, y) lies on the ray P1^-1 (x, y, 1) of the rectified left camera

@@ -220,7 +220,12 @@ StereoRois stereoRois(const cv::Mat& grey_L, const cv::Mat& grey_R,
                       const roi::StereoDesk* known_desk = nullptr) {
   StereoRois r;
   r.marker_left = known_left ? *known_left : roi::detectMarker(grey_L, o.desk.marker_id);
-  r.marker_right = roi::detectMarker(grey_R, o.desk.marker_id);
+  // Where the left view has the marker, the right view's is looked for where the left one
+  // places it first.
+  std::optional<std::array<cv::Point2d, 4>> expected;
+  if (r.marker_left) expected = roi::markerInRightView(*r.marker_left, calib, o.desk.marker_size_m);
+  r.marker_right = expected ? roi::detectMarkerNear(grey_R, o.desk.marker_id, *expected)
+                            : roi::detectMarker(grey_R, o.desk.marker_id);
   if ((r.marker_left && r.marker_right) || !o.stereo_desk.enabled) {
     r.left = roiFor(grey_L, explicit_roi, r.marker_left, o);
     r.right = roiFor(grey_R, explicit_roi, r.marker_right, o);

@@ -1,5 +1,7 @@
 #include "roi/marker_roi.h"
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <opencv2/aruco.hpp>
@@ -106,6 +108,60 @@ std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) 
     return m;
   }
   return std::nullopt;
+}
+
+std::optional<std::array<cv::Point2d, 4>> markerInRightView(const MarkerDetection& left,
+                                                            const camera::StereoCalibration& calib,
+                                                            double side_m) {
+  if (!(side_m > 0) || !std::isfinite(side_m)) return std::nullopt;
+  cv::Mat K, R, C4;
+  cv::decomposeProjectionMatrix(cv::Mat(calib.P_L), K, R, C4);
+  if (!(std::abs(C4.at<double>(3)) > 1e-12) || !(std::abs(K.at<double>(2, 2)) > 1e-12)) return std::nullopt;
+  K /= K.at<double>(2, 2);
+  const cv::Vec3d C(C4.at<double>(0) / C4.at<double>(3), C4.at<double>(1) / C4.at<double>(3),
+                    C4.at<double>(2) / C4.at<double>(3));
+  const std::vector<cv::Point2d> ideal = calib.undistortLeft({left.corners.begin(), left.corners.end()});
+  const std::vector<cv::Point3d> square = {{0, 0, 0}, {side_m, 0, 0}, {side_m, side_m, 0}, {0, side_m, 0}};
+  cv::Vec3d rvec, tvec;
+  try {
+    if (!cv::solvePnP(square, ideal, K, cv::noArray(), rvec, tvec)) return std::nullopt;
+  } catch (const cv::Exception&) {
+    return std::nullopt;
+  }
+  cv::Matx33d Rm;
+  cv::Rodrigues(rvec, Rm);
+  const cv::Matx33d Rw(R);  // world -> left camera rotation: X_cam = Rw (X - C)
+  std::vector<cv::Point2d> right;
+  for (const cv::Point3d& p : square) {
+    const cv::Vec3d X = Rw.t() * (Rm * cv::Vec3d(p.x, p.y, p.z) + tvec) + C;
+    const cv::Vec3d x = calib.P_R * cv::Vec4d(X[0], X[1], X[2], 1.0);
+    if (!(x[2] > 0) || !std::isfinite(x[0] / x[2]) || !std::isfinite(x[1] / x[2])) return std::nullopt;
+    right.emplace_back(x[0] / x[2], x[1] / x[2]);
+  }
+  const std::vector<cv::Point2d> delivered = calib.distortRight(right);
+  return std::array<cv::Point2d, 4>{delivered[0], delivered[1], delivered[2], delivered[3]};
+}
+
+std::optional<MarkerDetection> detectMarkerNear(const cv::Mat& grey, int marker_id,
+                                                const std::array<cv::Point2d, 4>& expected) {
+  if (grey.empty() || grey.type() != CV_8UC1)
+    throw Error(ErrorCode::kBadImage, "marker detection needs an 8-bit grey image");
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const cv::Point2d& c : expected) {
+    if (!std::isfinite(c.x) || !std::isfinite(c.y) || std::abs(c.x) > 1e6 || std::abs(c.y) > 1e6)
+      return detectMarker(grey, marker_id);
+    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
+  }
+  const double pad = 0.5 * std::max(x1 - x0, y1 - y0) + 12;
+  const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(std::floor(x0 - pad)), static_cast<int>(std::floor(y0 - pad))),
+                                cv::Point(static_cast<int>(std::ceil(x1 + pad)), static_cast<int>(std::ceil(y1 + pad)))) &
+                       cv::Rect(0, 0, grey.cols, grey.rows);
+  if (box.width >= 16 && box.height >= 16)
+    if (auto m = detectAt(grey(box), marker_id)) {
+      for (auto& c : m->corners) c += cv::Point2d(box.tl());
+      return m;
+    }
+  return detectMarker(grey, marker_id);
 }
 
 std::array<cv::Point2d, 4> deskPolygon(const MarkerDetection& m, const DeskGeometry& g) {

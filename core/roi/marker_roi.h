@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "camera/stereo_calibration.h"
 #include "common/image_roi.h"
 #include "roi/desk_geometry.h"
 
@@ -21,6 +22,21 @@ struct MarkerDetection {
 // Finds the marker with the given id (DICT_4X4_50), corners refined to sub-pixel; nullopt when it
 // is not in view.
 std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id);
+
+// Where the marker seen in the left view lies in the right view (delivered pixels of each): its
+// pose from the left corners alone (a square of side side_m, the left camera's intrinsics from
+// P_L), projected with P_R. nullopt where that pose cannot be had or projects behind the right
+// camera.
+std::optional<std::array<cv::Point2d, 4>> markerInRightView(const MarkerDetection& left,
+                                                            const camera::StereoCalibration& calib,
+                                                            double side_m);
+
+// detectMarker in a window around `expected` (corners in this image, a few pixels off at most)
+// at full resolution: the window that detectMarker's own second pass looks in, grown by 4 px,
+// so that the half-resolution search of the whole image is saved; that search where the marker
+// is not found in the window.
+std::optional<MarkerDetection> detectMarkerNear(const cv::Mat& grey, int marker_id,
+                                                const std::array<cv::Point2d, 4>& expected);
 
 // The desk polygon in the image (may extend beyond the image).
 std::array<cv::Point2d, 4> deskPolygon(const MarkerDetection& m, const DeskGeometry& g);

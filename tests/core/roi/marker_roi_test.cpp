@@ -92,6 +92,41 @@ TEST(MarkerRoi, LargeMarkerFromACoarserLevel) {
     EXPECT_LT(cv::norm(m->corners[k] - r.truth.marker_right[k]), 1.5) << k << " " << m->corners[k];
 }
 
+// The right view's marker from the left one's pose: within 2 px of the rendered truth, also
+// through lenses with distortion; looked for there, the same corners as the search of the whole
+// image; looked for in the wrong place, still found (the whole image's search).
+TEST(MarkerRoi, RightMarkerWhereTheLeftOnePutsIt) {
+  for (const bool lens : {false, true}) {
+    sim::RigOptions rig;
+    if (lens) rig.k1 = -0.15;
+    const camera::StereoCalibration calib = sim::rigCalibration(rig);
+    const sim::StereoRender r = sim::renderStereo(sim::generateScene(5), rig, {}, {}, 5);
+    cv::Mat grey_L, grey_R;
+    cv::cvtColor(r.left, grey_L, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(r.right, grey_R, cv::COLOR_BGR2GRAY);
+    const auto left = detectMarker(grey_L, 0);
+    ASSERT_TRUE(left) << lens;
+    const auto expected = markerInRightView(*left, calib, 0.08);
+    ASSERT_TRUE(expected) << lens;
+    for (int k = 0; k < 4; ++k)
+      EXPECT_LT(cv::norm((*expected)[k] - r.truth.marker_right[k]), 2.0) << lens << " " << k << " " << (*expected)[k];
+    const auto whole = detectMarker(grey_R, 0);
+    const auto near = detectMarkerNear(grey_R, 0, *expected);
+    ASSERT_TRUE(whole && near) << lens;
+    for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(near->corners[k] - whole->corners[k]), 0.01) << lens << " " << k;
+    std::array<cv::Point2d, 4> wrong = *expected;
+    for (cv::Point2d& c : wrong) c += cv::Point2d(400, -200);
+    const auto found = detectMarkerNear(grey_R, 0, wrong);
+    ASSERT_TRUE(found) << lens;
+    for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(found->corners[k] - whole->corners[k]), 0.01) << lens << " " << k;
+    EXPECT_FALSE(markerInRightView(*left, calib, 0.0));
+    EXPECT_FALSE(markerInRightView(*left, calib, NAN));
+  }
+  const cv::Mat grey(480, 640, CV_8U, cv::Scalar(120));
+  EXPECT_FALSE(detectMarkerNear(grey, 0, {{{1e9, 0}, {0, 0}, {0, 1}, {1, 1}}}));
+  EXPECT_THROW(detectMarkerNear(cv::Mat(), 0, {}), Error);
+}
+
 TEST(MarkerRoi, MarkerNotInView) {
   const cv::Mat grey(480, 640, CV_8U, cv::Scalar(120));
   EXPECT_FALSE(detectMarker(grey, 0).has_value());

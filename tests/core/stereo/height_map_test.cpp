@@ -215,5 +215,29 @@ TEST(RectifiedPair, ItsRaysAndPlaneDisparitiesGiveBackTheWorld) {
   EXPECT_THROW(camera::semiGlobalDisparities(p, 0, 90, 4), Error);
 }
 
+// The rectification maps are kept from one pair to the next: the same calibration gives the
+// same rectified images, another one (distorting lenses, another working width) its own, and the
+// first again the first's, bit for bit.
+TEST(RectifiedPair, KeptMapsBelongToTheirCalibration) {
+  const camera::StereoCalibration plain = sim::rigCalibration(sim::RigOptions());
+  sim::RigOptions lens_rig;
+  lens_rig.k1 = -0.15;
+  const camera::StereoCalibration lens = sim::rigCalibration(lens_rig);
+  const sim::StereoRender r = test::renderDesk(2);
+  const cv::Mat gl = segmentation::toGrey(r.left), gr = segmentation::toGrey(r.right);
+  auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(a != b) == 0;
+  };
+  const camera::RectifiedPair a = camera::rectifyPair(gl, gr, plain, 512);
+  const camera::RectifiedPair b = camera::rectifyPair(gl, gr, lens, 512);
+  const camera::RectifiedPair c = camera::rectifyPair(gl, gr, plain, 384);
+  const camera::RectifiedPair again = camera::rectifyPair(gl, gr, plain, 512);
+  EXPECT_FALSE(same(a.left, b.left));
+  EXPECT_FALSE(same(a.right, b.right));
+  EXPECT_EQ(c.size, cv::Size(384, 288));
+  EXPECT_TRUE(same(a.left, again.left));
+  EXPECT_TRUE(same(a.right, again.right));
+}
+
 }  // namespace
 }  // namespace rovis::stereo
