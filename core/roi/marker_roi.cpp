@@ -114,8 +114,14 @@ std::optional<std::array<cv::Point2d, 4>> markerInRightView(const MarkerDetectio
                                                             const camera::StereoCalibration& calib,
                                                             double side_m) {
   if (!(side_m > 0) || !std::isfinite(side_m)) return std::nullopt;
+  // P_L up to its scale, which may be negative: the one whose left 3x3 has a positive
+  // determinant decomposes into K [R | -R C] with a proper rotation and K(2, 2) > 0.
+  // The same for P_R, whose third row then gives the depth in front of the right camera.
+  cv::Matx34d P = calib.P_L, P_R = calib.P_R;
+  if (cv::determinant(P.get_minor<3, 3>(0, 0)) < 0) P *= -1.0;
+  if (cv::determinant(P_R.get_minor<3, 3>(0, 0)) < 0) P_R *= -1.0;
   cv::Mat K, R, C4;
-  cv::decomposeProjectionMatrix(cv::Mat(calib.P_L), K, R, C4);
+  cv::decomposeProjectionMatrix(cv::Mat(P), K, R, C4);
   if (!(std::abs(C4.at<double>(3)) > 1e-12) || !(std::abs(K.at<double>(2, 2)) > 1e-12)) return std::nullopt;
   K /= K.at<double>(2, 2);
   const cv::Vec3d C(C4.at<double>(0) / C4.at<double>(3), C4.at<double>(1) / C4.at<double>(3),
@@ -134,7 +140,7 @@ std::optional<std::array<cv::Point2d, 4>> markerInRightView(const MarkerDetectio
   std::vector<cv::Point2d> right;
   for (const cv::Point3d& p : square) {
     const cv::Vec3d X = Rw.t() * (Rm * cv::Vec3d(p.x, p.y, p.z) + tvec) + C;
-    const cv::Vec3d x = calib.P_R * cv::Vec4d(X[0], X[1], X[2], 1.0);
+    const cv::Vec3d x = P_R * cv::Vec4d(X[0], X[1], X[2], 1.0);
     if (!(x[2] > 0) || !std::isfinite(x[0] / x[2]) || !std::isfinite(x[1] / x[2])) return std::nullopt;
     right.emplace_back(x[0] / x[2], x[1] / x[2]);
   }

@@ -119,6 +119,13 @@ TEST(MarkerRoi, RightMarkerWhereTheLeftOnePutsIt) {
     const auto found = detectMarkerNear(grey_R, 0, wrong);
     ASSERT_TRUE(found) << lens;
     for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(found->corners[k] - whole->corners[k]), 0.01) << lens << " " << k;
+    // The same cameras with both matrices scaled by -1 (a calibration holds them up to scale).
+    camera::StereoCalibration negative = calib;
+    negative.P_L *= -1.0;
+    negative.P_R *= -1.0;
+    const auto same = markerInRightView(*left, negative, 0.08);
+    ASSERT_TRUE(same) << lens;
+    for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm((*same)[k] - (*expected)[k]), 1e-6) << lens << " " << k;
     EXPECT_FALSE(markerInRightView(*left, calib, 0.0));
     EXPECT_FALSE(markerInRightView(*left, calib, NAN));
   }
