@@ -50,10 +50,15 @@ class RectifyMaps {
           return;
         }
     }
-    cv::initUndistortRectifyMap(cv::Mat(K), D, R, P, size, CV_16SC2, *m1, *m2);
+    // Into new buffers: *m1 and *m2 may hold a kept entry's (the other camera's maps), which
+    // initUndistortRectifyMap would overwrite in place.
+    cv::Mat a, b;
+    cv::initUndistortRectifyMap(cv::Mat(K), D, R, P, size, CV_16SC2, a, b);
+    *m1 = a;
+    *m2 = b;
     const std::lock_guard<std::mutex> lock(mutex_);
     if (entries_.size() >= 4) entries_.erase(entries_.begin());
-    entries_.push_back({std::move(key), *m1, *m2});
+    entries_.push_back({std::move(key), a, b});
   }
 
  private:

@@ -237,6 +237,20 @@ TEST(RectifiedPair, KeptMapsBelongToTheirCalibration) {
   EXPECT_EQ(c.size, cv::Size(384, 288));
   EXPECT_TRUE(same(a.left, again.left));
   EXPECT_TRUE(same(a.right, again.right));
+  // A rig whose cameras are not parallel: the two views' maps differ, and each view keeps its
+  // own (a first rectification against a second one that finds the maps kept).
+  camera::StereoCalibration turned = plain;
+  const camera::CameraPose R = camera::StereoCalibration::decompose(plain.P_R);
+  const cv::Matx33d Ry(std::cos(0.02), 0, std::sin(0.02), 0, 1, 0, -std::sin(0.02), 0, std::cos(0.02));
+  const cv::Matx33d Rt = Ry * R.R;
+  const cv::Vec3d t = Ry * R.t;
+  turned.P_R = R.K * cv::Matx34d(Rt(0, 0), Rt(0, 1), Rt(0, 2), t[0], Rt(1, 0), Rt(1, 1), Rt(1, 2), t[1],
+                                 Rt(2, 0), Rt(2, 1), Rt(2, 2), t[2]);
+  const camera::RectifiedPair first = camera::rectifyPair(gl, gr, turned, 448);
+  const camera::RectifiedPair second = camera::rectifyPair(gl, gr, turned, 448);
+  EXPECT_TRUE(same(first.left, second.left));
+  EXPECT_TRUE(same(first.right, second.right));
+  EXPECT_FALSE(same(first.left, first.right));
 }
 
 }  // namespace
