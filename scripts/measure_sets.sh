@@ -31,7 +31,10 @@ if [ "${1:-}" = "--compare" ]; then
   exit $status
 fi
 
-[ $# -ge 1 ] && [ $# -le 2 ] || { echo "usage: $0 OUTDIR [BINDIR] | --compare A B" >&2; exit 2; }
+if [ $# -lt 1 ] || [ $# -gt 2 ] || [ "${1#-}" != "$1" ]; then
+  echo "usage: $0 OUTDIR [BINDIR] | --compare A B" >&2
+  exit 2
+fi
 out=$1
 if [ $# -eq 2 ]; then
   cli=$2/rovis-cli
