@@ -1,6 +1,7 @@
 #pragma once
 // A book's outline in an image: four corners, first the top-left one, then clockwise as seen on
 // screen (image y grows downwards), as the paper's convention "the first corner is top-left".
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -55,6 +56,15 @@ double maxCornerDistance(const Quad& a, const Quad& b, int* best_shift = nullptr
 // whose means are d apart cannot have all corners within d: a cheap test before
 // maxCornerDistance.
 inline cv::Point2d cornerMean(const Quad& q) { return (q[0] + q[1] + q[2] + q[3]) * 0.25; }
+
+// The corners' bounding box (a cheap prefilter before the polygon tests).
+inline cv::Rect2d quadBounds(const Quad& q) {
+  const double x0 = std::min({q[0].x, q[1].x, q[2].x, q[3].x}),
+               y0 = std::min({q[0].y, q[1].y, q[2].y, q[3].y});
+  const double x1 = std::max({q[0].x, q[1].x, q[2].x, q[3].x}),
+               y1 = std::max({q[0].y, q[1].y, q[2].y, q[3].y});
+  return {x0, y0, x1 - x0, y1 - y0};
+}
 
 // The unit normal of side k (corners k, k + 1) of the convex quad q, pointing out of q.
 cv::Point2d outwardNormal(const Quad& q, int k);

@@ -118,13 +118,6 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
   std::vector<uint8_t> crosses(n, 0), touches(n, 0);
   if (occluded)
     for (int i = 0; i < n; ++i) crosses[i] = support.crosses(i), touches[i] = support.touches(i);
-  auto quadBounds = [](const Quad& q) {
-    const double x0 = std::min({q[0].x, q[1].x, q[2].x, q[3].x}),
-                 y0 = std::min({q[0].y, q[1].y, q[2].y, q[3].y});
-    const double x1 = std::max({q[0].x, q[1].x, q[2].x, q[3].x}),
-                 y1 = std::max({q[0].y, q[1].y, q[2].y, q[3].y});
-    return cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
-  };
   std::vector<cv::Rect2d> occluder_bounds;
   if (occluded)
     for (const Quad& q : occluders->outlines) occluder_bounds.push_back(quadBounds(q));

@@ -192,14 +192,7 @@ std::vector<int> selectBooks(const std::vector<StereoMatch>& m, const ViewResult
   // both books (seeds 201-300, scene 236).
   if (desk && o.drop_two_book_outlines) {
     std::vector<cv::Rect2d> box(n);  // the left outlines' bounding boxes, tested before quadInside
-    for (size_t i = 0; i < n; ++i) {
-      const Quad& q = m[i].leftCorners(lv);
-      double x0 = q[0].x, x1 = q[0].x, y0 = q[0].y, y1 = q[0].y;
-      for (const cv::Point2d& c : q)
-        x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y),
-        y1 = std::max(y1, c.y);
-      box[i] = cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
-    }
+    for (size_t i = 0; i < n; ++i) box[i] = quadBounds(m[i].leftCorners(lv));
     for (size_t b = 0; b < n; ++b) {
       if (dropped[b]) continue;
       const Quad& qb = m[b].leftCorners(lv);

@@ -125,10 +125,6 @@ struct ChainOptions {
   // An outline within this of the "top + side face" outline that another book's box predicts
   // is that book's side face, not a book (pipeline/side_faces.h).
   double side_face_match_px = 4.0;
-  // An outline that holds two disjoint outlines, each with side-face evidence better than its own
-  // by side_face_margin and together over 0.6 of its area, is no book: two books' borders joined
-  // across the gap between them (book_selection.cpp).
-  bool drop_two_book_outlines = true;
   // ... predicted also from the other book's level top (levelTop) where the outline has none of
   // its own ("top + side face" corners on the desk) and the two are compared on their corners
   // (book_selection.cpp).
@@ -143,6 +139,10 @@ struct ChainOptions {
   // the rank, an outline with such a side goes after one without.
   double side_line_drop = 0.5;
   double side_line_min_sin = 0.15;
+  // An outline that holds two disjoint outlines, each with side-face evidence better than its own
+  // by side_face_margin and together over 0.6 of its area, is no book: two books' borders joined
+  // across the gap between them (book_selection.cpp).
+  bool drop_two_book_outlines = true;
   // The side-face steps (book_selection.cpp: a band moved out to its face bottom, a face bottom
   // lifted to the top's edge) predict edges from the top's height. A flat top whose corners lie
   // further apart in height than this has a corner off in one view (a right outline down a side

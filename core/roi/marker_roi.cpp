@@ -53,6 +53,25 @@ std::optional<MarkerDetection> detectAt(const cv::Mat& grey, int marker_id, int 
   return std::nullopt;
 }
 
+// detectAt at full resolution in a window around `corners` (image pixels): their bounding box
+// grown by half its larger side and margin_px, clipped to the image; corners in image pixels.
+std::optional<MarkerDetection> detectAround(const cv::Mat& grey, int marker_id,
+                                            const std::array<cv::Point2d, 4>& corners,
+                                            int margin_px) {
+  std::vector<cv::Point> pts;
+  for (const cv::Point2d& c : corners)
+    pts.emplace_back(static_cast<int>(c.x), static_cast<int>(c.y));
+  cv::Rect box = cv::boundingRect(pts);
+  const int pad = std::max(box.width, box.height) / 2 + margin_px;
+  box = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
+        cv::Rect(0, 0, grey.cols, grey.rows);
+  if (box.width < 16 || box.height < 16) return std::nullopt;
+  std::optional<MarkerDetection> m = detectAt(grey(box), marker_id);
+  if (m)
+    for (auto& c : m->corners) c += cv::Point2d(box.tl());
+  return m;
+}
+
 }  // namespace
 
 std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) {
@@ -90,15 +109,9 @@ std::optional<MarkerDetection> detectMarker(const cv::Mat& grey, int marker_id) 
     if (!m) continue;
     if (l == 0) return m;
     const double f = static_cast<double>(1 << l);  // pyrDown: level pixel i sits at 2^l i
-    std::vector<cv::Point> pts;
-    for (auto& c : m->corners) pts.emplace_back(static_cast<int>(f * c.x), static_cast<int>(f * c.y));
-    cv::Rect box = cv::boundingRect(pts);
-    const int pad = std::max(box.width, box.height) / 2 + 8;
-    box = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, grey.cols, grey.rows);
-    if (auto full = detectAt(grey(box), marker_id)) {
-      for (auto& c : full->corners) c += cv::Point2d(box.tl());
-      return full;
-    }
+    std::array<cv::Point2d, 4> at_full;
+    for (int k = 0; k < 4; ++k) at_full[k] = f * m->corners[k];
+    if (auto full = detectAround(grey, marker_id, at_full, 8)) return full;
     std::vector<cv::Point2f> px;
     for (auto& c : m->corners) px.emplace_back(static_cast<float>(f * c.x), static_cast<float>(f * c.y));
     const int win = static_cast<int>(2 * f + 1);
@@ -114,35 +127,27 @@ std::optional<std::array<cv::Point2d, 4>> markerInRightView(const MarkerDetectio
                                                             const camera::StereoCalibration& calib,
                                                             double side_m) {
   if (!(side_m > 0) || !std::isfinite(side_m)) return std::nullopt;
-  // P_L up to its scale, which may be negative: the one whose left 3x3 has a positive
-  // determinant decomposes into K [R | -R C] with a proper rotation and K(2, 2) > 0.
-  // The same for P_R, whose third row then gives the depth in front of the right camera.
-  cv::Matx34d P = calib.P_L, P_R = calib.P_R;
-  if (cv::determinant(P.get_minor<3, 3>(0, 0)) < 0) P *= -1.0;
-  if (cv::determinant(P_R.get_minor<3, 3>(0, 0)) < 0) P_R *= -1.0;
-  cv::Mat K, R, C4;
-  cv::decomposeProjectionMatrix(cv::Mat(P), K, R, C4);
-  if (!(std::abs(C4.at<double>(3)) > 1e-12) || !(std::abs(K.at<double>(2, 2)) > 1e-12)) return std::nullopt;
-  K /= K.at<double>(2, 2);
-  const cv::Vec3d C(C4.at<double>(0) / C4.at<double>(3), C4.at<double>(1) / C4.at<double>(3),
-                    C4.at<double>(2) / C4.at<double>(3));
+  // Both cameras as K [R | t] (decompose takes P up to its scale, also a negative one).
+  const camera::CameraPose L = camera::StereoCalibration::decompose(calib.P_L);
+  const camera::CameraPose R = camera::StereoCalibration::decompose(calib.P_R);
   const std::vector<cv::Point2d> ideal = calib.undistortLeft({left.corners.begin(), left.corners.end()});
   const std::vector<cv::Point3d> square = {{0, 0, 0}, {side_m, 0, 0}, {side_m, side_m, 0}, {0, side_m, 0}};
   cv::Vec3d rvec, tvec;
   try {
-    if (!cv::solvePnP(square, ideal, K, cv::noArray(), rvec, tvec)) return std::nullopt;
+    if (!cv::solvePnP(square, ideal, cv::Mat(L.K), cv::noArray(), rvec, tvec)) return std::nullopt;
   } catch (const cv::Exception&) {
     return std::nullopt;
   }
   cv::Matx33d Rm;
   cv::Rodrigues(rvec, Rm);
-  const cv::Matx33d Rw(R);  // world -> left camera rotation: X_cam = Rw (X - C)
   std::vector<cv::Point2d> right;
   for (const cv::Point3d& p : square) {
-    const cv::Vec3d X = Rw.t() * (Rm * cv::Vec3d(p.x, p.y, p.z) + tvec) + C;
-    const cv::Vec3d x = P_R * cv::Vec4d(X[0], X[1], X[2], 1.0);
-    if (!(x[2] > 0) || !std::isfinite(x[0] / x[2]) || !std::isfinite(x[1] / x[2])) return std::nullopt;
-    right.emplace_back(x[0] / x[2], x[1] / x[2]);
+    // Left camera frame (X_cam = R X + t) to world, then in front of the right camera.
+    const cv::Vec3d X = L.R.t() * (Rm * cv::Vec3d(p.x, p.y, p.z) + tvec - L.t);
+    if (!((R.R * X + R.t)[2] > 0)) return std::nullopt;
+    const cv::Point2d x = camera::StereoCalibration::project(calib.P_R, X);
+    if (!std::isfinite(x.x) || !std::isfinite(x.y)) return std::nullopt;
+    right.push_back(x);
   }
   const std::vector<cv::Point2d> delivered = calib.distortRight(right);
   return std::array<cv::Point2d, 4>{delivered[0], delivered[1], delivered[2], delivered[3]};
@@ -152,21 +157,12 @@ std::optional<MarkerDetection> detectMarkerNear(const cv::Mat& grey, int marker_
                                                 const std::array<cv::Point2d, 4>& expected) {
   if (grey.empty() || grey.type() != CV_8UC1)
     throw Error(ErrorCode::kBadImage, "marker detection needs an 8-bit grey image");
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (const cv::Point2d& c : expected) {
-    if (!std::isfinite(c.x) || !std::isfinite(c.y) || std::abs(c.x) > 1e6 || std::abs(c.y) > 1e6)
-      return detectMarker(grey, marker_id);
-    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
-  }
-  const double pad = 0.5 * std::max(x1 - x0, y1 - y0) + 12;
-  const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(std::floor(x0 - pad)), static_cast<int>(std::floor(y0 - pad))),
-                                cv::Point(static_cast<int>(std::ceil(x1 + pad)), static_cast<int>(std::ceil(y1 + pad)))) &
-                       cv::Rect(0, 0, grey.cols, grey.rows);
-  if (box.width >= 16 && box.height >= 16)
-    if (auto m = detectAt(grey(box), marker_id)) {
-      for (auto& c : m->corners) c += cv::Point2d(box.tl());
-      return m;
-    }
+  bool usable = true;
+  for (const cv::Point2d& c : expected)
+    usable = usable && std::isfinite(c.x) && std::isfinite(c.y) && std::abs(c.x) < 1e6 &&
+             std::abs(c.y) < 1e6;
+  if (usable)
+    if (auto m = detectAround(grey, marker_id, expected, 12)) return m;
   return detectMarker(grey, marker_id);
 }
 
