@@ -301,9 +301,11 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
         for (size_t j = 0; j < occluders->outlines.size(); ++j) {
           const cv::Rect2d& ob = occluder_bounds[j];
           if ((ob & qb).area() <= 0) continue;
-          const bool maybe_inside = ob.x >= qb.x - 4 && ob.y >= qb.y - 4 &&
-                                    ob.br().x <= qb.br().x + 4 && ob.br().y <= qb.br().y + 4;
-          if (maybe_inside && quadInside(occluders->outlines[j], q, 4.0))
+          const double tol =
+              j < occluders->part_tolerance_px.size() ? occluders->part_tolerance_px[j] : 4.0;
+          const bool maybe_inside = ob.x >= qb.x - tol && ob.y >= qb.y - tol &&
+                                    ob.br().x <= qb.br().x + tol && ob.br().y <= qb.br().y + tol;
+          if (maybe_inside && quadInside(occluders->outlines[j], q, tol))
             bits &= static_cast<uint8_t>(~(1u << j));
           else
             near = true;

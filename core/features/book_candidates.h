@@ -112,6 +112,9 @@ std::vector<segmentation::Line> hiddenSideLines(const segmentation::Segmentation
 struct Occluders {
   cv::Mat labels;              // CV_8U of the ROI's size: bit j set where occluder j hides
   std::vector<Quad> outlines;  // occluder j's outline, full-image pixels (at most 8)
+  // Occluder j is a part of an outline (hides nothing of it) when its outline lies inside that
+  // one within part_tolerance_px[j]; 4 px where not given.
+  std::vector<double> part_tolerance_px;
 };
 
 // Candidates strongest-evidence first (mean support, then area), "top + side face" outlines

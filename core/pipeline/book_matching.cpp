@@ -185,7 +185,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
                                        const cv::Mat& grey_L, const cv::Mat& grey_R,
                                        const camera::StereoCalibration& calib,
                                        const std::optional<stereo::Plane>& desk,
-                                       const ChainOptions& o, DeskSource desk_source) {
+                                       const ChainOptions& o, DeskSource desk_source,
+                                       bool repair_others) {
   const cv::Matx33d F = calib.fundamental();
   const auto& PL = lv.positives;
   const auto& PR = rv.positives;
@@ -236,6 +237,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     stereo::EpipolarQuad EL;
     std::vector<ShapeFailed> failed;
     bool implausible = false;  // its best pair fit the shape but could not lie on the desk
+    // ... and the other right outlines (and shifts) that fit it, in the order found.
+    std::vector<ShapeFailed> others = {};
   };
   std::vector<Pending> pending;
   std::vector<StereoMatch> out;
@@ -246,7 +249,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     std::vector<double> samples_L;
     StereoMatch best;
     ShapeFailed best_failed{0, 0, 0};
-    std::vector<ShapeFailed> shape_failed;
+    std::vector<ShapeFailed> shape_failed, passed;
     for (size_t j = 0; j < PR.size(); ++j) {
       // The same outline seen from two points a baseline apart keeps roughly its image area.
       if (area_R[j] < 0.5 * area_L || area_R[j] > 2.0 * area_L) continue;
@@ -265,6 +268,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       if (sr.empty()) sr = stereo::sampleQuad(grey_R, dr, stereo::kCoverGrid);
       book->ncc = stereo::sampledNcc(samples_L, sr);
       if (book->ncc < o.stereo.min_ncc) continue;
+      passed.push_back({ep, j, s});
       if (offer(&best, i, j, *book, dr)) {
         best.book.frame = objectFrame(best.book.corners_world);
         best_failed = {ep, j, s};
@@ -281,7 +285,10 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       // side on the wrong line in one view just as a shape that fails: the repair below.
       std::vector<ShapeFailed> failed = {best_failed};
       failed.insert(failed.end(), shape_failed.begin(), shape_failed.end());
-      pending.push_back({i, EL, std::move(failed), true});
+      std::vector<ShapeFailed> others;
+      for (const ShapeFailed& f : passed)
+        if (f.right != best_failed.right || f.shift != best_failed.shift) others.push_back(f);
+      pending.push_back({i, EL, std::move(failed), true, std::move(others)});
     }
   }
   // No right outline fits as it is, or the one that fits gives a top that cannot lie on the
@@ -294,27 +301,39 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     bool in_matched = false;
     for (size_t k = 0; k < matched && !in_matched; ++k) in_matched = inside(static_cast<int>(p.left), out[k].left);
     if (in_matched) continue;
-    std::stable_sort(p.failed.begin(), p.failed.end(),
-                     [](const ShapeFailed& x, const ShapeFailed& y) { return x.epipolar_px < y.epipolar_px; });
-    if (p.failed.size() > 6) p.failed.resize(6);
-    StereoMatch best;
-    for (const ShapeFailed& f : p.failed) {
-      Quad ir;
-      for (int k = 0; k < 4; ++k) ir[k] = ER[f.right].corners[(k + f.shift) % 4];
-      const auto rep = repairOneSide(p.EL.corners, ir, lv, rv, calib, F, *desk, o,
-                                     p.implausible ? o.repair_implausible_max_shift_px : o.repair_max_shift_px);
-      if (!rep) continue;
-      const Quad dl = toQuad(calib.distortLeft(toVec(rep->ideal_left)));
-      const Quad dr = toQuad(calib.distortRight(toVec(rep->ideal_right)));
-      const auto book = stereo::reconstructBook(calib, F, rep->ideal_left, rep->ideal_right, grey_L, grey_R, dl, dr, o.stereo);
-      if (book && offer(&best, p.left, f.right, *book, dr))
-        best.outline_left = rep->view == 0 ? std::optional<Quad>(dl) : std::nullopt;
-    }
-    if (best.left < 0) continue;
-    // A pair that lay implausibly is taken only where its repair leaves the top level: one side
-    // on the wrong line is what the repair mends, and a top still tilted has another one.
-    if (p.implausible && tiltDeg(best.book, *desk) > o.repair_implausible_max_tilt_deg) continue;
-    if (physical(&best)) out.push_back(best);
+    // The best repaired pair among `tries` (closest epipolar partners first, at most 6), when
+    // it can lie on the desk.
+    auto repaired = [&](std::vector<ShapeFailed> tries) -> std::optional<StereoMatch> {
+      std::stable_sort(tries.begin(), tries.end(), [](const ShapeFailed& x, const ShapeFailed& y) {
+        return x.epipolar_px < y.epipolar_px;
+      });
+      if (tries.size() > 6) tries.resize(6);
+      StereoMatch best;
+      for (const ShapeFailed& f : tries) {
+        Quad ir;
+        for (int k = 0; k < 4; ++k) ir[k] = ER[f.right].corners[(k + f.shift) % 4];
+        const auto rep = repairOneSide(p.EL.corners, ir, lv, rv, calib, F, *desk, o,
+                                       p.implausible ? o.repair_implausible_max_shift_px : o.repair_max_shift_px);
+        if (!rep) continue;
+        const Quad dl = toQuad(calib.distortLeft(toVec(rep->ideal_left)));
+        const Quad dr = toQuad(calib.distortRight(toVec(rep->ideal_right)));
+        const auto book = stereo::reconstructBook(calib, F, rep->ideal_left, rep->ideal_right, grey_L, grey_R, dl, dr, o.stereo);
+        if (book && offer(&best, p.left, f.right, *book, dr))
+          best.outline_left = rep->view == 0 ? std::optional<Quad>(dl) : std::nullopt;
+      }
+      if (best.left < 0) return std::nullopt;
+      // A pair that lay implausibly is taken only where its repair leaves the top level: one
+      // side on the wrong line is what the repair mends, and a top still tilted has another one.
+      if (p.implausible && tiltDeg(best.book, *desk) > o.repair_implausible_max_tilt_deg)
+        return std::nullopt;
+      if (!physical(&best)) return std::nullopt;
+      return best;
+    };
+    auto m = repaired(p.failed);
+    // Where the best-correlating partner, repaired, still cannot lie on the desk, the others
+    // that fit the outline may (repair_others).
+    if (!m && repair_others && !p.others.empty()) m = repaired(p.others);
+    if (m) out.push_back(*m);
   }
   // An outline with the corners of one side unbacked (features::FeatureOptions::
   // side_face_outlines) is a book only as "top + side face" lifted to its top.

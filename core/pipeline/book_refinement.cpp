@@ -35,20 +35,15 @@ std::optional<Quad> fitSides(const Quad& q, const segmentation::Segmentation& s,
   return out;
 }
 
-// A cover the correlation cannot place (too flat: over-exposed, or dark and noisy) keeps its
-// corners' depth, and one side on the wrong line in one view (3 px on a side face's or a
-// shadow's edge) tilts that top by several degrees and puts it 1-2 cm off. Books lie flat:
-// where such a top tilts more than flat_cover_max_tilt_deg, the one-side repair
-// (repairOneSide: a side taken from the other view through the level plane of the opposite
-// side's corners, backed by the view's edges) replaces it when the repaired top lies within
-// flat_cover_max_tilt_deg of the desk and that halves the tilt.
-void levelFlatCover(StereoMatch* m, const StereoResult& res, const cv::Mat& grey_L,
-                    const cv::Mat& grey_R, const camera::StereoCalibration& calib,
-                    const cv::Matx33d& F, const ChainOptions& o) {
-  const stereo::Plane& desk = *res.desk_plane;
+}  // namespace
+
+void levelFlatCover(StereoMatch* m, const ViewResult& lv, const ViewResult& rv,
+                    const stereo::Plane& desk, const cv::Mat& grey_L, const cv::Mat& grey_R,
+                    const camera::StereoCalibration& calib, const cv::Matx33d& F,
+                    const ChainOptions& o) {
   const double tilt = tiltDeg(m->book, desk);
   if (!(tilt > o.flat_cover_max_tilt_deg)) return;
-  const auto rep = repairOneSide(m->book.left, m->book.right, res.left, res.right, calib, F, desk, o,
+  const auto rep = repairOneSide(m->book.left, m->book.right, lv, rv, calib, F, desk, o,
                                  o.repair_max_shift_px);
   if (!rep) return;
   auto book = stereo::triangulateBook(calib, F, rep->ideal_left, rep->ideal_right, o.stereo);
@@ -59,12 +54,11 @@ void levelFlatCover(StereoMatch* m, const StereoResult& res, const cv::Mat& grey
   if (!(tiltDeg(*book, desk) < std::min(0.5 * tilt, o.flat_cover_max_tilt_deg))) return;
   m->image_right = toQuad(calib.distortRight(toVec(rep->ideal_right)));
   if (rep->view == 0) m->outline_left = toQuad(calib.distortLeft(toVec(rep->ideal_left)));
-  book->ncc = stereo::quadNcc(grey_L, m->leftCorners(res.left), grey_R, m->image_right, stereo::kCoverGrid);
+  book->ncc = stereo::quadNcc(grey_L, m->leftCorners(lv), grey_R, m->image_right, stereo::kCoverGrid);
   m->height = stereo::meanHeight(desk, book->corners_world);
   m->book = *book;
 }
 
-}  // namespace
 
 void fitBookSides(std::vector<StereoMatch>* matches, const StereoResult& res,
                   const camera::StereoCalibration& calib, const ChainOptions& o) {
@@ -114,7 +108,7 @@ void refineDepths(std::vector<StereoMatch>* matches, const StereoResult& res,
     const auto plane = stereo::refineCoverPlane(calib, grey_L, grey_R, s.book.left, s.book.right,
                                                 o.cover_plane, hidden);
     if (!plane && res.desk_plane)
-      levelFlatCover(&(*matches)[i], res, grey_L, grey_R, calib, F, o);
+      levelFlatCover(&(*matches)[i], res.left, res.right, *res.desk_plane, grey_L, grey_R, calib, F, o);
     if (!plane) continue;
     auto book = stereo::triangulateBook(calib, F, s.book.left, plane->ideal_right, o.stereo);
     if (!book) continue;

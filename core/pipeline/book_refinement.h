@@ -16,6 +16,19 @@ namespace rovis::pipeline {
 void fitBookSides(std::vector<StereoMatch>* matches, const StereoResult& res,
                   const camera::StereoCalibration& calib, const ChainOptions& o);
 
+// One side on the wrong line in one view (3 px on a side face's or a shadow's edge) tilts a
+// top by several degrees and puts it 1-2 cm off. Books lie flat: where m's top tilts more than
+// flat_cover_max_tilt_deg, the one-side repair (repairOneSide: a side taken from the other view
+// through the level plane of the opposite side's corners, backed by the view's edges) replaces
+// it when the repaired top lies within flat_cover_max_tilt_deg of the desk and that halves the
+// tilt. Used for a cover the correlation cannot place (refineDepths), and for a book found under
+// another before its height is compared with theirs (occluded_books.h). m's outlines belong to
+// the views lv and rv; F is the pair's fundamental matrix.
+void levelFlatCover(StereoMatch* m, const ViewResult& lv, const ViewResult& rv,
+                    const stereo::Plane& desk, const cv::Mat& grey_L, const cv::Mat& grey_R,
+                    const camera::StereoCalibration& calib, const cv::Matx33d& F,
+                    const ChainOptions& o);
+
 // Each chosen book's depth from its cover's plane (stereo/cover_plane.h). A chosen book lying
 // higher on this one hides part of its cover, with its side faces down to this one's top
 // (boxPoints): those samples are left out. The corners move only along their epipolar lines, so

@@ -67,14 +67,19 @@ bool liesOnDesk(const stereo::StereoBook& book, const stereo::Plane& desk, const
 // chosen match must then be physically plausible on the desk, or the outline is dropped (a
 // worse match is not tried instead: that is how a sheet of paper gets lifted into the air)
 // unless the one-side repair (repairOneSide, by at most repair_implausible_max_shift_px) makes
-// it a level top.
+// it a level top. With `repair_others` (the search for books under books, whose outlines
+// already run under a chosen book), where the best partner's repair cannot lie on the desk, the
+// other partners that fit the outline are repaired as well: a right outline with one side on a
+// side face's bottom correlates better than the book's own there (docs/paper-notes.md,
+// twenty-first session).
 // `desk_source`: where `desk` comes from (a plane measured in stereo is trusted less locally:
 // side_faces.h, liftLeftOutline).
 std::vector<StereoMatch> matchOutlines(const ViewResult& left, const ViewResult& right,
                                        const cv::Mat& grey_L, const cv::Mat& grey_R,
                                        const camera::StereoCalibration& calib,
                                        const std::optional<stereo::Plane>& desk,
-                                       const ChainOptions& o, DeskSource desk_source);
+                                       const ChainOptions& o, DeskSource desk_source,
+                                       bool repair_others = false);
 
 // A left and a right outline that agree on the epipolar lines but not on a rectangle in 3D:
 // one side may lie on the wrong line in one view (a side face's edge next to a border that has

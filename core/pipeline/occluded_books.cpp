@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/book_refinement.h"
+
 namespace rovis::pipeline {
 
 std::vector<cv::Point2d> boxPoints(const StereoMatch& m, const ViewResult& view_left,
@@ -55,6 +57,45 @@ features::Occluders occluders(const std::vector<StereoMatch>& books, const ViewR
   return occ;
 }
 
+namespace {
+
+// Per chosen book (the first 8), whether a higher one lies against it (their boxes in the left
+// view, grown by grow_px, meet) with no lower one beside it: it may be the seen part of a book
+// under the higher one, whose far side is that book's border, and whose matched right outline
+// can have a side on the side face seen past it (6-7 px out: docs/paper-notes.md, twenty-first
+// session). Which it is, the stereo match of the whole outline decides.
+std::vector<bool> maybeSeenParts(const std::vector<StereoMatch>& kept, const ViewResult& left,
+                                   const camera::StereoCalibration& calib,
+                                   const stereo::Plane& desk, const ImageRoi& roi, int grow_px,
+                                   const ChainOptions& o) {
+  const size_t n = std::min<size_t>(kept.size(), 8);
+  std::vector<bool> seen_part(n, false);
+  const features::Occluders boxes =
+      occluders(kept, left, calib, desk, roi, true, grow_px, o.occluder_max_drop_m);
+  std::vector<uint8_t> meets(n, 0);  // bit i of meets[j]: the boxes of i and j meet
+  for (int y = 0; y < boxes.labels.rows; ++y) {
+    const uchar* row = boxes.labels.ptr<uchar>(y);
+    for (int x = 0; x < boxes.labels.cols; ++x)
+      if (row[x] & (row[x] - 1))  // two boxes or more
+        for (size_t j = 0; j < n; ++j)
+          if (row[x] >> j & 1u) meets[j] |= row[x];
+  }
+  for (size_t j = 0; j < n; ++j) {
+    const auto& hj = kept[j].height;
+    bool higher = false, lower = false;
+    for (size_t i = 0; i < n && hj; ++i) {
+      const auto& hi = kept[i].height;
+      if (i == j || !(meets[j] >> i & 1u) || !hi) continue;
+      higher = higher || *hi > *hj + o.same_plane_m;
+      lower = lower || *hi < *hj - o.same_plane_m;
+    }
+    seen_part[j] = higher && !lower;
+  }
+  return seen_part;
+}
+
+}  // namespace
+
 void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const cv::Mat& grey_L,
                       const cv::Mat& grey_R, const camera::StereoCalibration& calib,
                       const ChainOptions& o) {
@@ -65,9 +106,19 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   const int grow = static_cast<int>(std::ceil(o.features.support_tolerance_px)) + 3;
   // The outlines of one view that run under the kept books, classified: a copy of the view
   // with only those as candidates and positives.
+  // How far a chosen outline may lie beyond one running under the chosen books and still be a
+  // part of it: 4 px, further for a possible seen part of a book under another.
+  const std::vector<bool> seen_part =
+      maybeSeenParts(*kept, res->left, calib, desk, res->left.roi, grow, o);
+  std::vector<double> part_tol(seen_part.size(), 4.0);
+  for (size_t j = 0; j < seen_part.size(); ++j)
+    if (seen_part[j]) part_tol[j] = o.seen_part_tolerance_px;
   auto search = [&](const ViewResult& view, bool left) {
-    const features::Occluders hidden =
+    features::Occluders hidden =
         occluders(*kept, res->left, calib, desk, view.roi, left, grow, o.occluder_max_drop_m);
+    // The left view's chosen outlines lie on the very lines the search combines; a right one
+    // is the partner the stereo match chose, which can differ by a side face.
+    if (!left) hidden.part_tolerance_px = part_tol;
     ViewResult v = view;
     v.candidates =
         features::findCandidates(view.segmentation, o.features, nullptr, &hidden, view.line_support);
@@ -81,11 +132,16 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   const ViewResult r2 = search(res->right, false);
   if (r2.positives.empty()) return;
 
-  const std::vector<StereoMatch> matches = matchOutlines(l2, r2, grey_L, grey_R, calib, desk, o, res->desk_source);
+  const std::vector<StereoMatch> matches =
+      matchOutlines(l2, r2, grey_L, grey_R, calib, desk, o, res->desk_source, true);
+  const cv::Matx33d F = calib.fundamental();
   std::vector<StereoMatch> found;
   std::vector<bool> replaced(kept->size(), false);
   for (const int k : selectBooks(matches, l2, r2, calib, desk, o, grey_L, grey_R)) {
-    const StereoMatch& m = matches[k];
+    StereoMatch m = matches[k];
+    // Its height is compared with its neighbours': a top tilted by one side on a side face's
+    // edge in one view is levelled first where the one-side repair lays it flat.
+    levelFlatCover(&m, l2, r2, desk, grey_L, grey_R, calib, F, o);
     if (!m.height) continue;
     const Quad& q = m.leftCorners(l2);
     bool occluder = false, ok = true;
@@ -94,7 +150,9 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
       const StereoMatch& b = (*kept)[j];
       const Quad& bq = b.leftCorners(res->left);
       if (smallerOverlap(bq, q) <= 0.0) continue;
-      const bool inside = quadInside(bq, q, 4.0);
+      // (q's left corners may have moved in the one-side repair, so the wider tolerance holds
+      // here in the left view too.)
+      const bool inside = quadInside(bq, q, j < part_tol.size() ? part_tol[j] : 4.0);
       if (!b.height) {
         ok = false;
       } else if (!inside) {
@@ -103,8 +161,12 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
         ok = occluder;
       } else {
         // A seen part of this cover (an outline that stops at a printed band), clearly smaller
-        // than the cover: the book with its side faces is not a part of anything.
-        ok = std::abs(*b.height - *m.height) < o.same_plane_m &&
+        // than the cover: the book with its side faces is not a part of anything. A seen part
+        // under a higher book (maybeSeenParts) may also lie lower than the cover, its matched
+        // right outline on a side face's bottom; lower and inside, it cannot be a book of its
+        // own, which the cover would hide.
+        ok = (std::abs(*b.height - *m.height) < o.same_plane_m ||
+              (j < seen_part.size() && seen_part[j] && *b.height < *m.height)) &&
              area(bq) < o.max_part_area * area(q);
         if (ok) parts.push_back(j);
       }

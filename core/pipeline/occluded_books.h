@@ -5,9 +5,14 @@
 // one side. Once the books in front are known, their boxes (top and side faces, both views) mark
 // what is hidden, and the search runs again with the hidden stretches excused
 // (features::findCandidates with a mask). A new outline becomes a book when its stereo match
-// passes the same checks as any other, a chosen book higher above the desk overlaps it (the
-// occluder that hid it), and every other chosen book it overlaps lies in its plane, inside it:
-// a visible part of this very cover, which it replaces.
+// passes the same checks as any other (where the best-correlating right partner cannot lie on
+// the desk even repaired, the others are repaired too: matchOutlines' repair_others), its top
+// levelled where the one-side repair lays it flat (levelFlatCover), a chosen book higher above
+// the desk overlaps it (the occluder that hid it), and every other chosen book it overlaps lies
+// in its plane, inside it: a visible part of this very cover, which it replaces. A chosen book
+// that a higher one lies against, with no lower one, may be such a seen part whose right
+// outline is a side face off: it counts as inside within ChainOptions::seen_part_tolerance_px
+// instead of 4 px, and may lie lower than the cover.
 #include <vector>
 
 #include <opencv2/core.hpp>

@@ -40,6 +40,8 @@ void ChainOptions::check() const {
     throw Error(ErrorCode::kBadArgument, "plane tolerances must be positive");
   if (!(max_part_area > 0 && max_part_area <= 1))
     throw Error(ErrorCode::kBadArgument, "max_part_area must be a fraction in (0, 1]");
+  if (!(seen_part_tolerance_px >= 4 && seen_part_tolerance_px <= 50))
+    throw Error(ErrorCode::kBadArgument, "seen_part_tolerance_px must be in [4, 50] pixels");
   if (!(nested_tie_face_factor > 0) || !(nested_tie_min_area > 0 && nested_tie_min_area <= 0.8))
     throw Error(ErrorCode::kBadArgument,
                 "nested_tie_face_factor must be positive and nested_tie_min_area in (0, 0.8]");

@@ -230,6 +230,11 @@ struct ChainOptions {
   // How far a chosen book's side faces are taken to hide what lies below it: down to the desk,
   // but at most this (a book lying on another shows them only down to that one).
   double occluder_max_drop_m = 0.03;
+  // ... where a chosen book that a higher one lies against, and no lower one, is a part of an
+  // outline running under the higher one when it lies inside it within this (in [4, 50]; 4 px
+  // for the other chosen books): it may be the seen part of a book under the higher one, its
+  // right outline a side face off (pipeline/occluded_books.cpp).
+  double seen_part_tolerance_px = 10.0;
   // A chosen book whose top lies under higher ones over more than this fraction of its area
   // cannot be both where it was found and seen as it was (pipeline/occluded_books.h,
   // dropImpossibleStacks); the search for hidden books allows max_hidden_area in the image.

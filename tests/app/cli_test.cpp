@@ -101,11 +101,12 @@ TEST_F(Cli, SimulateWritesTheScene) {
 }
 
 TEST_F(Cli, DemoPrintsPosesAndDiagnosis) {
-  // Scene 31 at 500 lx: one book without a candidate outline and one false detection inside it
-  // (docs/paper-notes.md, "Open problems"); both must be named.
-  const CliRun r = run("demo --seed 31 --scenes 1 --diagnose");
+  // Scene 88 at 500 lx: one book without a candidate outline and one false detection inside it
+  // (docs/paper-notes.md, "Open problems"); both must be named. (Scene 31 was that example
+  // until the twenty-first session found its book.)
+  const CliRun r = run("demo --seed 88 --scenes 1 --diagnose");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("scene 31 (500 lx)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scene 88 (500 lx)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("summary over 1 scene(s)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("where the books that had to be found went:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("what the false detections are:"), std::string::npos) << r.out;

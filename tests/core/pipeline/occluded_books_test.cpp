@@ -1,5 +1,7 @@
 // Books partly hidden by a book lying on them (pipeline/occluded_books.h), on simulated scenes
 // with exact truth.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "common/error.h"
@@ -116,6 +118,47 @@ TEST(OccludedBooks, ASeenPartOfTwoThirdsIsReplacedByTheWholeBook) {
   ChainOptions bad;
   for (const double v : {0.0, -0.1, 1.5}) {
     bad.max_part_area = v;
+    EXPECT_THROW(bad.check(), Error) << v;
+  }
+}
+
+// Scene 31: book 0 lies under book 1, which hides 28 % of it. Its seen part was chosen first (a
+// false detection "inside a book"), and its right outline has one side on the side face past
+// the cover, 6-7 px beyond the whole book's right outline: with the 4 px of the other chosen
+// books it counted as an occluder of that outline, which then failed. As a possible seen part
+// (a higher book lies against it, no lower one) it is a part within 10 px; the best-correlating
+// right partner cannot lie on the desk even repaired, the other one can; and the seen part,
+// lower than the whole top, is replaced by it.
+TEST(OccludedBooks, ASeenPartWhoseRightOutlineIsASideFaceOff) {
+  const sim::RigOptions rig;
+  const sim::StereoRender r = sim::renderStereo(sim::generateScene(31), rig, {}, {}, 31);
+  const sim::BookTruth& t = r.truth.books.at(0);
+  ASSERT_GT(t.occluded_left, 0.25);
+  ASSERT_LT(t.occluded_left, 0.3);
+  auto chain = [&](double tolerance) {
+    ChainOptions o;
+    o.seen_part_tolerance_px = tolerance;
+    return recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o);
+  };
+  auto near = [&](const StereoResult& res) {
+    int n = 0;
+    for (const auto& b : res.books) n += cv::norm(b.frame.origin - t.centre) < 0.005;
+    return n;
+  };
+  const StereoResult narrow = chain(4.0);
+  EXPECT_EQ(near(narrow), 0);
+  const auto false_narrow = eval::diagnoseFalseDetections(r.truth, narrow.books);
+  ASSERT_EQ(false_narrow.size(), 1u);
+  EXPECT_EQ(false_narrow[0].kind, eval::FalseKind::kInsideBook);
+  EXPECT_EQ(false_narrow[0].truth_id, 0);
+  const StereoResult wide = chain(ChainOptions().seen_part_tolerance_px);
+  EXPECT_EQ(near(wide), 1);
+  EXPECT_TRUE(eval::diagnoseFalseDetections(r.truth, wide.books).empty());
+  EXPECT_EQ(eval::scoreScene(r.truth, wide.books).found, 5);
+  EXPECT_EQ(wide.books.size(), narrow.books.size());
+  ChainOptions bad;
+  for (const double v : {3.0, -1.0, 60.0, std::nan("")}) {
+    bad.seen_part_tolerance_px = v;
     EXPECT_THROW(bad.check(), Error) << v;
   }
 }
