@@ -260,7 +260,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       for (int k = 0; k < 4; ++k) ir[k] = ER[j].corners[(k + s) % 4], dr[k] = PR[j].corners[(k + s) % 4];
       auto book = stereo::triangulateBook(calib, F, il, ir, o.stereo, &corners);
       if (!book) {
-        if (desk && o.repair_max_shift_px > 0) shape_failed.push_back({ep, j, s});
+        if (desk && (o.repair_max_shift_px > 0 || o.lift_failed_pairs))
+          shape_failed.push_back({ep, j, s});
         continue;
       }
       if (samples_L.empty()) samples_L = stereo::sampleQuad(grey_L, PL[i].corners, stereo::kCoverGrid);
@@ -296,6 +297,54 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   // without a Hough line of its own); repairOneSide(), closest epipolar partners first. Not
   // for an outline inside a matched one (a cover part: repairing it would invent a book).
   const size_t matched = out.size();
+  // A pair that fails the rectangle because both views' outlines are "top + side face" (the
+  // top's border without contrast against its face, the face's bottom on the desk outlined
+  // instead: two corners triangulate onto the desk, the other two above it): that side lifted
+  // to the others' height in both views (liftSideFaces, on the corners' own evidence), when
+  // the lifted pair is a top that lies on the desk. Closest epipolar partners first, at most 6.
+  // (docs/paper-notes.md, twenty-first session.)
+  auto liftedPair = [&](size_t left, const Quad& il, std::vector<ShapeFailed> tries) -> std::optional<StereoMatch> {
+    std::stable_sort(tries.begin(), tries.end(), [](const ShapeFailed& x, const ShapeFailed& y) {
+      return x.epipolar_px < y.epipolar_px;
+    });
+    if (tries.size() > 6) tries.resize(6);
+    const auto height = [&](const cv::Vec3d& X) { return desk->signedDistance(X); };
+    StereoMatch best;
+    for (const ShapeFailed& f : tries) {
+      Quad ir;
+      for (int k = 0; k < 4; ++k) ir[k] = ER[f.right].corners[(k + f.shift) % 4];
+      Corners3 P;
+      bool front = true;
+      for (int c = 0; c < 4 && front; ++c) {
+        const camera::Triangulated t = camera::triangulate(calib.P_L, calib.P_R, il[c], ir[c]);
+        front = t.in_front;
+        P[c] = t.X;
+      }
+      if (!front) continue;
+      int low_side = -1;
+      const double low = o.min_height_above_desk_m;
+      for (int k = 0; k < 4; ++k)
+        if (std::abs(height(P[k])) < low && std::abs(height(P[(k + 1) % 4])) < low &&
+            height(P[(k + 2) % 4]) > low && height(P[(k + 3) % 4]) > low)
+          low_side = k;
+      if (low_side < 0) continue;
+      std::array<bool, 4> on_desk{};
+      on_desk[static_cast<size_t>(low_side)] = true;
+      const auto lifted =
+          liftSideFaces(P, il, ir, lv, calib, *desk, o.side_faces, on_desk, low_side);
+      if (!lifted) continue;
+      const Quad dl = toQuad(calib.distortLeft(toVec(lifted->ideal_left)));
+      const Quad dr = toQuad(calib.distortRight(toVec(lifted->ideal_right)));
+      const auto book = stereo::reconstructBook(calib, F, lifted->ideal_left, lifted->ideal_right,
+                                                grey_L, grey_R, dl, dr, o.stereo);
+      if (book && offer(&best, left, f.right, *book, dr)) best.outline_left = dl;
+    }
+    if (best.left < 0) return std::nullopt;
+    best.book.frame = objectFrame(best.book.corners_world);
+    if (!physical(&best)) return std::nullopt;
+    return best;
+  };
+  std::vector<StereoMatch> lifted_pairs;
   for (Pending& p : pending) {
     if (PL[p.left].candidate.side_face_side >= 0) continue;  // the lift below or nothing
     bool in_matched = false;
@@ -333,8 +382,14 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     // Where the best-correlating partner, repaired, still cannot lie on the desk, the others
     // that fit the outline may (repair_others).
     if (!m && repair_others && !p.others.empty()) m = repaired(p.others);
-    if (m) out.push_back(*m);
+    if (m) {
+      out.push_back(*m);
+    } else if (o.lift_failed_pairs && !p.implausible) {
+      if (auto l = liftedPair(p.left, p.EL.corners, p.failed)) lifted_pairs.push_back(*std::move(l));
+    }
   }
+  // (Not lifted again below.)
+  out.insert(out.end(), lifted_pairs.begin(), lifted_pairs.end());
   // An outline with the corners of one side unbacked (features::FeatureOptions::
   // side_face_outlines) is a book only as "top + side face" lifted to its top.
   auto side_face_only = [&](const StereoMatch& m) { return PL[m.left].candidate.side_face_side >= 0; };

@@ -209,6 +209,13 @@ struct ChainOptions {
   // has another side off). Seeds 101-200 267 / 21 -> 267 / 19 found / false, the VTK renderer's
   // 1-100 263 / 17 -> 264 / 16, scenes 1-100 unchanged at 279 / 9; 5 degrees: 267 / 20, 279 / 9.
   double repair_implausible_max_tilt_deg = 3.0;
+  // A left outline whose right partners all fail the rectangle, and the repair too, because both
+  // views outline "top + side face" (a dark cover's border against its dark spine; the face's
+  // bottom on the desk taken instead): where one side's two corners triangulate onto the desk
+  // and the other two above it, that side is lifted to their height in both views (side_faces.h,
+  // liftSideFaces) and the pair kept where it then lies on the desk. Seeds 201-300 256 / 23 ->
+  // 257 / 22 found / false, the other six sets of scripts/measure_sets.sh unchanged.
+  bool lift_failed_pairs = true;
   // A "top + side face" outline that only the left view has (the right view's outline bends
   // where the top's lateral edge meets the face's vertical edge) is lifted to its top with the
   // height of its far half correlated between the views (side_faces.h, liftLeftOutline).

@@ -198,13 +198,13 @@ std::optional<LiftedTop> liftSideFaces(const Corners3& P, const Quad& ideal_left
                                        const Quad& ideal_right, const ViewResult& lv,
                                        const camera::StereoCalibration& calib,
                                        const stereo::Plane& desk, const SideFaceOptions& so,
-                                       const std::array<bool, 4>& on_desk) {
+                                       const std::array<bool, 4>& on_desk, int only_side) {
   const cv::Vec3d C_L = camera::StereoCalibration::cameraCentre(calib.P_L);
   std::array<Quad, 2> q = {ideal_left, ideal_right};
   const std::array<const cv::Matx34d*, 2> Ps = {&calib.P_L, &calib.P_R};
   bool changed = false;
   for (int k = 0; k < 4; ++k) {
-    if (!sideVisible(P, k, C_L, desk)) continue;
+    if ((only_side >= 0 && k != only_side) || !sideVisible(P, k, C_L, desk)) continue;
     // Height of the top from the opposite side, whose corners are real top corners either way.
     const double h = 0.5 * (desk.signedDistance(P[(k + 2) % 4]) + desk.signedDistance(P[(k + 3) % 4]));
     std::array<Quad, 2> moved = q;

@@ -44,15 +44,16 @@ std::vector<Quad> sideFaceOutlines(const Corners3& top, const Quad& top_left,
 struct LiftedTop {
   Quad ideal_left, ideal_right;
 };
-// Sides flagged in `on_desk` were measured on the desk in 3D (sideLineHeight): they are lifted on
-// that evidence alone, without the box's edges (a cast shadow on the desk below has an edge as a
-// face bottom does; a face of the top's colour between lateral faces of its colour has no
-// vertical edges).
+// Sides flagged in `on_desk` were measured on the desk in 3D (sideLineHeight, or the corners'
+// own triangulation): they are lifted on that evidence alone, without the box's edges (a cast
+// shadow on the desk below has an edge as a face bottom does; a face of the top's colour between
+// lateral faces of its colour has no vertical edges). `only_side` >= 0: that side alone.
 std::optional<LiftedTop> liftSideFaces(const Corners3& top, const Quad& ideal_left,
                                        const Quad& ideal_right, const ViewResult& left,
                                        const camera::StereoCalibration& calib,
                                        const stereo::Plane& desk, const SideFaceOptions& so = {},
-                                       const std::array<bool, 4>& on_desk = {});
+                                       const std::array<bool, 4>& on_desk = {},
+                                       int only_side = -1);
 
 // An outline "top + side face" (ideal left pixels; side k on the face's bottom) that only the
 // left view has: in the right view the top's lateral edge and the face's vertical edge below it

@@ -136,6 +136,34 @@ TEST(MatchOutlines, APairThatCannotLieOnTheDeskIsRepairedLikeAMisshapenOne) {
   EXPECT_THROW(bad.check(), Error);
 }
 
+// Scene 290: book 0's dark cover has no contrast against its dark spine, and both views outline
+// "top + side face" there (the spine's bottom on the desk, 7-8 px out on the left, 4-5 px on
+// the right): two corners triangulate onto the desk and the pair fails the rectangle, the repair
+// too, and an outline on the cover's title line was reported instead. The lift of that side to
+// the other corners' height finds the book.
+TEST(MatchOutlines, APairWhoseTwoCornersLieOnTheDeskIsLiftedToItsTop) {
+  const sim::RigOptions rig;
+  const auto r = sim::renderStereo(sim::generateScene(290), rig, {}, {}, 290);
+  const sim::BookTruth& t = r.truth.books.at(0);
+  auto chain = [&](bool lift) {
+    ChainOptions o;
+    o.lift_failed_pairs = lift;
+    return recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o).books;
+  };
+  auto near = [&](const std::vector<Book3D>& books) {
+    int n = 0;
+    for (const Book3D& b : books) n += cv::norm(b.frame.origin - t.centre) < 0.003;
+    return n;
+  };
+  const auto with = chain(true), without = chain(false);
+  EXPECT_EQ(near(without), 0);
+  EXPECT_EQ(near(with), 1);
+  const auto a = eval::scoreScene(r.truth, with), b = eval::scoreScene(r.truth, without);
+  EXPECT_EQ(a.found, b.found + 1);
+  EXPECT_EQ(a.false_detections, b.false_detections - 1);
+  EXPECT_EQ(a.false_detections, 0);
+}
+
 // Scenes 34 and 49: a printed line parallel to a border inside the cover gave an outline that
 // tied with the cover's on edge evidence and was reported instead of the book. With the nested
 // near-tie rule the cover comes first. The heights, which now widen such an outline to the
