@@ -66,6 +66,28 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
       const double tol = 0.5 * o.same_plane_m;
       return hk && std::abs(*hk - *m.height) < tol && std::abs(*hk - *n.height) < tol;
     };
+    // Whether `outer` (m's outline with one side moved out, outer_side in outer's corner order)
+    // is what m's own box predicts as "top + side face" there, with no face bottom of its own
+    // beyond that side: a face's bottom, not a top's border (a thin book's face lies within
+    // same_plane_m of its top in the dense heights). Where a face bottom is seen beyond it, the
+    // outer outline may be the top and m's side on a band as wide as the face is high.
+    auto ownFace = [&](const Quad& outer, int outer_side) {
+      if (!faces) faces = sideFaceOutlines(m.book.corners_world, q, calib, desk, o.side_faces);
+      bool predicted = false;
+      for (const Quad& f : *faces)
+        predicted = predicted || maxCornerDistance(outer, f) < o.side_face_match_px;
+      if (!predicted) return false;
+      const stereo::Plane top_plane{desk.n, desk.d + *m.height};
+      const std::vector<cv::Point2d> ol = calib.undistortLeft(toVec(outer));
+      Corners3 A;
+      for (int c = 0; c < 4; ++c) {
+        const auto X = stereo::backProject(calib.P_L, ol[static_cast<size_t>(c)], top_plane);
+        if (!X) return true;
+        A[static_cast<size_t>(c)] = *X;
+      }
+      const auto e = faceBottomEvidence(A, outer_side, left, calib, desk, o.side_faces);
+      return !(e && *e > o.side_faces.max_below_evidence);
+    };
     auto levelBand = [&](const Quad& outer, double than, const StereoMatch* n = nullptr) {
       // One side moved out, or two adjacent ones (a printed frame inside the cover, whose outer
       // edge two of the outline's sides took): every band at the outline's level.
@@ -75,6 +97,7 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
       if (const int side = oneSideMovedOut(q, outer, &outer_side); side >= 0) {
         sides = {side};
         on_top = n && outerSideOnTop(*n, side, outer_side);
+        if (o.widen_not_to_own_face && ownFace(outer, outer_side)) return 0.0;
       } else if (const int k = o.widen_two_sides ? twoSidesMovedOut(q, outer) : -1; k >= 0) {
         // Not where the outline's own box puts "top + side faces": two moved sides may be a thin
         // book's faces, whose heights stay within same_plane_m of its top.

@@ -258,6 +258,14 @@ struct ChainOptions {
   // "top + side faces" there (a thin book's faces lie within same_plane_m of its top). VTK
   // renders 1-100: 266 / 14 -> 268 / 12 found / false (docs/paper-notes.md, fifteenth session).
   bool widen_two_sides = true;
+  // ... but not, for one side moved out, to the outline "top + side face" that the chosen
+  // outline's own box predicts there, unless a face bottom is seen beyond that outline too (then
+  // the chosen side may lie on a band as wide as the face is high): a book's face, thin enough
+  // to lie within same_plane_m of its top in the dense heights, is no band. Found / false on
+  // scripts/measure_sets.sh's sets: scenes 1-100 282 / 6 -> 283 / 5, seeds 201-300 257 / 22 ->
+  // 258 / 21, the VTK renders 268 / 12 -> 268 / 13, the others the same; the mean position error
+  // 0.02-0.08 mm smaller on all seven (docs/paper-notes.md, twenty-first session).
+  bool widen_not_to_own_face = true;
   // ... and, for one side moved out beyond a side whose face the camera does not see, also where
   // the dense heights miss the band (a band of 1.5-3 cm thick books lies 1-2 px of the height
   // map's disparity above the desk) but stereo measures the outer side itself (sideLineHeight)

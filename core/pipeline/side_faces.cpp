@@ -85,6 +85,14 @@ std::pair<int, int> sideBottom(const Corners3& P, int k, const ViewResult& lv,
   return {backed, t};
 }
 
+std::optional<double> faceBottomEvidence(const Corners3& top, int k, const ViewResult& lv,
+                                         const camera::StereoCalibration& calib,
+                                         const stereo::Plane& desk, const SideFaceOptions& so) {
+  const auto [backed, total] = sideBottom(top, k, lv, calib, desk, so);
+  if (total == 0) return std::nullopt;
+  return static_cast<double>(backed) / total;
+}
+
 std::optional<double> sideLineHeight(const Quad& il, const Quad& ir, int k,
                                      const camera::StereoCalibration& calib, const cv::Matx33d& F,
                                      const stereo::Plane& desk, double min_sin) {

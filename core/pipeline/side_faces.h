@@ -27,6 +27,13 @@ double sideFaceEvidence(const Corners3& top, const ViewResult& left,
                         const camera::StereoCalibration& calib, const stereo::Plane& desk,
                         const SideFaceOptions& so = {});
 
+// Fraction of the predicted bottom edge of side face k of the box whose top is `top` backed by
+// an image edge in the left view (sideFaceEvidence's test, one face); nullopt where that face
+// looks away from the camera or is too thin in the image to judge.
+std::optional<double> faceBottomEvidence(const Corners3& top, int k, const ViewResult& left,
+                                         const camera::StereoCalibration& calib,
+                                         const stereo::Plane& desk, const SideFaceOptions& so = {});
+
 // The outlines "top + side face(s)" that the box whose top is `top` (world) and `top_left`
 // (delivered left pixels, same corners) would produce: for each visible side face, and each
 // pair of adjacent ones, the top outline with that side replaced by the face's bottom edge on

@@ -2,10 +2,10 @@
 // with default settings.
 //
 // HundredScenesAt500LuxHoldTheMeasuredLevel guards what the chain reaches now (README, "Measured
-// figures": 96.2 % found, 2.4 % false, 1.00 mm, 0.10 degrees on 2026-12-25) with a margin of
+// figures": 96.9 % found, 1.7 % false, 0.99 mm, 0.10 degrees on 2026-12-25) with a margin of
 // about two books each way, so that a change that loses books or adds false detections fails.
 // DISABLED_HundredScenesAt500Lux holds the issue's acceptance figures (98 % found, at most 2 %
-// false), which the chain does not meet yet (docs/paper-notes.md, "Open problems"). Run it with
+// false), of which the chain does not meet the first yet (docs/paper-notes.md). Run it with
 //   build/tests/rovis_pipeline_test --gtest_also_run_disabled_tests
 //   --gtest_filter='ChainAccuracy.*'
 #include <gtest/gtest.h>
@@ -72,9 +72,9 @@ TEST(ChainAccuracy, HundredScenesAt500LuxHoldTheMeasuredLevel) {
   const Figures& f = hundredScenes();
   ASSERT_GT(f.required, 250);
   ASSERT_GT(f.matched, 0);
-  EXPECT_GE(f.found, f.required - 13);  // 281 of 292 found on 2026-12-25
-  EXPECT_LE(f.falses, 9);               // 7 of 291 false then
-  EXPECT_LE(f.meanPosition(), 0.0015);  // 1.00 mm then
+  EXPECT_GE(f.found, f.required - 11);  // 283 of 292 found on 2026-12-25 (twenty-first session)
+  EXPECT_LE(f.falses, 7);               // 5 of 291 false then
+  EXPECT_LE(f.meanPosition(), 0.0015);  // 0.99 mm then
   EXPECT_LE(1000 * f.max_pos, 10.0);    // the largest error, in mm
   EXPECT_LE(f.meanPsi(), 0.2);          // 0.10 degrees then
 }
