@@ -56,37 +56,32 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
     // else 0. `n`: outer's stereo match, whose moved side stereo can place by itself.
     std::optional<std::vector<Quad>> faces;
     // Whether side n_side of the stereo match n (m's side `side` moved out) lies at m's and n's
-    // top height in 3D, beyond a side whose face the camera does not see.
+    // top height in 3D, beyond a side whose face the camera does not see. Beyond a seen face
+    // (widen_over_seen_faces), the outer side may be the cover board's edge a few millimetres
+    // down the face (docs/paper-notes.md, twenty-first session): less than 1.5 same_plane_m below
+    // the top and not above it, and the box model must prefer n: a face bottom clearly seen below
+    // n's side (above 1 - max_below_evidence), by side_face_margin more than below m's.
     auto outerSideOnTop = [&](const StereoMatch& n, int side, int n_side) {
-      if (!o.widen_by_side_height || !n.height ||
-          sideFaceFacesCamera(m.book.corners_world, side, C_L))
-        return false;
+      if (!o.widen_by_side_height || !n.height) return false;
+      const bool seen = sideFaceFacesCamera(m.book.corners_world, side, C_L);
+      if (seen && !o.widen_over_seen_faces) return false;
       const auto hk = sideLineHeight(n.book.left, n.book.right, n_side, calib, F, desk,
                                      o.side_line_min_sin);
-      const double tol = 0.5 * o.same_plane_m;
-      return hk && std::abs(*hk - *m.height) < tol && std::abs(*hk - *n.height) < tol;
-    };
-    // Whether `outer` (m's outline with one side moved out, outer_side in outer's corner order)
-    // is what m's own box predicts as "top + side face" there, with no face bottom of its own
-    // beyond that side: a face's bottom, not a top's border (a thin book's face lies within
-    // same_plane_m of its top in the dense heights). Where a face bottom is seen beyond it, the
-    // outer outline may be the top and m's side on a band as wide as the face is high.
-    auto ownFace = [&](const Quad& outer, int outer_side) {
-      if (!faces) faces = sideFaceOutlines(m.book.corners_world, q, calib, desk, o.side_faces);
-      bool predicted = false;
-      for (const Quad& f : *faces)
-        predicted = predicted || maxCornerDistance(outer, f) < o.side_face_match_px;
-      if (!predicted) return false;
-      const stereo::Plane top_plane{desk.n, desk.d + *m.height};
-      const std::vector<cv::Point2d> ol = calib.undistortLeft(toVec(outer));
-      Corners3 A;
-      for (int c = 0; c < 4; ++c) {
-        const auto X = stereo::backProject(calib.P_L, ol[static_cast<size_t>(c)], top_plane);
-        if (!X) return true;
-        A[static_cast<size_t>(c)] = *X;
+      if (!hk) return false;
+      if (!seen) {
+        const double tol = 0.5 * o.same_plane_m;
+        return std::abs(*hk - *m.height) < tol && std::abs(*hk - *n.height) < tol;
       }
-      const auto e = faceBottomEvidence(A, outer_side, left, calib, desk, o.side_faces);
-      return !(e && *e > o.side_faces.max_below_evidence);
+      const double drop = 1.5 * o.same_plane_m;
+      if (!(*hk > *m.height - drop && *hk < *m.height + 0.5 * o.same_plane_m &&
+            std::abs(*hk - *n.height) < drop))
+        return false;
+      const auto e_m =
+          faceBottomEvidence(m.book.corners_world, side, left, calib, desk, o.side_faces);
+      const auto e_n =
+          faceBottomEvidence(n.book.corners_world, n_side, left, calib, desk, o.side_faces);
+      return e_m && e_n && *e_n > 1.0 - o.side_faces.max_below_evidence &&
+             *e_n >= *e_m + o.side_face_margin;
     };
     auto levelBand = [&](const Quad& outer, double than, const StereoMatch* n = nullptr) {
       // One side moved out, or two adjacent ones (a printed frame inside the cover, whose outer
@@ -97,7 +92,6 @@ void widenToLevelBands(std::vector<StereoMatch>* kept, const std::vector<StereoM
       if (const int side = oneSideMovedOut(q, outer, &outer_side); side >= 0) {
         sides = {side};
         on_top = n && outerSideOnTop(*n, side, outer_side);
-        if (o.widen_not_to_own_face && ownFace(outer, outer_side)) return 0.0;
       } else if (const int k = o.widen_two_sides ? twoSidesMovedOut(q, outer) : -1; k >= 0) {
         // Not where the outline's own box puts "top + side faces": two moved sides may be a thin
         // book's faces, whose heights stay within same_plane_m of its top.

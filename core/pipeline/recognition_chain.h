@@ -258,21 +258,23 @@ struct ChainOptions {
   // "top + side faces" there (a thin book's faces lie within same_plane_m of its top). VTK
   // renders 1-100: 266 / 14 -> 268 / 12 found / false (docs/paper-notes.md, fifteenth session).
   bool widen_two_sides = true;
-  // ... but not, for one side moved out, to the outline "top + side face" that the chosen
-  // outline's own box predicts there, unless a face bottom is seen beyond that outline too (then
-  // the chosen side may lie on a band as wide as the face is high): a book's face, thin enough
-  // to lie within same_plane_m of its top in the dense heights, is no band. Found / false on
-  // scripts/measure_sets.sh's sets: scenes 1-100 282 / 6 -> 283 / 5, seeds 201-300 257 / 22 ->
-  // 258 / 21, the VTK renders 268 / 12 -> 268 / 13, the others the same; the mean position error
-  // 0.02-0.08 mm smaller on all seven (docs/paper-notes.md, twenty-first session).
-  bool widen_not_to_own_face = true;
   // ... and, for one side moved out beyond a side whose face the camera does not see, also where
   // the dense heights miss the band (a band of 1.5-3 cm thick books lies 1-2 px of the height
   // map's disparity above the desk) but stereo measures the outer side itself (sideLineHeight)
   // within half of same_plane_m of both tops' heights: the border of a band on the top, not a
   // line on the desk beyond it (docs/paper-notes.md, nineteenth session). Where a face is seen,
-  // a line just beyond the side can be the face's cover board and is left to the dense heights.
+  // a line just beyond the side can be the face's cover board and is left to the dense heights,
+  // but for the next.
   bool widen_by_side_height = true;
+  // ... beyond a side whose face the camera sees, also where the outer side lies less than
+  // 1.5 same_plane_m below the top (the cover board's edge on the face) and the box model
+  // prefers the outer outline: a face bottom clearly seen below its side (side_faces.h,
+  // faceBottomEvidence, above 1 - max_below_evidence) and by side_face_margin more than below
+  // the chosen one's. A band without texture beside a face without texture, whose dense heights
+  // run down to the desk across both (scene 93). Scenes 1-100 282 / 6 -> 283 / 5, noise seed
+  // 1000 278 / 11 -> 279 / 10, the 60 dark pairs 135 / 28 -> 136 / 27, the other four sets the
+  // same (docs/paper-notes.md, twenty-first session).
+  bool widen_over_seen_faces = true;
   // ... and to the left view's "top + side face" outlines where the side moved out is one whose
   // face the camera does not see.
   bool widen_unseen_face_outlines = true;

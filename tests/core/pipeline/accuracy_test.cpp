@@ -2,7 +2,7 @@
 // with default settings.
 //
 // HundredScenesAt500LuxHoldTheMeasuredLevel guards what the chain reaches now (README, "Measured
-// figures": 96.9 % found, 1.7 % false, 0.99 mm, 0.10 degrees on 2026-12-25) with a margin of
+// figures": 96.9 % found, 1.7 % false, 1.02 mm, 0.10 degrees on 2026-12-25) with a margin of
 // about two books each way, so that a change that loses books or adds false detections fails.
 // DISABLED_HundredScenesAt500Lux holds the issue's acceptance figures (98 % found, at most 2 %
 // false), of which the chain does not meet the first yet (docs/paper-notes.md). Run it with
@@ -74,7 +74,7 @@ TEST(ChainAccuracy, HundredScenesAt500LuxHoldTheMeasuredLevel) {
   ASSERT_GT(f.matched, 0);
   EXPECT_GE(f.found, f.required - 11);  // 283 of 292 found on 2026-12-25 (twenty-first session)
   EXPECT_LE(f.falses, 7);               // 5 of 291 false then
-  EXPECT_LE(f.meanPosition(), 0.0015);  // 0.99 mm then
+  EXPECT_LE(f.meanPosition(), 0.0015);  // 1.02 mm then
   EXPECT_LE(1000 * f.max_pos, 10.0);    // the largest error, in mm
   EXPECT_LE(f.meanPsi(), 0.2);          // 0.10 degrees then
 }

@@ -164,24 +164,24 @@ TEST(MatchOutlines, APairWhoseTwoCornersLieOnTheDeskIsLiftedToItsTop) {
   EXPECT_EQ(a.false_detections, 0);
 }
 
-// Scene 88: book 0 is 15 mm thick, and the dense heights put its near side face within
-// same_plane_m of its top, so the widening to level bands took the book's outline out to the
-// face's bottom ("a book's outline with a side off"). The box of the book's own top predicts
-// that outline as "top + side face", with no face bottom beyond it: not widened now. Scenes 29
-// and 74 (one book each) keep theirs: there the outer outline has a face bottom of its own
-// beyond it, and the chosen one lies on a band as wide as the face is high.
-TEST(WidenToLevelBands, NotOntoTheBooksOwnSideFace) {
+// Scene 93: book 3 has a dark-navy band printed along its spine side, beside its dark-navy spine
+// face, both without texture: the dense heights run from the top's level down to the desk across
+// band and face, and the outline on the band's inner edge was reported (a cover part). The
+// outline out to the cover board's edge (4-5 px down the face, 6 mm below the top by its own
+// stereo) has a face bottom clearly seen below it, the band's outline much less: widened now.
+TEST(WidenToLevelBands, OverASeenFaceWhereTheBoxModelPrefersTheOuterOutline) {
   const sim::RigOptions rig;
-  const auto r = sim::renderStereo(sim::generateScene(88), rig, {}, {}, 88);
-  const sim::BookTruth& t = r.truth.books.at(0);
-  auto chain = [&](bool guard) {
+  const auto r = sim::renderStereo(sim::generateScene(93), rig, {}, {}, 93);
+  const sim::BookTruth& t = r.truth.books.at(3);
+  auto chain = [&](bool over_seen) {
     ChainOptions o;
-    o.widen_not_to_own_face = guard;
+    o.widen_over_seen_faces = over_seen;
     return recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o).books;
   };
   auto near = [&](const std::vector<Book3D>& books) {
     int n = 0;
-    for (const Book3D& b : books) n += cv::norm(b.frame.origin - t.centre) < 0.003;
+    // 4.0 mm off: its side on the board's edge, 4-5 px beyond the border.
+    for (const Book3D& b : books) n += cv::norm(b.frame.origin - t.centre) < 0.006;
     return n;
   };
   const auto with = chain(true), without = chain(false);
@@ -189,12 +189,8 @@ TEST(WidenToLevelBands, NotOntoTheBooksOwnSideFace) {
   EXPECT_EQ(near(with), 1);
   const auto a = eval::scoreScene(r.truth, with), b = eval::scoreScene(r.truth, without);
   EXPECT_EQ(a.found, b.found + 1);
-  EXPECT_EQ(a.false_detections, b.false_detections - 1);
-  for (const uint64_t seed : {29u, 74u}) {
-    const auto s = chainScore(seed, ChainOptions());
-    EXPECT_EQ(s.found, 1) << seed;
-    EXPECT_EQ(s.false_detections, 0) << seed;
-  }
+  EXPECT_EQ(a.false_detections, 0);
+  EXPECT_EQ(b.false_detections, 1);
 }
 
 // Scenes 34 and 49: a printed line parallel to a border inside the cover gave an outline that
