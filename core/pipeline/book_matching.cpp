@@ -297,20 +297,25 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
   // without a Hough line of its own); repairOneSide(), closest epipolar partners first. Not
   // for an outline inside a matched one (a cover part: repairing it would invent a book).
   const size_t matched = out.size();
-  // A pair that fails the rectangle because both views' outlines are "top + side face" (the
-  // top's border without contrast against its face, the face's bottom on the desk outlined
-  // instead: two corners triangulate onto the desk, the other two above it): that side lifted
-  // to the others' height in both views (liftSideFaces, on the corners' own evidence), when
-  // the lifted pair is a top that lies on the desk. Closest epipolar partners first, at most 6.
-  // (docs/paper-notes.md, twenty-first session.)
-  auto liftedPair = [&](size_t left, const Quad& il, std::vector<ShapeFailed> tries) -> std::optional<StereoMatch> {
+  // The right partners to try for a pending outline: the closest on the epipolar lines first,
+  // at most 6.
+  auto closestFirst = [](std::vector<ShapeFailed> tries) {
     std::stable_sort(tries.begin(), tries.end(), [](const ShapeFailed& x, const ShapeFailed& y) {
       return x.epipolar_px < y.epipolar_px;
     });
     if (tries.size() > 6) tries.resize(6);
+    return tries;
+  };
+  // A pair that fails the rectangle because both views' outlines are "top + side face" (the
+  // top's border without contrast against its face, the face's bottom on the desk outlined
+  // instead: two corners triangulate onto the desk, the other two above it): that side lifted
+  // to the others' height in both views (liftSideFaces, on the corners' own evidence), when
+  // the lifted pair is a top that lies on the desk (docs/paper-notes.md, twenty-first session).
+  auto liftedPair = [&](size_t left, const Quad& il,
+                        const std::vector<ShapeFailed>& failed) -> std::optional<StereoMatch> {
     const auto height = [&](const cv::Vec3d& X) { return desk->signedDistance(X); };
     StereoMatch best;
-    for (const ShapeFailed& f : tries) {
+    for (const ShapeFailed& f : closestFirst(failed)) {
       Quad ir;
       for (int k = 0; k < 4; ++k) ir[k] = ER[f.right].corners[(k + f.shift) % 4];
       Corners3 P;
@@ -352,13 +357,9 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     if (in_matched) continue;
     // The best repaired pair among `tries` (closest epipolar partners first, at most 6), when
     // it can lie on the desk.
-    auto repaired = [&](std::vector<ShapeFailed> tries) -> std::optional<StereoMatch> {
-      std::stable_sort(tries.begin(), tries.end(), [](const ShapeFailed& x, const ShapeFailed& y) {
-        return x.epipolar_px < y.epipolar_px;
-      });
-      if (tries.size() > 6) tries.resize(6);
+    auto repaired = [&](const std::vector<ShapeFailed>& tries) -> std::optional<StereoMatch> {
       StereoMatch best;
-      for (const ShapeFailed& f : tries) {
+      for (const ShapeFailed& f : closestFirst(tries)) {
         Quad ir;
         for (int k = 0; k < 4; ++k) ir[k] = ER[f.right].corners[(k + f.shift) % 4];
         const auto rep = repairOneSide(p.EL.corners, ir, lv, rv, calib, F, *desk, o,
