@@ -301,8 +301,7 @@ std::vector<Candidate> findCandidates(const segmentation::Segmentation& s, const
         for (size_t j = 0; j < occluders->outlines.size(); ++j) {
           const cv::Rect2d& ob = occluder_bounds[j];
           if ((ob & qb).area() <= 0) continue;
-          const double tol =
-              j < occluders->part_tolerance_px.size() ? occluders->part_tolerance_px[j] : 4.0;
+          const double tol = occluders->partTolerance(j);
           const bool maybe_inside = ob.x >= qb.x - tol && ob.y >= qb.y - tol &&
                                     ob.br().x <= qb.br().x + tol && ob.br().y <= qb.br().y + tol;
           if (maybe_inside && quadInside(occluders->outlines[j], q, tol))

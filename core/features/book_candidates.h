@@ -113,8 +113,12 @@ struct Occluders {
   cv::Mat labels;              // CV_8U of the ROI's size: bit j set where occluder j hides
   std::vector<Quad> outlines;  // occluder j's outline, full-image pixels (at most 8)
   // Occluder j is a part of an outline (hides nothing of it) when its outline lies inside that
-  // one within part_tolerance_px[j]; 4 px where not given.
+  // one within partTolerance(j): part_tolerance_px[j], kPartTolerancePx where not given.
   std::vector<double> part_tolerance_px;
+  static constexpr double kPartTolerancePx = 4.0;
+  double partTolerance(size_t j) const {
+    return j < part_tolerance_px.size() ? part_tolerance_px[j] : kPartTolerancePx;
+  }
 };
 
 // Candidates strongest-evidence first (mean support, then area), "top + side face" outlines

@@ -237,7 +237,8 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
     stereo::EpipolarQuad EL;
     std::vector<ShapeFailed> failed;
     bool implausible = false;  // its best pair fit the shape but could not lie on the desk
-    // ... and the other right outlines (and shifts) that fit it, in the order found.
+    // ... and the other right outlines (and shifts) that fit it, in the order found (collected
+    // for repair_others only).
     std::vector<ShapeFailed> others = {};
   };
   std::vector<Pending> pending;
@@ -269,7 +270,7 @@ std::vector<StereoMatch> matchOutlines(const ViewResult& lv, const ViewResult& r
       if (sr.empty()) sr = stereo::sampleQuad(grey_R, dr, stereo::kCoverGrid);
       book->ncc = stereo::sampledNcc(samples_L, sr);
       if (book->ncc < o.stereo.min_ncc) continue;
-      passed.push_back({ep, j, s});
+      if (repair_others) passed.push_back({ep, j, s});
       if (offer(&best, i, j, *book, dr)) {
         best.book.frame = objectFrame(best.book.corners_world);
         best_failed = {ep, j, s};

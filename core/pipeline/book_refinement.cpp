@@ -59,7 +59,6 @@ void levelFlatCover(StereoMatch* m, const ViewResult& lv, const ViewResult& rv,
   m->book = *book;
 }
 
-
 void fitBookSides(std::vector<StereoMatch>* matches, const StereoResult& res,
                   const camera::StereoCalibration& calib, const ChainOptions& o) {
   const cv::Matx33d F = calib.fundamental();

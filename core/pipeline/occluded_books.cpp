@@ -60,18 +60,14 @@ features::Occluders occluders(const std::vector<StereoMatch>& books, const ViewR
 namespace {
 
 // Per chosen book (the first 8), whether a higher one lies against it (their boxes in the left
-// view, grown by grow_px, meet) with no lower one beside it: it may be the seen part of a book
-// under the higher one, whose far side is that book's border, and whose matched right outline
-// can have a side on the side face seen past it (6-7 px out: docs/paper-notes.md, twenty-first
-// session). Which it is, the stereo match of the whole outline decides.
-std::vector<bool> maybeSeenParts(const std::vector<StereoMatch>& kept, const ViewResult& left,
-                                   const camera::StereoCalibration& calib,
-                                   const stereo::Plane& desk, const ImageRoi& roi, int grow_px,
-                                   const ChainOptions& o) {
+// view, `boxes` as occluders() marks them, meet) with no lower one beside it: it may be the seen
+// part of a book under the higher one, whose far side is that book's border, and whose matched
+// right outline can have a side on the side face seen past it (6-7 px out: docs/paper-notes.md,
+// twenty-first session). Which it is, the stereo match of the whole outline decides.
+std::vector<bool> maybeSeenParts(const std::vector<StereoMatch>& kept,
+                                 const features::Occluders& boxes, const ChainOptions& o) {
   const size_t n = std::min<size_t>(kept.size(), 8);
   std::vector<bool> seen_part(n, false);
-  const features::Occluders boxes =
-      occluders(kept, left, calib, desk, roi, true, grow_px, o.occluder_max_drop_m);
   std::vector<uint8_t> meets(n, 0);  // bit i of meets[j]: the boxes of i and j meet
   for (int y = 0; y < boxes.labels.rows; ++y) {
     const uchar* row = boxes.labels.ptr<uchar>(y);
@@ -104,21 +100,9 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
   // Grown past the occluder's own border, whose edges would otherwise back or break the sides
   // that end at it, and because the box is an estimate (docs/paper-notes.md).
   const int grow = static_cast<int>(std::ceil(o.features.support_tolerance_px)) + 3;
-  // The outlines of one view that run under the kept books, classified: a copy of the view
-  // with only those as candidates and positives.
-  // How far a chosen outline may lie beyond one running under the chosen books and still be a
-  // part of it: 4 px, further for a possible seen part of a book under another.
-  const std::vector<bool> seen_part =
-      maybeSeenParts(*kept, res->left, calib, desk, res->left.roi, grow, o);
-  std::vector<double> part_tol(seen_part.size(), 4.0);
-  for (size_t j = 0; j < seen_part.size(); ++j)
-    if (seen_part[j]) part_tol[j] = o.seen_part_tolerance_px;
-  auto search = [&](const ViewResult& view, bool left) {
-    features::Occluders hidden =
-        occluders(*kept, res->left, calib, desk, view.roi, left, grow, o.occluder_max_drop_m);
-    // The left view's chosen outlines lie on the very lines the search combines; a right one
-    // is the partner the stereo match chose, which can differ by a side face.
-    if (!left) hidden.part_tolerance_px = part_tol;
+  // The outlines of one view that run under the kept books (`hidden`: what the kept books
+  // hide there), classified: a copy of the view with only those as candidates and positives.
+  auto search = [&](const ViewResult& view, const features::Occluders& hidden) {
     ViewResult v = view;
     v.candidates =
         features::findCandidates(view.segmentation, o.features, nullptr, &hidden, view.line_support);
@@ -127,9 +111,22 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
     return v;
   };
   // The left view first: most frames have no outline there that runs under a book.
-  const ViewResult l2 = search(res->left, true);
+  const features::Occluders hidden_L =
+      occluders(*kept, res->left, calib, desk, res->left.roi, true, grow, o.occluder_max_drop_m);
+  const ViewResult l2 = search(res->left, hidden_L);
   if (l2.positives.empty()) return;
-  const ViewResult r2 = search(res->right, false);
+  // How far a chosen outline may lie beyond one running under the chosen books and still be a
+  // part of it: kPartTolerancePx, further for a possible seen part of a book under another. In
+  // the right view only: the left view's chosen outlines lie on the very lines the search
+  // combines, a right one is the partner the stereo match chose, which can differ by a side
+  // face.
+  const std::vector<bool> seen_part = maybeSeenParts(*kept, hidden_L, o);
+  features::Occluders hidden_R =
+      occluders(*kept, res->left, calib, desk, res->right.roi, false, grow, o.occluder_max_drop_m);
+  hidden_R.part_tolerance_px.assign(seen_part.size(), features::Occluders::kPartTolerancePx);
+  for (size_t j = 0; j < seen_part.size(); ++j)
+    if (seen_part[j]) hidden_R.part_tolerance_px[j] = o.seen_part_tolerance_px;
+  const ViewResult r2 = search(res->right, hidden_R);
   if (r2.positives.empty()) return;
 
   const std::vector<StereoMatch> matches =
@@ -152,7 +149,7 @@ void addOccludedBooks(StereoResult* res, std::vector<StereoMatch>* kept, const c
       if (smallerOverlap(bq, q) <= 0.0) continue;
       // (q's left corners may have moved in the one-side repair, so the wider tolerance holds
       // here in the left view too.)
-      const bool inside = quadInside(bq, q, j < part_tol.size() ? part_tol[j] : 4.0);
+      const bool inside = quadInside(bq, q, hidden_R.partTolerance(j));
       if (!b.height) {
         ok = false;
       } else if (!inside) {

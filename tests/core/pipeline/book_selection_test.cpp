@@ -29,6 +29,19 @@ eval::SceneScore chainScore(uint64_t seed, const ChainOptions& o) {
   return eval::scoreScene(r.truth, recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o).books);
 }
 
+// The chain's books with options o on render r (the simulated rig).
+std::vector<Book3D> chainBooks(const sim::StereoRender& r, const ChainOptions& o) {
+  return recognizeStereo(r.left, r.right, sim::rigCalibration(sim::RigOptions()), std::nullopt, o)
+      .books;
+}
+
+// How many of `books` have their frame's origin within max_m of `centre`.
+int detectionsNear(const std::vector<Book3D>& books, const cv::Vec3d& centre, double max_m) {
+  int n = 0;
+  for (const Book3D& b : books) n += cv::norm(b.frame.origin - centre) < max_m;
+  return n;
+}
+
 // Whether the chain with options o reports truth book `book` of render r (corners within 8 px,
 // the evaluation's "found").
 bool chainFinds(const sim::StereoRender& r, size_t book, const ChainOptions& o) {
@@ -142,20 +155,12 @@ TEST(MatchOutlines, APairThatCannotLieOnTheDeskIsRepairedLikeAMisshapenOne) {
 // too, and an outline on the cover's title line was reported instead. The lift of that side to
 // the other corners' height finds the book.
 TEST(MatchOutlines, APairWhoseTwoCornersLieOnTheDeskIsLiftedToItsTop) {
-  const sim::RigOptions rig;
-  const auto r = sim::renderStereo(sim::generateScene(290), rig, {}, {}, 290);
+  const sim::StereoRender r = test::renderDesk(290);
   const sim::BookTruth& t = r.truth.books.at(0);
-  auto chain = [&](bool lift) {
-    ChainOptions o;
-    o.lift_failed_pairs = lift;
-    return recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o).books;
-  };
-  auto near = [&](const std::vector<Book3D>& books) {
-    int n = 0;
-    for (const Book3D& b : books) n += cv::norm(b.frame.origin - t.centre) < 0.003;
-    return n;
-  };
-  const auto with = chain(true), without = chain(false);
+  ChainOptions no_lift;
+  no_lift.lift_failed_pairs = false;
+  const auto with = chainBooks(r, ChainOptions()), without = chainBooks(r, no_lift);
+  auto near = [&](const std::vector<Book3D>& books) { return detectionsNear(books, t.centre, 0.003); };
   EXPECT_EQ(near(without), 0);
   EXPECT_EQ(near(with), 1);
   const auto a = eval::scoreScene(r.truth, with), b = eval::scoreScene(r.truth, without);
@@ -170,21 +175,13 @@ TEST(MatchOutlines, APairWhoseTwoCornersLieOnTheDeskIsLiftedToItsTop) {
 // outline out to the cover board's edge (4-5 px down the face, 6 mm below the top by its own
 // stereo) has a face bottom clearly seen below it, the band's outline much less: widened now.
 TEST(WidenToLevelBands, OverASeenFaceWhereTheBoxModelPrefersTheOuterOutline) {
-  const sim::RigOptions rig;
-  const auto r = sim::renderStereo(sim::generateScene(93), rig, {}, {}, 93);
+  const sim::StereoRender r = test::renderDesk(93);
   const sim::BookTruth& t = r.truth.books.at(3);
-  auto chain = [&](bool over_seen) {
-    ChainOptions o;
-    o.widen_over_seen_faces = over_seen;
-    return recognizeStereo(r.left, r.right, sim::rigCalibration(rig), std::nullopt, o).books;
-  };
-  auto near = [&](const std::vector<Book3D>& books) {
-    int n = 0;
-    // 4.0 mm off: its side on the board's edge, 4-5 px beyond the border.
-    for (const Book3D& b : books) n += cv::norm(b.frame.origin - t.centre) < 0.006;
-    return n;
-  };
-  const auto with = chain(true), without = chain(false);
+  ChainOptions not_over;
+  not_over.widen_over_seen_faces = false;
+  const auto with = chainBooks(r, ChainOptions()), without = chainBooks(r, not_over);
+  // 4.0 mm off: its side on the board's edge, 4-5 px beyond the border.
+  auto near = [&](const std::vector<Book3D>& books) { return detectionsNear(books, t.centre, 0.006); };
   EXPECT_EQ(near(without), 0);
   EXPECT_EQ(near(with), 1);
   const auto a = eval::scoreScene(r.truth, with), b = eval::scoreScene(r.truth, without);
